@@ -1,0 +1,42 @@
+// Quantities derived from a scene that both models use: wave kinematics (Sec. 2.1), the point
+// Kelvin-Voigt layer constants (eqs. 28-32), beam section properties, preload and the
+// nondimensional scales of Appendix B.
+#pragma once
+
+#include <usm/scene.hpp>
+
+namespace usm
+{
+struct Derived
+{
+  // kinematics, eqs. (4), (5), (8)
+  double k;      ///< wave number 2 pi / lambda [1/m]
+  double omega;  ///< excitation circular frequency [rad/s]
+  double v_w;    ///< wave speed Omega / k [m/s]
+  double v_r;    ///< rotor speed [m/s]
+  double v_d;    ///< v_r - v_w [m/s]
+  double omega_ref;
+
+  // layer, eqs. (28), (31), (32)
+  double shear_modulus_c; ///< G_c
+  double k_z, k_x;        ///< per unit length [N/m^2]
+  double theta_c, eta_c;  ///< viscous time constants [s]
+  double d_z, d_x;        ///< [N s/m^2]
+
+  // beams (Bernoulli-Euler, rectangular sections b h)
+  double EI_s, rhoA_s, EI_r, rhoA_r;
+
+  // loads
+  double p;                  ///< preload per unit length F_axial / (n_w lambda), eq. (26)
+  double static_compression; ///< p / k_z: layer compression with the stator at rest
+
+  // Appendix B scales
+  double force_scale;    ///< [F] = F_axial
+  double pressure_scale; ///< [p] = F_axial / (n_w lambda)
+};
+
+Derived derive(const Scene &scene);
+
+/// Same, at a different frequency or rotor speed (continuation studies).
+Derived derive(const Scene &scene, double frequency_hz, double rotor_speed_m_s);
+} // namespace usm

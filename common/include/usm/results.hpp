@@ -1,0 +1,53 @@
+// Result writing shared by all programs: atomic files, CSV tables, summary JSON, gnuplot PNGs.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace usm
+{
+/// Writes `content` to `path` through a temporary file and a rename, so that an interrupted run
+/// never leaves a half-written file. Creates missing parent directories.
+void write_atomically(const std::string &path, const std::string &content);
+
+/// A table with named columns, written as CSV with a header line.
+struct Table
+{
+  std::vector<std::string>         columns;
+  std::vector<std::vector<double>> rows;
+
+  explicit Table(std::vector<std::string> names) : columns(std::move(names)) {}
+  void add(std::vector<double> row);
+  std::string csv() const;
+  std::vector<double> column(const std::string &name) const;
+};
+
+void write_csv(const std::string &path, const Table &table);
+void write_json(const std::string &path, const nlohmann::json &value);
+
+/// One curve of a plot: a data file written next to the PNG, the columns to plot and a title.
+struct Curve
+{
+  const Table *table;
+  std::string  x, y;
+  std::string  title;
+  double       x_scale = 1.0, y_scale = 1.0;
+  std::string  style   = "lines";
+};
+
+struct Plot
+{
+  std::string        title, x_label, y_label;
+  std::vector<Curve> curves;
+  std::string        extra; ///< further gnuplot commands (e.g. "set yrange [0:*]")
+};
+
+/// Renders a PNG through gnuplot. Plotting is best effort: without gnuplot a warning is printed
+/// and the data files are still written. Returns whether a PNG was written.
+bool write_plot(const std::string &png_path, const Plot &plot);
+
+/// Progress line on stderr (long runs show what they do).
+void progress(const std::string &message);
+} // namespace usm

@@ -1,0 +1,204 @@
+// Scene data shared by every model of the suite: the motor (Table 1 of the paper), the operating
+// point, the models to run and the studies to do. Read from JSON, validated key by key.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace usm
+{
+/// Error in a scene file or an override; the message names the key and the file.
+class SceneError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct StatorData
+{
+  double height_m;
+  double width_m;           ///< beam width b_s (cross section A_s = b_s h_s); Table 1 leaves it open
+  double density_kg_m3;
+  double youngs_modulus_pa; ///< material modulus, before the modulus factor
+  double modulus_factor;    ///< Table 1 footnote a: E_s is multiplied by 0.3
+  double poisson_ratio;
+  double foundation_n_m2;   ///< k_s, per unit length of beam
+  double loss_factor;       ///< eta_s of eq. (24)
+  double effective_modulus_pa() const { return modulus_factor * youngs_modulus_pa; }
+};
+
+struct RotorData
+{
+  double height_m;
+  double width_m;
+  double density_kg_m3;
+  double youngs_modulus_pa;
+  double poisson_ratio;
+  double foundation_n_m2; ///< k_r, applied to the fluctuation of w_r only (Sec. 3.3)
+  bool   rigid;
+};
+
+struct LayerData
+{
+  double height_m;
+  double youngs_modulus_pa;
+  double poisson_ratio;
+  double loss_tangent;                ///< tan(delta_c), normal and tangential (Table 1, note b)
+  double density_kg_m3;
+  double normal_damping_factor;       ///< d_z / d_z0 (Fig. 6)
+  double tangential_stiffness_factor; ///< k_x / k_x0 (Fig. 10); d_x scales with it
+};
+
+struct MotorData
+{
+  double wavelength_m;
+  int    n_waves;
+  double contact_width_m; ///< s of eq. (31)
+  double axial_force_n;
+  double friction_coefficient;
+  double reference_frequency_hz; ///< Omega_ref / 2 pi of eq. (28)
+  double inner_radius_m;
+  double outer_radius_m;
+  StatorData stator;
+  RotorData  rotor;
+  LayerData  layer;
+};
+
+enum class Excitation
+{
+  square_wave,   ///< eq. (22)
+  first_harmonic ///< M_hat cos(k x) only
+};
+
+struct OperatingPoint
+{
+  double frequency_hz;
+  double rotor_speed_m_s;
+  /// Exactly one of the two is set: a target first-harmonic stator amplitude (M_hat solved for),
+  /// or the moment amplitude M_hat itself [N m].
+  std::optional<double> stator_amplitude_m;
+  std::optional<double> moment_amplitude_n;
+  Excitation excitation;
+};
+
+struct ReducedModelSettings
+{
+  int    harmonics;
+  bool   coupled;                ///< feed F_T back into the stator (and rotor) equation
+  bool   normal_at_rotor_speed;  ///< solve the normal problem at v_r instead of v_r = 0 (Sec. 3.3)
+  bool   paper_load_vector;      ///< use the printed eq. (62) instead of the projection of M''
+  double tolerance;
+  int    max_iterations;
+};
+
+struct FemModelSettings
+{
+  int         degree;
+  int         cells_per_wavelength;
+  std::string plane_condition; ///< "strain" | "stress"
+  std::string layer_model;     ///< "continuum" | "foundation"
+  int         stator_cells_through_height;
+  int         layer_cells_through_height;
+  int         rotor_cells_through_height;
+  double      normal_penalty_factor;     ///< epsilon_N in units of E_c / h_c
+  double      tangential_penalty_factor; ///< epsilon_T in units of G_c / h_c
+  double      tolerance;
+  int         max_iterations;
+};
+
+/// Parameters of the studies; a study is run only if the scene names it.
+struct StudySettings
+{
+  struct SpeedForce
+  {
+    int    points;
+    double beyond_no_load; ///< the curve runs from stall to this multiple of the no-load speed
+  };
+  struct Resonance
+  {
+    double frequency_min_hz, frequency_max_hz;
+    int    max_steps;
+    double step; ///< initial arclength step, nondimensional
+  };
+  struct AlphaVsAmplitude
+  {
+    std::vector<double> damping_factors;
+    double amplitude_min_m, amplitude_max_m;
+    int    points;
+  };
+  struct RotorDeformation
+  {
+    std::vector<double> rotor_heights_m;
+  };
+  struct Distributions
+  {
+    std::vector<double> rotor_speeds_nondim;           ///< v_r / [v_r] (Figs. 8, 9, 11)
+    std::vector<double> tangential_stiffness_factors; ///< Fig. 10
+  };
+  struct SpeedForceFamilies
+  {
+    std::vector<double> stator_amplitudes_m; ///< Fig. 12
+    std::vector<double> axial_forces_n;      ///< Fig. 13
+    std::vector<double> layer_heights_m;     ///< Fig. 14
+    std::vector<double> rotor_heights_m;     ///< Fig. 15
+  };
+  struct Convergence
+  {
+    std::vector<int> harmonics;
+    int              reference_harmonics;
+  };
+  struct Modal
+  {
+    int n_eigenvalues;
+  };
+
+  bool                              normal_contact = false;
+  bool                              reference_state = false;
+  bool                              coupling = false;
+  std::optional<SpeedForce>         speed_force;
+  std::optional<Resonance>          resonance;
+  std::optional<AlphaVsAmplitude>   alpha_vs_amplitude;
+  std::optional<RotorDeformation>   rotor_deformation;
+  std::optional<Distributions>      distributions;
+  std::optional<SpeedForceFamilies> speed_force_families;
+  std::optional<Convergence>        convergence;
+  std::optional<Modal>              modal;
+
+  std::vector<std::string> names() const;
+};
+
+struct Scene
+{
+  std::string    name;
+  std::string    source_file;
+  MotorData      motor;
+  OperatingPoint operating_point;
+  std::optional<ReducedModelSettings> reduced;
+  std::optional<FemModelSettings>     fem;
+  StudySettings  studies;
+  std::string    resolved_json; ///< the scene as run, overrides applied (written beside results)
+};
+
+/// One "--set dotted.path=value" override.
+struct Override
+{
+  std::string path;
+  std::string value;
+};
+
+Override parse_override(const std::string &assignment);
+
+/// Reads and validates a scene. Unknown keys, wrong types, out-of-range values, a missing file
+/// and an unknown override path are SceneErrors that name the key and the file.
+Scene load_scene(const std::string &file, const std::vector<Override> &overrides = {});
+
+/// Same, from JSON text (the file name is used in messages only).
+Scene parse_scene(const std::string &json_text, const std::string &file_name,
+                  const std::vector<Override> &overrides = {});
+
+/// Keeps only the named study (contracts: --study NAME); error if the scene does not have it.
+void restrict_to_study(Scene &scene, const std::string &study);
+} // namespace usm

@@ -1,0 +1,47 @@
+#include <usm/derived.hpp>
+
+#include <cmath>
+
+namespace usm
+{
+Derived derive(const Scene &scene)
+{
+  return derive(scene, scene.operating_point.frequency_hz, scene.operating_point.rotor_speed_m_s);
+}
+
+Derived derive(const Scene &scene, const double frequency_hz, const double rotor_speed_m_s)
+{
+  const MotorData &m = scene.motor;
+  Derived d{};
+  d.k     = 2.0 * M_PI / m.wavelength_m;
+  d.omega = 2.0 * M_PI * frequency_hz;
+  d.v_w   = d.omega / d.k;
+  d.v_r   = rotor_speed_m_s;
+  d.v_d   = d.v_r - d.v_w;
+  d.omega_ref = 2.0 * M_PI * m.reference_frequency_hz;
+
+  const LayerData &c = m.layer;
+  d.shear_modulus_c = c.youngs_modulus_pa / (2.0 * (1.0 + c.poisson_ratio));
+  const double k_z0 = m.contact_width_m * c.youngs_modulus_pa / c.height_m;
+  const double k_x0 = m.contact_width_m * d.shear_modulus_c / c.height_m;
+  d.theta_c = c.loss_tangent / d.omega_ref; // eq. (28): the same tan(delta) in both directions
+  d.eta_c   = c.loss_tangent / d.omega_ref;
+  d.k_z = k_z0;
+  d.k_x = c.tangential_stiffness_factor * k_x0;
+  d.d_z = c.normal_damping_factor * k_z0 * d.theta_c;
+  d.d_x = d.k_x * d.eta_c;
+
+  const StatorData &s = m.stator;
+  d.EI_s   = s.effective_modulus_pa() * s.width_m * std::pow(s.height_m, 3) / 12.0;
+  d.rhoA_s = s.density_kg_m3 * s.width_m * s.height_m;
+  const RotorData &r = m.rotor;
+  d.EI_r   = r.youngs_modulus_pa * r.width_m * std::pow(r.height_m, 3) / 12.0;
+  d.rhoA_r = r.density_kg_m3 * r.width_m * r.height_m;
+
+  d.p = m.axial_force_n / (m.n_waves * m.wavelength_m);
+  d.static_compression = d.p / d.k_z;
+  d.force_scale    = m.axial_force_n;
+  d.pressure_scale = d.p;
+  return d;
+}
+} // namespace usm

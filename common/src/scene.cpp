@@ -1,0 +1,461 @@
+#include <usm/scene.hpp>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace usm
+{
+namespace
+{
+using nlohmann::json;
+
+/// Reads typed values by dotted path, records which keys were read, and reports every error with
+/// the key and the file. Keys never read are unknown keys.
+class Reader
+{
+public:
+  Reader(json root, std::string file, std::set<std::string> overridden)
+    : root_(std::move(root)), file_(std::move(file)), overridden_(std::move(overridden))
+  {}
+
+  bool has(const std::string &path) const { return find(path) != nullptr; }
+
+  double number(const std::string &path, double lo, double hi,
+                std::optional<double> fallback = std::nullopt, bool open_lo = false)
+  {
+    const json *v = get(path, fallback.has_value());
+    if (!v)
+      return *fallback;
+    if (!v->is_number())
+      fail(path, "expected a number, got " + std::string(v->type_name()));
+    const double x = v->get<double>();
+    if (!std::isfinite(x) || x < lo || x > hi || (open_lo && x == lo))
+      fail(path, fmt::format("value {} out of range {}{}, {}]", x, open_lo ? "(" : "[", lo, hi));
+    return x;
+  }
+
+  int integer(const std::string &path, int lo, int hi, std::optional<int> fallback = std::nullopt)
+  {
+    const json *v = get(path, fallback.has_value());
+    if (!v)
+      return *fallback;
+    if (!v->is_number_integer())
+      fail(path, "expected an integer, got " + std::string(v->type_name()));
+    const auto x = v->get<long long>();
+    if (x < lo || x > hi)
+      fail(path, fmt::format("value {} out of range [{}, {}]", x, lo, hi));
+    return static_cast<int>(x);
+  }
+
+  bool boolean(const std::string &path, std::optional<bool> fallback = std::nullopt)
+  {
+    const json *v = get(path, fallback.has_value());
+    if (!v)
+      return *fallback;
+    if (!v->is_boolean())
+      fail(path, "expected true or false, got " + std::string(v->type_name()));
+    return v->get<bool>();
+  }
+
+  std::string choice(const std::string &path, const std::vector<std::string> &options,
+                     std::optional<std::string> fallback = std::nullopt)
+  {
+    const json *v = get(path, fallback.has_value());
+    if (!v)
+      return *fallback;
+    if (!v->is_string())
+      fail(path, "expected a string, got " + std::string(v->type_name()));
+    const auto s = v->get<std::string>();
+    for (const auto &o : options)
+      if (o == s)
+        return s;
+    fail(path, fmt::format("'{}' is not one of: {}", s, fmt::join(options, ", ")));
+  }
+
+  std::string string(const std::string &path)
+  {
+    const json *v = get(path, false);
+    if (!v->is_string() || v->get<std::string>().empty())
+      fail(path, "expected a non-empty string");
+    return v->get<std::string>();
+  }
+
+  std::vector<double> numbers(const std::string &path, double lo, double hi,
+                              std::vector<double> fallback)
+  {
+    const json *v = get(path, true);
+    if (!v)
+      return fallback;
+    if (!v->is_array() || v->empty())
+      fail(path, "expected a non-empty array of numbers");
+    std::vector<double> out;
+    for (const auto &e : *v)
+    {
+      if (!e.is_number())
+        fail(path, "expected an array of numbers");
+      const double x = e.get<double>();
+      if (!std::isfinite(x) || x < lo || x > hi)
+        fail(path, fmt::format("entry {} out of range [{}, {}]", x, lo, hi));
+      out.push_back(x);
+    }
+    return out;
+  }
+
+  std::vector<int> integers(const std::string &path, int lo, int hi, std::vector<int> fallback)
+  {
+    const json *v = get(path, true);
+    if (!v)
+      return fallback;
+    if (!v->is_array() || v->empty())
+      fail(path, "expected a non-empty array of integers");
+    std::vector<int> out;
+    for (const auto &e : *v)
+    {
+      if (!e.is_number_integer() || e.get<long long>() < lo || e.get<long long>() > hi)
+        fail(path, fmt::format("entries must be integers in [{}, {}]", lo, hi));
+      out.push_back(e.get<int>());
+    }
+    return out;
+  }
+
+  /// An object whose presence switches something on (a model or a study).
+  bool section(const std::string &path)
+  {
+    const json *v = find(path);
+    if (!v)
+      return false;
+    if (!v->is_object())
+      fail(path, "expected an object");
+    read_.insert(path);
+    return true;
+  }
+
+  /// Every key present in the file but never read is an error.
+  void reject_unknown() const { walk(root_, ""); }
+
+  [[noreturn]] void fail(const std::string &path, const std::string &what) const
+  {
+    const std::string origin = overridden_.count(path) ? " (set by --set)" : "";
+    throw SceneError(fmt::format("{}: key '{}'{}: {}", file_, path, origin, what));
+  }
+
+private:
+  const json *find(const std::string &path) const
+  {
+    const json *node = &root_;
+    std::stringstream ss(path);
+    std::string part;
+    while (std::getline(ss, part, '.'))
+    {
+      if (!node->is_object() || !node->contains(part))
+        return nullptr;
+      node = &(*node)[part];
+    }
+    return node;
+  }
+
+  const json *get(const std::string &path, bool optional)
+  {
+    const json *v = find(path);
+    if (!v && !optional)
+      fail(path, "missing required key");
+    if (v)
+      read_.insert(path);
+    return v;
+  }
+
+  void walk(const json &node, const std::string &prefix) const
+  {
+    for (auto it = node.begin(); it != node.end(); ++it)
+    {
+      const std::string path = prefix.empty() ? it.key() : prefix + "." + it.key();
+      const bool known = read_.count(path) > 0;
+      if (it.value().is_object() && (known || !it.value().empty()))
+        walk(it.value(), path);
+      else if (!known)
+        fail(path, "unknown key");
+    }
+  }
+
+  json                  root_;
+  std::string           file_;
+  std::set<std::string> overridden_;
+  std::set<std::string> read_;
+};
+
+json parse_value(const std::string &text)
+{
+  try
+  {
+    return json::parse(text);
+  }
+  catch (const json::parse_error &)
+  {
+    return json(text); // a bare word is a string
+  }
+}
+
+StudySettings read_studies(Reader &r)
+{
+  StudySettings s;
+  const std::string st = "studies.";
+  s.normal_contact  = r.section(st + "normal_contact");
+  s.reference_state = r.section(st + "reference_state");
+  s.coupling        = r.section(st + "coupling");
+  if (r.section(st + "speed_force"))
+    s.speed_force = StudySettings::SpeedForce{
+      r.integer(st + "speed_force.points", 2, 100000, 100),
+      r.number(st + "speed_force.beyond_no_load", 1.0, 10.0, 1.2)};
+  if (r.section(st + "resonance"))
+  {
+    StudySettings::Resonance q;
+    q.frequency_min_hz = r.number(st + "resonance.frequency_min_hz", 1.0, 1e8, 38000.0);
+    q.frequency_max_hz = r.number(st + "resonance.frequency_max_hz", 1.0, 1e8, 52000.0);
+    if (q.frequency_max_hz <= q.frequency_min_hz)
+      r.fail(st + "resonance.frequency_max_hz", "must exceed frequency_min_hz");
+    q.max_steps = r.integer(st + "resonance.max_steps", 10, 1000000, 400);
+    q.step      = r.number(st + "resonance.step", 1e-6, 1.0, 0.02, true);
+    s.resonance = q;
+  }
+  if (r.section(st + "alpha_vs_amplitude"))
+  {
+    StudySettings::AlphaVsAmplitude q;
+    q.damping_factors = r.numbers(st + "alpha_vs_amplitude.damping_factors", 0.0, 1e3, {0, 1, 5, 10});
+    q.amplitude_min_m = r.number(st + "alpha_vs_amplitude.amplitude_min_m", 0.0, 1e-3, 0.2e-6, true);
+    q.amplitude_max_m = r.number(st + "alpha_vs_amplitude.amplitude_max_m", 0.0, 1e-3, 4e-6, true);
+    if (q.amplitude_max_m <= q.amplitude_min_m)
+      r.fail(st + "alpha_vs_amplitude.amplitude_max_m", "must exceed amplitude_min_m");
+    q.points = r.integer(st + "alpha_vs_amplitude.points", 2, 100000, 60);
+    s.alpha_vs_amplitude = q;
+  }
+  if (r.section(st + "rotor_deformation"))
+    s.rotor_deformation = StudySettings::RotorDeformation{
+      r.numbers(st + "rotor_deformation.rotor_heights_m", 1e-5, 1.0, {1e-3, 2e-3, 3.5e-3, 7e-3})};
+  if (r.section(st + "distributions"))
+    s.distributions = StudySettings::Distributions{
+      r.numbers(st + "distributions.rotor_speeds_nondim", -10.0, 10.0, {-0.8}),
+      r.numbers(st + "distributions.tangential_stiffness_factors", 1e-3, 1e6, {0.1, 1, 10, 100})};
+  if (r.section(st + "speed_force_families"))
+  {
+    StudySettings::SpeedForceFamilies q;
+    const std::string f = st + "speed_force_families.";
+    q.stator_amplitudes_m = r.numbers(f + "stator_amplitudes_m", 1e-9, 1e-3, {1e-6, 1.5e-6, 2e-6, 2.5e-6});
+    q.axial_forces_n      = r.numbers(f + "axial_forces_n", 1e-3, 1e7, {450, 900, 1350, 1800});
+    q.layer_heights_m     = r.numbers(f + "layer_heights_m", 1e-7, 1e-1, {1e-4, 2e-4, 4e-4, 8e-4});
+    q.rotor_heights_m     = r.numbers(f + "rotor_heights_m", 1e-5, 1.0, {1e-3, 2e-3, 3.5e-3, 7e-3});
+    s.speed_force_families = q;
+  }
+  if (r.section(st + "convergence"))
+    s.convergence = StudySettings::Convergence{
+      r.integers(st + "convergence.harmonics", 1, 4096, {2, 3, 4, 6, 8, 12, 16, 24, 32}),
+      r.integer(st + "convergence.reference_harmonics", 2, 8192, 128)};
+  if (r.section(st + "modal"))
+    s.modal = StudySettings::Modal{r.integer(st + "modal.n_eigenvalues", 1, 1000, 4)};
+  return s;
+}
+
+Scene build(Reader &r, const std::string &file)
+{
+  Scene sc;
+  sc.source_file = file;
+  sc.name        = r.string("name");
+
+  MotorData &m = sc.motor;
+  const double big = 1e30;
+  m.wavelength_m           = r.number("motor.wavelength_m", 0, 10, {}, true);
+  m.n_waves                = r.integer("motor.n_waves", 1, 10000);
+  m.contact_width_m        = r.number("motor.contact_width_m", 0, 10, {}, true);
+  m.axial_force_n          = r.number("motor.axial_force_n", 0, big, {}, true);
+  m.friction_coefficient   = r.number("motor.friction_coefficient", 0, 10);
+  m.reference_frequency_hz = r.number("motor.reference_frequency_hz", 0, 1e9, {}, true);
+  m.inner_radius_m         = r.number("motor.inner_radius_m", 0, 100, {}, true);
+  m.outer_radius_m         = r.number("motor.outer_radius_m", 0, 100, {}, true);
+  if (m.outer_radius_m <= m.inner_radius_m)
+    r.fail("motor.outer_radius_m", "must exceed motor.inner_radius_m");
+
+  StatorData &s = m.stator;
+  s.height_m          = r.number("motor.stator.height_m", 0, 10, {}, true);
+  s.width_m           = r.number("motor.stator.width_m", 0, 10, {}, true);
+  s.density_kg_m3     = r.number("motor.stator.density_kg_m3", 0, 1e6, {}, true);
+  s.youngs_modulus_pa = r.number("motor.stator.youngs_modulus_pa", 0, big, {}, true);
+  s.modulus_factor    = r.number("motor.stator.modulus_factor", 0, 1e6, 1.0, true);
+  s.poisson_ratio     = r.number("motor.stator.poisson_ratio", -0.999, 0.4999);
+  s.foundation_n_m2   = r.number("motor.stator.foundation_n_m2", 0, big);
+  s.loss_factor       = r.number("motor.stator.loss_factor", 0, 10, 0.0);
+
+  RotorData &ro = m.rotor;
+  ro.height_m          = r.number("motor.rotor.height_m", 0, 10, {}, true);
+  ro.width_m           = r.number("motor.rotor.width_m", 0, 10, {}, true);
+  ro.density_kg_m3     = r.number("motor.rotor.density_kg_m3", 0, 1e6, {}, true);
+  ro.youngs_modulus_pa = r.number("motor.rotor.youngs_modulus_pa", 0, big, {}, true);
+  ro.poisson_ratio     = r.number("motor.rotor.poisson_ratio", -0.999, 0.4999);
+  ro.foundation_n_m2   = r.number("motor.rotor.foundation_n_m2", 0, big);
+  ro.rigid             = r.boolean("motor.rotor.rigid");
+
+  LayerData &c = m.layer;
+  c.height_m          = r.number("motor.layer.height_m", 0, 10, {}, true);
+  c.youngs_modulus_pa = r.number("motor.layer.youngs_modulus_pa", 0, big, {}, true);
+  c.poisson_ratio     = r.number("motor.layer.poisson_ratio", -0.999, 0.4999);
+  c.loss_tangent      = r.number("motor.layer.loss_tangent", 0, 10);
+  c.density_kg_m3     = r.number("motor.layer.density_kg_m3", 0, 1e6, {}, true);
+  c.normal_damping_factor       = r.number("motor.layer.normal_damping_factor", 0, 1e6, 1.0);
+  c.tangential_stiffness_factor = r.number("motor.layer.tangential_stiffness_factor", 0, 1e12, 1.0, true);
+
+  OperatingPoint &op = sc.operating_point;
+  op.frequency_hz    = r.number("operating_point.frequency_hz", 0, 1e9, {}, true);
+  op.rotor_speed_m_s = r.number("operating_point.rotor_speed_m_s", -1e4, 1e4, 0.0);
+  const bool has_w = r.has("operating_point.stator_amplitude_m");
+  const bool has_m = r.has("operating_point.moment_amplitude_n");
+  if (has_w == has_m)
+    r.fail("operating_point.stator_amplitude_m",
+           "give exactly one of operating_point.stator_amplitude_m and operating_point.moment_amplitude_n");
+  if (has_w)
+    op.stator_amplitude_m = r.number("operating_point.stator_amplitude_m", 0, 1, {}, true);
+  else
+    op.moment_amplitude_n = r.number("operating_point.moment_amplitude_n", -big, big);
+  op.excitation = r.choice("operating_point.excitation", {"square_wave", "first_harmonic"}) == "square_wave"
+                    ? Excitation::square_wave
+                    : Excitation::first_harmonic;
+
+  if (r.section("models.reduced"))
+  {
+    ReducedModelSettings q;
+    const std::string p = "models.reduced.";
+    q.harmonics             = r.integer(p + "harmonics", 1, 4096);
+    q.coupled               = r.boolean(p + "coupled", false);
+    q.normal_at_rotor_speed = r.boolean(p + "normal_at_rotor_speed", false);
+    q.paper_load_vector     = r.choice(p + "load_vector", {"projected", "paper"}, "projected") == "paper";
+    q.tolerance             = r.number(p + "tolerance", 0, 1e-2, 1e-11, true);
+    q.max_iterations        = r.integer(p + "max_iterations", 1, 100000, 60);
+    sc.reduced = q;
+  }
+  if (r.section("models.fem"))
+  {
+    FemModelSettings q;
+    const std::string p = "models.fem.";
+    q.degree               = r.integer(p + "degree", 1, 6);
+    q.cells_per_wavelength = r.integer(p + "cells_per_wavelength", 4, 1 << 16);
+    q.plane_condition      = r.choice(p + "plane_condition", {"strain", "stress"});
+    q.layer_model          = r.choice(p + "layer_model", {"continuum", "foundation"});
+    q.stator_cells_through_height = r.integer(p + "stator_cells_through_height", 1, 4096, 4);
+    q.layer_cells_through_height  = r.integer(p + "layer_cells_through_height", 1, 4096, 1);
+    q.rotor_cells_through_height  = r.integer(p + "rotor_cells_through_height", 1, 4096, 2);
+    q.normal_penalty_factor       = r.number(p + "normal_penalty_factor", 0, 1e12, 1e3, true);
+    q.tangential_penalty_factor   = r.number(p + "tangential_penalty_factor", 0, 1e12, 1e3, true);
+    q.tolerance                   = r.number(p + "tolerance", 0, 1e-2, 1e-10, true);
+    q.max_iterations              = r.integer(p + "max_iterations", 1, 100000, 50);
+    sc.fem = q;
+  }
+  if (!sc.reduced && !sc.fem)
+    r.fail("models", "the scene names no model (models.reduced and/or models.fem)");
+
+  r.section("studies");
+  sc.studies = read_studies(r);
+  r.reject_unknown();
+  return sc;
+}
+} // namespace
+
+std::vector<std::string> StudySettings::names() const
+{
+  std::vector<std::string> n;
+  if (normal_contact) n.push_back("normal_contact");
+  if (reference_state) n.push_back("reference_state");
+  if (coupling) n.push_back("coupling");
+  if (speed_force) n.push_back("speed_force");
+  if (resonance) n.push_back("resonance");
+  if (alpha_vs_amplitude) n.push_back("alpha_vs_amplitude");
+  if (rotor_deformation) n.push_back("rotor_deformation");
+  if (distributions) n.push_back("distributions");
+  if (speed_force_families) n.push_back("speed_force_families");
+  if (convergence) n.push_back("convergence");
+  if (modal) n.push_back("modal");
+  return n;
+}
+
+Override parse_override(const std::string &assignment)
+{
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size())
+    throw SceneError(fmt::format("--set '{}': expected KEY=VALUE", assignment));
+  return {assignment.substr(0, eq), assignment.substr(eq + 1)};
+}
+
+Scene parse_scene(const std::string &text, const std::string &file, const std::vector<Override> &overrides)
+{
+  json root;
+  try
+  {
+    root = json::parse(text);
+  }
+  catch (const json::parse_error &e)
+  {
+    throw SceneError(fmt::format("{}: not valid JSON: {}", file, e.what()));
+  }
+  if (!root.is_object())
+    throw SceneError(fmt::format("{}: the scene must be a JSON object", file));
+
+  std::set<std::string> overridden;
+  for (const auto &o : overrides)
+  {
+    json *node = &root;
+    std::stringstream ss(o.path);
+    std::string part;
+    std::vector<std::string> parts;
+    while (std::getline(ss, part, '.'))
+      parts.push_back(part);
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+    {
+      if (!node->contains(parts[i]))
+        (*node)[parts[i]] = json::object();
+      node = &(*node)[parts[i]];
+      if (!node->is_object())
+        throw SceneError(fmt::format("{}: --set {}: '{}' is not an object", file, o.path, parts[i]));
+    }
+    (*node)[parts.back()] = parse_value(o.value);
+    overridden.insert(o.path);
+  }
+
+  Reader reader(root, file, overridden);
+  Scene  scene = build(reader, file);
+  scene.resolved_json = root.dump(2);
+  return scene;
+}
+
+Scene load_scene(const std::string &file, const std::vector<Override> &overrides)
+{
+  std::ifstream in(file);
+  if (!in)
+    throw SceneError(fmt::format("{}: cannot open scene file", file));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_scene(buffer.str(), file, overrides);
+}
+
+void restrict_to_study(Scene &scene, const std::string &study)
+{
+  const auto names = scene.studies.names();
+  if (std::find(names.begin(), names.end(), study) == names.end())
+    throw SceneError(fmt::format("{}: --study {}: the scene has no such study (it has: {})",
+                                 scene.source_file, study, fmt::join(names, ", ")));
+  StudySettings only;
+  const StudySettings &s = scene.studies;
+  if (study == "normal_contact") only.normal_contact = true;
+  if (study == "reference_state") only.reference_state = true;
+  if (study == "coupling") only.coupling = true;
+  if (study == "speed_force") only.speed_force = s.speed_force;
+  if (study == "resonance") only.resonance = s.resonance;
+  if (study == "alpha_vs_amplitude") only.alpha_vs_amplitude = s.alpha_vs_amplitude;
+  if (study == "rotor_deformation") only.rotor_deformation = s.rotor_deformation;
+  if (study == "distributions") only.distributions = s.distributions;
+  if (study == "speed_force_families") only.speed_force_families = s.speed_force_families;
+  if (study == "convergence") only.convergence = s.convergence;
+  if (study == "modal") only.modal = s.modal;
+  scene.studies = only;
+}
+} // namespace usm

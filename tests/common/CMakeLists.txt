@@ -1,0 +1,1 @@
+usm_add_test(test_scene SOURCES test_scene.cpp LIBS usm_common LABEL unit)

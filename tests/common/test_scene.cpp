@@ -1,0 +1,118 @@
+// Scene reading: the reference scene loads, derived quantities follow eqs. (5), (8), (28), (31),
+// (32), and every kind of bad input is an error naming the key and the file.
+#define BOOST_TEST_MODULE scene
+#include <boost/test/unit_test.hpp>
+
+#include <usm/derived.hpp>
+#include <usm/scene.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace
+{
+const std::string reference = std::string(USM_SCENE_DIR) + "/reference.json";
+
+std::string reference_text()
+{
+  std::ifstream in(reference);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Expects a SceneError whose message contains every one of `parts`.
+void expect_error(const std::string &text, const std::vector<usm::Override> &ov,
+                  const std::vector<std::string> &parts)
+{
+  try
+  {
+    usm::parse_scene(text, "scene.json", ov);
+    BOOST_ERROR("no error raised");
+  }
+  catch (const usm::SceneError &e)
+  {
+    const std::string msg = e.what();
+    for (const auto &p : parts)
+      BOOST_TEST(msg.find(p) != std::string::npos, "message '" << msg << "' lacks '" << p << "'");
+  }
+}
+
+std::string replace(std::string s, const std::string &from, const std::string &to)
+{
+  const auto pos = s.find(from);
+  BOOST_REQUIRE(pos != std::string::npos);
+  return s.replace(pos, from.size(), to);
+}
+} // namespace
+
+BOOST_AUTO_TEST_CASE(reference_scene_and_derived_quantities)
+{
+  const usm::Scene s = usm::load_scene(reference);
+  BOOST_TEST(s.name == "reference");
+  BOOST_TEST(s.motor.n_waves == 11);
+  BOOST_TEST(*s.operating_point.stator_amplitude_m == 2e-6);
+  const usm::Derived d = usm::derive(s);
+  const double k = 2 * M_PI / 0.0234;
+  BOOST_TEST(d.k == k, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(d.v_w == 2 * M_PI * 42200 / k, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(d.v_d == -d.v_w, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(d.k_z == 0.0056 * 1e9 / 2e-4, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(d.k_x == 0.0056 * 1e9 / 2.6 / 2e-4, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(d.d_z / d.k_z == 0.1 / (2 * M_PI * 42200), boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(d.d_x / d.k_x == 0.1 / (2 * M_PI * 42200), boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(d.EI_s == 0.33e11 * 0.02 * std::pow(0.00654, 3) / 12, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(d.p == 900 / (11 * 0.0234), boost::test_tools::tolerance(1e-14));
+}
+
+BOOST_AUTO_TEST_CASE(overrides)
+{
+  const usm::Scene s = usm::parse_scene(reference_text(), "x.json",
+                                        {usm::parse_override("motor.stator.width_m=0.0056"),
+                                         usm::parse_override("models.reduced.harmonics=8")});
+  BOOST_TEST(s.motor.stator.width_m == 0.0056);
+  BOOST_TEST(s.reduced->harmonics == 8);
+  expect_error(reference_text(), {usm::parse_override("motor.stator.widht_m=1")},
+               {"scene.json", "motor.stator.widht_m", "unknown key"});
+  BOOST_CHECK_THROW(usm::parse_override("novalue"), usm::SceneError);
+}
+
+BOOST_AUTO_TEST_CASE(bad_input_names_key_and_file)
+{
+  const std::string t = reference_text();
+  expect_error(replace(t, "\"n_waves\": 11", "\"n_waves\": 11, \"colour\": 3"), {},
+               {"scene.json", "motor.colour", "unknown key"});
+  expect_error(replace(t, "\"friction_coefficient\": 0.1", "\"friction_coefficient\": \"high\""), {},
+               {"scene.json", "motor.friction_coefficient", "expected a number"});
+  expect_error(replace(t, "\"height_m\": 0.0002", "\"height_m\": -0.0002"), {},
+               {"scene.json", "motor.layer.height_m", "out of range"});
+  expect_error(replace(t, "\"wavelength_m\": 0.0234,", ""), {},
+               {"scene.json", "motor.wavelength_m", "missing"});
+  expect_error(replace(t, "\"square_wave\"", "\"triangle\""), {},
+               {"operating_point.excitation", "not one of"});
+  expect_error(replace(t, "\"harmonics\": 16", "\"harmonics\": 2.5"), {},
+               {"models.reduced.harmonics", "integer"});
+  expect_error(replace(t, "\"stator_amplitude_m\": 2e-6", "\"stator_amplitude_m\": 2e-6, \"moment_amplitude_n\": 1"),
+               {}, {"exactly one"});
+  expect_error(replace(t, "\"normal_contact\": {}", "\"normal_contact\": {}, \"dance\": {}"), {},
+               {"studies.dance", "unknown key"});
+  expect_error("{ not json", {}, {"scene.json", "not valid JSON"});
+  BOOST_CHECK_THROW(usm::load_scene("/nonexistent/scene.json"), usm::SceneError);
+  try
+  {
+    usm::load_scene("/nonexistent/scene.json");
+  }
+  catch (const usm::SceneError &e)
+  {
+    BOOST_TEST(std::string(e.what()).find("/nonexistent/scene.json") != std::string::npos);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(study_restriction)
+{
+  usm::Scene s = usm::load_scene(reference);
+  usm::restrict_to_study(s, "speed_force");
+  BOOST_TEST(s.studies.names() == std::vector<std::string>{"speed_force"});
+  BOOST_CHECK_THROW(usm::restrict_to_study(s, "resonance"), usm::SceneError);
+}
