@@ -66,6 +66,9 @@ public:
   NormalSolution solve_for_moment(double moment, const NormalSolution *guess = nullptr) const;
   /// As the scene prescribes (operating_point.stator_amplitude_m or .moment_amplitude_n).
   NormalSolution solve() const;
+  /// The linear problem with contact over the whole wavelength (alpha = 1); check it with
+  /// consistency_violation() before trusting it.
+  NormalSolution solve_full_contact(bool amplitude_mode, double target, double moment) const;
 
   // Field evaluation (wave frame), valid for any x.
   double stator(const NormalSolution &s, double x, int derivative = 0) const;
@@ -104,7 +107,6 @@ public:
 private:
   NormalSolution newton(Eigen::VectorXd u, bool amplitude_mode, double target, double moment,
                         NormalSolution meta) const;
-  NormalSolution solve_full_contact(bool amplitude_mode, double target, double moment) const;
   void           full_residual(const Eigen::VectorXd &u, bool amplitude_mode, double target,
                                double moment, double omega, Eigen::VectorXd &r, Eigen::MatrixXd *jac,
                                Eigen::VectorXd *d_omega) const;
