@@ -1,0 +1,18 @@
+// gmsh meshes generated on demand from the .geo sources in meshes/ and cached by their parameters.
+#pragma once
+
+#include <map>
+#include <string>
+
+namespace usm::fem
+{
+/// Runs `gmsh -2` on meshes/<geo_name> with the given -setnumber parameters and returns the path
+/// of the resulting .msh (format 2.2). The result is cached in the mesh cache directory under a
+/// name that hashes the .geo text and the parameters, so a mesh is generated once per parameter
+/// set. The cache directory is $USM_MESH_CACHE if set, else the build tree's mesh-cache/.
+/// Throws std::runtime_error naming the command if gmsh fails.
+std::string generate_mesh(const std::string &geo_name, const std::map<std::string, double> &parameters);
+
+/// The directory holding the .geo sources (compile definition USM_MESH_DIR).
+std::string mesh_source_directory();
+} // namespace usm::fem

@@ -1,0 +1,179 @@
+// FE modal analyses of the stator (formulation.md §6): a periodic cell of one wavelength in the
+// lab frame (free, bonded to layer and rotor, partial contact) and the axisymmetric stator annulus
+// with circumferential harmonic n. K phi = omega^2 M phi by SLEPc Krylov-Schur with shift-invert.
+// No deal.II types in this header: the implementation lives in fem/modal/src.
+#pragma once
+
+#include <usm/scene.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace usm::fem
+{
+/// The eigensolver did not deliver the requested eigenpairs (no convergence, SLEPc error).
+class EigenSolverError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// MPI, PETSc and SLEPc initialised for the lifetime of the object (deal.II's MPI_InitFinalize),
+/// for programs and tests that have no other reason to include deal.II.
+class ParallelEnvironment
+{
+public:
+  ParallelEnvironment(int &argc, char **&argv);
+  ~ParallelEnvironment();
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl;
+};
+
+/// Linear isotropic material of one body of the plane model, with its out-of-plane width.
+struct BodyMaterial
+{
+  double youngs_modulus_pa;
+  double poisson_ratio;
+  double density_kg_m3;
+  double width_m; ///< out of plane; every body term is weighted by it (forces per unit length)
+};
+
+struct EigenSolverSettings
+{
+  unsigned int n_eigenpairs   = 8;
+  /// shift; NaN: the model's own choice (beam estimate for the cell, 0 for the clamped annulus)
+  double       target_omega2  = std::numeric_limits<double>::quiet_NaN();
+  double       tolerance      = 1e-10;
+  unsigned int max_iterations = 500;
+};
+
+struct ModeInfo
+{
+  double omega2;        ///< eigenvalue [1/s^2]
+  double frequency_hz;
+  double bending_score; ///< (0..1] share of a first-harmonic, through-height-uniform u_z in the stator
+  double cos_share;     ///< |<u_z, cos kx>|^2 / (|<u_z, cos kx>|^2 + |<u_z, sin kx>|^2), stator
+  double residual;      ///< |K phi - omega^2 M phi| / |K phi|
+};
+
+/// One wavelength of the stator strip (x periodic), optionally with the contact layer and the rotor.
+struct PeriodicCellProblem
+{
+  enum class Partner
+  {
+    none,    ///< free stator (alpha = 0)
+    rigid,   ///< rigid rotor: layer top clamped (continuum) or springs to ground (foundation)
+    flexible ///< rotor strip with its height, width and top foundation k_r
+  };
+  enum class LayerModel
+  {
+    continuum, ///< layer continuum (E_c, nu_c, width s) bonded to the stator over the zone
+    foundation ///< the paper's point layer: Winkler springs k_z (per unit length) over the zone
+  };
+
+  double       wavelength_m;
+  double       stator_height_m;
+  BodyMaterial stator;
+  double       stator_foundation_n_m2 = 0.0; ///< k_s per unit length on the stator bottom (u_z)
+  bool         plane_stress           = true;
+
+  Partner      partner     = Partner::none;
+  LayerModel   layer_model = LayerModel::continuum;
+  double       layer_height_m = 0.0;
+  BodyMaterial layer{};
+  double       layer_normal_stiffness_n_m2 = 0.0; ///< k_z = s E_c / h_c (eq. 31), foundation model
+  double       rotor_height_m = 0.0;
+  BodyMaterial rotor{};
+  double       rotor_foundation_n_m2 = 0.0; ///< k_r per unit length on the rotor top (u_z)
+  /// Contact fraction: bonded (springs) over |x| <= alpha lambda / 2 about the crest at x = 0.
+  double alpha = 1.0;
+
+  unsigned int degree               = 2;
+  unsigned int cells_per_wavelength = 32;
+  unsigned int stator_cells         = 4;
+  unsigned int layer_cells          = 1;
+  unsigned int rotor_cells          = 2;
+  double       stator_grading       = 1.0; ///< gmsh progression bottom to top
+  unsigned int refinements          = 0;   ///< global refinements of the gmsh mesh
+
+  EigenSolverSettings solver;
+};
+
+struct PeriodicCellResult
+{
+  std::vector<ModeInfo> modes;     ///< all converged eigenpairs, ascending
+  unsigned int symmetric  = 0;     ///< index of the operational mode with the crest at x = 0
+  unsigned int antisymmetric = 0;  ///< index of its partner (node at x = 0)
+  double       m_orthogonality = 0; ///< |phi_a^T M phi_b| / sqrt(phi_a^T M phi_a phi_b^T M phi_b)
+  double       beam_estimate_omega2 = 0; ///< (EI k^4 + k_s [+ alpha k_z]) / (rho A)
+  double       target_omega2 = 0;
+  unsigned int n_dofs = 0;
+  double       solve_time_s = 0; ///< eigensolver only
+  double       wall_time_s  = 0; ///< mesh, assembly, solve, output
+  double frequency_symmetric_hz() const { return modes[symmetric].frequency_hz; }
+  double frequency_antisymmetric_hz() const { return modes[antisymmetric].frequency_hz; }
+};
+
+/// Solves the periodic-cell eigenproblem; writes the operational pair as VTU if vtu_file is given.
+PeriodicCellResult solve_periodic_cell(const PeriodicCellProblem &problem, const std::string &vtu_file = "");
+
+/// Stator annulus r in [r_i, r_a], z in [0, h], u_r = U_r cos n theta, u_theta = U_theta sin n theta,
+/// u_z = U_z cos n theta.
+struct AxisymmetricProblem
+{
+  double       inner_radius_m;
+  double       outer_radius_m;
+  double       height_m;
+  double       youngs_modulus_pa;
+  double       poisson_ratio;
+  double       density_kg_m3;
+  unsigned int harmonic            = 11;
+  bool         clamp_inner         = true; ///< clamp all components at r = r_i
+  double       contact_width_m     = 0.0;  ///< strip [r_a - s, r_a] for the radial profile; 0: none
+  unsigned int degree              = 2;
+  unsigned int radial_cells        = 16;   ///< over [r_i, r_a - s]
+  unsigned int strip_cells         = 4;    ///< over the strip
+  unsigned int height_cells        = 4;
+  double       radial_grading      = 1.0;
+  unsigned int refinements         = 0;
+  EigenSolverSettings solver{6, std::numeric_limits<double>::quiet_NaN(), 1e-10, 500};
+};
+
+struct AxisymmetricResult
+{
+  std::vector<ModeInfo> modes;  ///< bending_score here: kinetic share of U_z; cos_share unused
+  unsigned int operational = 0; ///< lowest mode whose U_z share exceeds 1/2
+  std::vector<double> profile_r_m, profile_uz; ///< U_z on the top surface across the strip
+  double radial_profile_ratio = 0; ///< max |U_z| / min |U_z| over the strip
+  unsigned int n_dofs = 0;
+  double solve_time_s = 0, wall_time_s = 0;
+  double frequency_hz() const { return modes[operational].frequency_hz; }
+};
+
+AxisymmetricResult solve_axisymmetric(const AxisymmetricProblem &problem, const std::string &vtu_file = "");
+
+/// The scene's periodic-cell problem (stator data with the modulus factor, widths, foundations,
+/// models.fem discretisation if the scene has it) with the given partner.
+PeriodicCellProblem periodic_cell_problem(const usm::Scene &scene, PeriodicCellProblem::Partner partner);
+
+/// The scene's stator annulus (material modulus without the beam's modulus factor), n = n_w.
+AxisymmetricProblem axisymmetric_problem(const usm::Scene &scene);
+
+/// Modulus factor that makes the Bernoulli-Euler beam of the scene (width b_s, height h_s,
+/// foundation k_s, wave number 2 pi / lambda) have the circular frequency omega.
+double beam_modulus_factor(const usm::Scene &scene, double omega);
+
+/// The modal study: free stator, full contact (rigid and flexible rotor), f(alpha), axisymmetric
+/// stator; returns the `modal` section of summary.json and writes VTU mode shapes and
+/// f_alpha.csv / radial_profile.csv into out_dir (rank 0 only). Runs in every MPI process on
+/// MPI_COMM_SELF (the problems are small). Needs MPI/PETSc/SLEPc initialised (ParallelEnvironment
+/// or deal.II's MPI_InitFinalize).
+nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir);
+} // namespace usm::fem

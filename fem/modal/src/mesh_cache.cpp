@@ -1,0 +1,72 @@
+#include <usm/fem/mesh_cache.hpp>
+
+#include <fmt/format.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace usm::fem
+{
+namespace
+{
+std::uint64_t fnv1a(const std::string &text)
+{
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : text)
+  {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string read_file(const std::string &path)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw std::runtime_error(fmt::format("mesh source '{}' cannot be read", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::filesystem::path cache_directory()
+{
+  if (const char *env = std::getenv("USM_MESH_CACHE"); env && *env)
+    return env;
+  return USM_MESH_CACHE_DIR;
+}
+} // namespace
+
+std::string mesh_source_directory() { return USM_MESH_DIR; }
+
+std::string generate_mesh(const std::string &geo_name, const std::map<std::string, double> &parameters)
+{
+  namespace fs = std::filesystem;
+  const fs::path geo = fs::path(mesh_source_directory()) / geo_name;
+  std::string    arguments;
+  for (const auto &[name, value] : parameters)
+    arguments += fmt::format(" -setnumber {} {:.17g}", name, value);
+
+  const std::string key  = read_file(geo.string()) + arguments;
+  const fs::path    dir  = cache_directory();
+  const fs::path    mesh = dir / fmt::format("{}-{:016x}.msh", geo.stem().string(), fnv1a(key));
+  if (fs::exists(mesh))
+    return mesh.string();
+
+  fs::create_directories(dir);
+  // Unique temporary name, then rename: concurrent test processes never read a partial file.
+  const fs::path tmp = dir / fmt::format(".{}.{}.msh", mesh.filename().string(), ::getpid());
+  const std::string command = fmt::format("'{}' -2 -v 1{} '{}' -o '{}' > /dev/null 2>&1",
+                                          USM_GMSH_EXECUTABLE, arguments, geo.string(), tmp.string());
+  if (std::system(command.c_str()) != 0 || !fs::exists(tmp))
+    throw std::runtime_error(fmt::format("mesh generation failed: {}", command));
+  fs::rename(tmp, mesh);
+  return mesh.string();
+}
+} // namespace usm::fem

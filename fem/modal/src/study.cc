@@ -1,0 +1,198 @@
+// The modal study of a scene (formulation.md §3, §6; contracts: summary.json `modal`).
+#include <usm/derived.hpp>
+#include <usm/fem/modal.hpp>
+#include <usm/results.hpp>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace usm::fem
+{
+namespace
+{
+std::string path_in(const std::string &dir, const std::string &file)
+{
+  return (std::filesystem::path(dir) / file).string();
+}
+} // namespace
+
+PeriodicCellProblem periodic_cell_problem(const usm::Scene &scene, const PeriodicCellProblem::Partner partner)
+{
+  const MotorData &m = scene.motor;
+  const Derived    d = derive(scene);
+  PeriodicCellProblem p;
+  p.wavelength_m    = m.wavelength_m;
+  p.stator_height_m = m.stator.height_m;
+  p.stator = {m.stator.effective_modulus_pa(), m.stator.poisson_ratio, m.stator.density_kg_m3, m.stator.width_m};
+  // k_s is per unit length of beam [N/m^2]. The plane model weights every term by the body's
+  // width, so the bottom spring per unit area is k_s / b_s [N/m^3]; times b_s it is k_s again.
+  p.stator_foundation_n_m2 = m.stator.foundation_n_m2;
+  p.partner        = partner;
+  p.layer_height_m = m.layer.height_m;
+  p.layer = {m.layer.youngs_modulus_pa, m.layer.poisson_ratio, m.layer.density_kg_m3, m.contact_width_m};
+  p.layer_normal_stiffness_n_m2 = d.k_z; // s E_c / h_c, eq. (31)
+  p.rotor_height_m = m.rotor.height_m;
+  p.rotor = {m.rotor.youngs_modulus_pa, m.rotor.poisson_ratio, m.rotor.density_kg_m3, m.rotor.width_m};
+  p.rotor_foundation_n_m2 = m.rotor.foundation_n_m2;
+  if (scene.fem)
+  {
+    const FemModelSettings &f = *scene.fem;
+    p.plane_stress         = f.plane_condition == "stress";
+    p.layer_model          = f.layer_model == "foundation" ? PeriodicCellProblem::LayerModel::foundation
+                                                           : PeriodicCellProblem::LayerModel::continuum;
+    p.degree               = f.degree;
+    p.cells_per_wavelength = f.cells_per_wavelength;
+    p.stator_cells         = f.stator_cells_through_height;
+    p.layer_cells          = f.layer_cells_through_height;
+    p.rotor_cells          = f.rotor_cells_through_height;
+  }
+  if (scene.studies.modal)
+    p.solver.n_eigenpairs = std::max(8, scene.studies.modal->n_eigenvalues);
+  return p;
+}
+
+AxisymmetricProblem axisymmetric_problem(const usm::Scene &scene)
+{
+  const MotorData &m = scene.motor;
+  AxisymmetricProblem p;
+  p.inner_radius_m    = m.inner_radius_m;
+  p.outer_radius_m    = m.outer_radius_m;
+  p.height_m          = m.stator.height_m;
+  // The real stator: its material modulus, not the beam's modulus factor.
+  p.youngs_modulus_pa = m.stator.youngs_modulus_pa;
+  p.poisson_ratio     = m.stator.poisson_ratio;
+  p.density_kg_m3     = m.stator.density_kg_m3;
+  p.harmonic          = m.n_waves;
+  p.contact_width_m   = m.contact_width_m;
+  if (scene.fem)
+  {
+    p.degree = scene.fem->degree;
+    // about the periodic cell's resolution per unit length (at least 4 cells across the strip)
+    const double h = m.wavelength_m / scene.fem->cells_per_wavelength;
+    p.strip_cells  = std::max(4u, static_cast<unsigned int>(std::ceil(m.contact_width_m / h)));
+    p.radial_cells = std::max(8u, static_cast<unsigned int>(
+                                    std::ceil((m.outer_radius_m - m.inner_radius_m - m.contact_width_m) / h)));
+    p.height_cells = scene.fem->stator_cells_through_height;
+  }
+  return p;
+}
+
+double beam_modulus_factor(const usm::Scene &scene, const double omega)
+{
+  // omega^2 rho A = f E I k^4 + k_s (Bernoulli-Euler on the foundation, eq. 24 without load)
+  const StatorData &s = scene.motor.stator;
+  const double k  = 2 * M_PI / scene.motor.wavelength_m;
+  const double A  = s.width_m * s.height_m, I = s.width_m * std::pow(s.height_m, 3) / 12;
+  return (omega * omega * s.density_kg_m3 * A - s.foundation_n_m2) / (s.youngs_modulus_pa * I * std::pow(k, 4));
+}
+
+nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir)
+{
+  using Partner = PeriodicCellProblem::Partner;
+  using nlohmann::json;
+  dealii::Timer timer;
+  const bool writer = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  auto file = [&](const std::string &name) { return writer ? path_in(out_dir, name) : std::string(); };
+
+  const Partner scene_partner = scene.motor.rotor.rigid ? Partner::rigid : Partner::flexible;
+
+  usm::progress("modal: free stator");
+  const PeriodicCellResult free = solve_periodic_cell(periodic_cell_problem(scene, Partner::none),
+                                                      file("mode_free.vtu"));
+  usm::progress("modal: full contact, rigid rotor");
+  const PeriodicCellResult rigid = solve_periodic_cell(periodic_cell_problem(scene, Partner::rigid),
+                                                       file("mode_full_contact_rigid.vtu"));
+  usm::progress("modal: full contact, flexible rotor");
+  const PeriodicCellResult flexible = solve_periodic_cell(periodic_cell_problem(scene, Partner::flexible),
+                                                          file("mode_full_contact_flexible.vtu"));
+
+  // f(alpha): contact linearised about a zone |x| <= alpha lambda / 2 at the crest, for both layer
+  // models. The bonded continuum acts node by node: alpha is sampled on the node grid so that the
+  // zone ends on nodes. The Winkler springs are integrated exactly on the zone.
+  usm::progress("modal: f(alpha)");
+  PeriodicCellProblem cont = periodic_cell_problem(scene, scene_partner);
+  cont.layer_model         = PeriodicCellProblem::LayerModel::continuum;
+  PeriodicCellProblem point = cont;
+  point.layer_model         = PeriodicCellProblem::LayerModel::foundation;
+  const unsigned int node_intervals = cont.cells_per_wavelength * cont.degree << cont.refinements;
+  const unsigned int steps = std::max(1u, node_intervals / 2 / 16); // node pairs per alpha step
+  const double d_alpha = 2.0 * steps / node_intervals;
+  usm::Table curve({"alpha", "frequency_hz", "frequency_antisymmetric_hz", "frequency_point_layer_hz",
+                    "frequency_point_layer_antisymmetric_hz", "beam_estimate_hz"});
+  json f_alpha = json::array();
+  for (double alpha = 0; alpha <= 1 + 1e-12; alpha += d_alpha)
+  {
+    cont.alpha = point.alpha = std::min(alpha, 1.0);
+    const PeriodicCellResult rc = solve_periodic_cell(cont);
+    const PeriodicCellResult rp = solve_periodic_cell(point);
+    const double beam_hz = std::sqrt(rp.beam_estimate_omega2) / (2 * M_PI);
+    curve.add({cont.alpha, rc.frequency_symmetric_hz(), rc.frequency_antisymmetric_hz(),
+               rp.frequency_symmetric_hz(), rp.frequency_antisymmetric_hz(), beam_hz});
+    f_alpha.push_back({{"alpha", cont.alpha},
+                       {"frequency_hz", rc.frequency_symmetric_hz()},
+                       {"frequency_antisymmetric_hz", rc.frequency_antisymmetric_hz()},
+                       {"frequency_point_layer_hz", rp.frequency_symmetric_hz()},
+                       {"frequency_point_layer_antisymmetric_hz", rp.frequency_antisymmetric_hz()},
+                       {"beam_estimate_hz", beam_hz}});
+  }
+
+  usm::progress("modal: axisymmetric stator");
+  const AxisymmetricProblem axi_problem = axisymmetric_problem(scene);
+  const AxisymmetricResult  axi = solve_axisymmetric(axi_problem, file("mode_axisymmetric.vtu"));
+  const double omega_axi = 2 * M_PI * axi.frequency_hz();
+
+  // The modulus factor that makes the 2D continuum cell (not the beam) match: omega^2 scales with
+  // E up to the foundation, so two fixed-point steps suffice.
+  PeriodicCellProblem calibrated = periodic_cell_problem(scene, Partner::none);
+  double factor = scene.motor.stator.modulus_factor, f_calibrated = free.frequency_symmetric_hz();
+  for (int it = 0; it < 2; ++it)
+  {
+    factor *= std::pow(axi.frequency_hz() / f_calibrated, 2);
+    calibrated.stator.youngs_modulus_pa = factor * scene.motor.stator.youngs_modulus_pa;
+    f_calibrated = solve_periodic_cell(calibrated).frequency_symmetric_hz();
+  }
+
+  if (writer)
+  {
+    usm::write_csv(path_in(out_dir, "f_alpha.csv"), curve);
+    usm::Table profile({"r_m", "u_z"});
+    for (std::size_t i = 0; i < axi.profile_r_m.size(); ++i)
+      profile.add({axi.profile_r_m[i], axi.profile_uz[i]});
+    usm::write_csv(path_in(out_dir, "radial_profile.csv"), profile);
+  }
+
+  const PeriodicCellProblem used = periodic_cell_problem(scene, Partner::none);
+  const double f_rigid = rigid.frequency_symmetric_hz(), f_flex = flexible.frequency_symmetric_hz();
+  json modal;
+  modal["f_free_hz"]                   = free.frequency_symmetric_hz();
+  modal["f_full_contact_hz"]           = scene.motor.rotor.rigid ? f_rigid : f_flex;
+  modal["f_axisymmetric_hz"]           = axi.frequency_hz();
+  modal["f_full_contact_rigid_hz"]     = f_rigid;
+  modal["f_full_contact_flexible_hz"]  = f_flex;
+  modal["f_free_beam_hz"]              = std::sqrt(free.beam_estimate_omega2) / (2 * M_PI);
+  modal["f_full_contact_beam_hz"]      = std::sqrt(rigid.beam_estimate_omega2) / (2 * M_PI);
+  modal["f_alpha"]                     = f_alpha;
+  modal["modulus_factor_equivalent"]   = beam_modulus_factor(scene, omega_axi);
+  modal["continuum_modulus_factor_equivalent"] = factor;
+  modal["radial_profile_ratio"]        = axi.radial_profile_ratio;
+  modal["pair_m_orthogonality"]        = free.m_orthogonality;
+  modal["pair_splitting_free_hz"]      = std::abs(free.frequency_symmetric_hz() - free.frequency_antisymmetric_hz());
+  modal["dofs"] = {{"free", free.n_dofs}, {"full_contact_rigid", rigid.n_dofs},
+                   {"full_contact_flexible", flexible.n_dofs}, {"axisymmetric", axi.n_dofs}};
+  modal["parameters"] = {
+    {"degree", used.degree}, {"cells_per_wavelength", used.cells_per_wavelength},
+    {"stator_cells_through_height", used.stator_cells}, {"plane_condition", used.plane_stress ? "stress" : "strain"},
+    {"layer_model_full_contact", used.layer_model == PeriodicCellProblem::LayerModel::foundation ? "foundation" : "continuum"},
+    {"stator_foundation_per_area_n_m3", used.stator_foundation_n_m2 / used.stator.width_m},
+    {"axisymmetric_harmonic", axi_problem.harmonic}, {"axisymmetric_degree", axi_problem.degree},
+    {"axisymmetric_cells", {axi_problem.radial_cells, axi_problem.strip_cells, axi_problem.height_cells}},
+    {"axisymmetric_clamped_at_inner_radius", axi_problem.clamp_inner}};
+  modal["wall_time_s"] = timer.wall_time();
+  return modal;
+}
+} // namespace usm::fem
