@@ -698,6 +698,12 @@ NormalSolution NormalContactModel::solve() const
 
 double NormalContactModel::consistency_violation(const NormalSolution &s) const
 {
+  const ContactCheck c = check_contact(s);
+  return std::max(c.tension, c.penetration);
+}
+
+NormalContactModel::ContactCheck NormalContactModel::check_contact(const NormalSolution &s) const
+{
   // Sample the wavelength: inside the zone F_N must not pull; outside, the stator must not
   // penetrate the layer surface, which relaxes from its exit compression with d_z/k_z.
   const double lambda = wavelength();
@@ -708,13 +714,13 @@ double NormalContactModel::consistency_violation(const NormalSolution &s) const
   Eigen::VectorXd phi;
   basis_.values(-s.b, phi);
   const double g_exit = g.dot(phi);
-  double worst = 0.0;
+  ContactCheck worst{0.0, 0.0};
   for (int i = 0; i <= samples; ++i)
   {
     if (s.full_contact)
     {
       basis_.values(-0.5 * lambda + lambda * i / samples, phi);
-      worst = std::max(worst, -f.dot(phi) / scale);
+      worst.tension = std::max(worst.tension, -f.dot(phi) / scale);
       continue;
     }
     const double len = s.b + s.c;
@@ -722,7 +728,7 @@ double NormalContactModel::consistency_violation(const NormalSolution &s) const
     {
       const double x = -s.b + len * (i + 0.5) / (samples / 2);
       basis_.values(x, phi);
-      worst = std::max(worst, -f.dot(phi) / scale);
+      worst.tension = std::max(worst.tension, -f.dot(phi) / scale);
     }
     else
     {
@@ -730,7 +736,7 @@ double NormalContactModel::consistency_violation(const NormalSolution &s) const
       basis_.values(-s.b - dist, phi);
       const double t = dist / std::abs(d_.v_d);
       const double layer = tau > 0 ? g_exit * std::exp(-t / tau) : 0.0;
-      worst = std::max(worst, (g.dot(phi) - layer) * d_.k_z / scale);
+      worst.penetration = std::max(worst.penetration, (g.dot(phi) - layer) * d_.k_z / scale);
     }
   }
   return worst;

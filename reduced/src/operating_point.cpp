@@ -95,11 +95,17 @@ SpeedForceCurve speed_force_curve(const Scene &scene, const int harmonics, const
   };
   auto force = [&](const double v) { return operating(v).motor_force; };
   SpeedForceCurve curve;
-  const double estimate = normal.full_contact ? -1.0 : pure_stick_speed(model, normal);
-  curve.no_load_speed_m_s = no_load_speed(force, estimate);
+  if (normal.full_contact)
+    throw std::runtime_error("speed-force: full contact (alpha = 1); the marching of Sec. 3.4 needs an entry point");
+  const double estimate = pure_stick_speed(model, normal);
+  curve.drives_at_stall = force(0.0) > 0;
+  // without a driving force at stall there is no no-load speed; the curve then spans the
+  // pure-stick estimate
+  curve.no_load_speed_m_s = curve.drives_at_stall ? no_load_speed(force, estimate) : NAN;
+  const double range = curve.drives_at_stall ? curve.no_load_speed_m_s : estimate;
   for (int i = 0; i < points; ++i)
   {
-    const double v = beyond * curve.no_load_speed_m_s * i / (points - 1);
+    const double v = beyond * range * i / (points - 1);
     const TangentialSolution t = operating(v);
     curve.points.add({v, t.motor_force, static_cast<double>(t.zones.size())});
     if (i == 0)

@@ -244,20 +244,32 @@ private:
     const ResonanceCurve c = resonance_curve(scene_, n_, q.frequency_min_hz, q.frequency_max_hz, q.max_steps, q.step, show_);
     write_csv(path("resonance.csv"), c.partial);
     write_csv(path("resonance_full_contact.csv"), c.full);
-    write_plot(path("resonance.png"),
-               {"Nonlinear resonance at fixed M_hat (Fig. 5)", "f [kHz]", "stator amplitude [um]",
-                {{&c.partial, "frequency_hz", "stator_amplitude_m", "partial contact", 1e-3, 1e6},
-                 {&c.full, "frequency_hz", "stator_amplitude_m", "full contact (alpha = 1)", 1e-3, 1e6}},
-                ""});
-    write_plot(path("resonance_alpha.png"),
-               {"Contact fraction along the resonance curve", "f [kHz]", "alpha",
-                {{&c.partial, "frequency_hz", "alpha", "reduced", 1e-3, 1.0}}, ""});
-    json pts = json::array();
+    std::vector<Table> traces(c.trace_names.size(), Table(c.partial.columns));
     for (const auto &r : c.partial.rows)
-      pts.push_back({{"frequency_hz", r[0]}, {"stator_amplitude_m", r[1]}, {"alpha", r[2]}});
-    json j{{"moment_amplitude_n", c.moment_amplitude}, {"turning_points_hz", c.folds_hz}, {"steps", c.steps}, {"points", pts}};
+      traces[static_cast<std::size_t>(r[0])].add(r);
+    const double ymax = 4e6 * scene_.operating_point.stator_amplitude_m.value_or(2e-6);
+    Plot pa{"Nonlinear resonance at fixed M_hat (Fig. 5)", "f [kHz]", "stator amplitude [um]", {},
+            fmt::format("set yrange [0:{:g}]", ymax)};
+    Plot pb{"Contact fraction along the resonance curve", "f [kHz]", "alpha", {}, "set yrange [0:1]"};
+    for (std::size_t i = 0; i < traces.size(); ++i)
+    {
+      pa.curves.push_back({&traces[i], "frequency_hz", "stator_amplitude_m", c.trace_names[i], 1e-3, 1e6});
+      pb.curves.push_back({&traces[i], "frequency_hz", "alpha", c.trace_names[i], 1e-3, 1.0});
+    }
+    pa.curves.push_back({&c.full, "frequency_hz", "stator_amplitude_m", "full contact (alpha = 1)", 1e-3, 1e6});
+    write_plot(path("resonance.png"), pa);
+    write_plot(path("resonance_alpha.png"), pb);
+    json pts = json::array(), traces_j = json::array();
+    for (const auto &r : c.partial.rows)
+      pts.push_back({{"trace", int(r[0])}, {"frequency_hz", r[1]}, {"stator_amplitude_m", r[2]}, {"alpha", r[3]}});
+    for (std::size_t i = 0; i < c.trace_names.size(); ++i)
+      traces_j.push_back({{"name", c.trace_names[i]}, {"points", traces[i].rows.size()}, {"ended", c.trace_ends[i]}});
+    json j{{"moment_amplitude_n", c.moment_amplitude}, {"turning_points_hz", c.folds_hz}, {"steps", c.steps},
+           {"traces", traces_j}, {"points", pts}};
     j["sweep_down_jump_hz"] = c.sweep_down_jump_hz ? json(*c.sweep_down_jump_hz) : json(nullptr);
     j["sweep_up_jump_hz"]   = c.sweep_up_jump_hz ? json(*c.sweep_up_jump_hz) : json(nullptr);
+    j["sweep_down_end"]     = c.sweep_down_end;
+    j["sweep_up_end"]       = c.sweep_up_end;
     return j;
   }
 
@@ -418,7 +430,8 @@ private:
         apply(sc, v);
         const SpeedForceCurve c = speed_force_curve(sc, n_, 60, 1.05);
         tables.push_back(c.points);
-        cases.push_back({{"value", v}, {"stall_force_n", c.stall_force_n}, {"no_load_speed_m_s", c.no_load_speed_m_s}});
+        cases.push_back({{"value", v}, {"stall_force_n", c.stall_force_n}, {"drives_at_stall", c.drives_at_stall},
+                         {"no_load_speed_m_s", c.drives_at_stall ? json(c.no_load_speed_m_s) : json(nullptr)}});
       }
       std::vector<std::string> cols;
       for (double v : values)

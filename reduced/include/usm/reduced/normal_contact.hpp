@@ -90,6 +90,12 @@ public:
   /// Checks the solution: F_N >= 0 in contact, no penetration outside (layer relaxing with its
   /// time constant). Returns the worst violation relative to the static compression (0: none).
   double consistency_violation(const NormalSolution &s) const;
+  struct ContactCheck
+  {
+    double tension;     ///< worst -F_N inside the zone / (k_z x static compression)
+    double penetration; ///< worst stator penetration of the relaxing layer outside / static compression
+  };
+  ContactCheck check_contact(const NormalSolution &s) const;
   /// Compression left in the layer when it re-enters contact, relative to its exit compression
   /// (assumption of eq. 41).
   double relaxation_residual(const NormalSolution &s) const;

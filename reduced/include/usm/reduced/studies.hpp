@@ -33,6 +33,7 @@ OperatingPointResult solve_operating_point(const Scene &scene, int harmonics, do
 struct SpeedForceCurve
 {
   double stall_force_n = 0, no_load_speed_m_s = 0;
+  bool   drives_at_stall = true; ///< false: F_motor(0) <= 0, no no-load speed (NaN)
   Table  points{{"rotor_speed_m_s", "motor_force_n", "subzones"}};
 };
 
@@ -47,10 +48,13 @@ double no_load_speed(const std::function<double(double)> &force_at_speed, double
 struct ResonanceCurve
 {
   double moment_amplitude = 0;
-  Table  partial{{"frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m", "b_m", "c_m"}};
+  Table  partial{{"trace", "frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m", "b_m", "c_m",
+                  "exit_penetration_rel"}};
   Table  full{{"frequency_hz", "stator_amplitude_m"}}; ///< the linear alpha = 1 branch, where F_N >= 0
   std::vector<double> folds_hz;
   std::optional<double> sweep_down_jump_hz, sweep_up_jump_hz;
+  std::string sweep_down_end, sweep_up_end; ///< "turning point" or why the branch ended there
+  std::vector<std::string> trace_names, trace_ends;
   int steps = 0;
 };
 
