@@ -190,7 +190,7 @@ void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool ampl
   // kinematics at this Omega (the rotor speed of the normal problem stays as set)
   const double v_w = omega / k, v_d = d_.v_r - v_w;
   const double dz  = damping_scale_ * d_.d_z, kz = d_.k_z;
-  const double eta = scene_.motor.stator.loss_factor;
+  const double eta = scene_.motor.stator.loss_factor / d_.omega_ref; // eta_s of eq. (24) [s]
   const double hs = scene_.motor.stator.height_m, hr = scene_.motor.rotor.height_m;
 
   const NormalSolution s = unpack(u.head(ny), M);
@@ -328,6 +328,17 @@ void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool ampl
   // scaling: rows to O(1), columns to the unknowns' natural size
   const double a0 = amplitude_scale(), F0 = kz * a0 * lambda;
   Eigen::VectorXd rs = Eigen::VectorXd::Constant(n, 1.0 / F0), cs(n);
+  for (int i = 1; i <= N; ++i)
+  {
+    // beam rows: scaled by the size of their own terms, so that stiff beams (large E I (nk)^4)
+    // do not put the Newton tolerance below round-off
+    const double q = i * k;
+    const double S = std::abs(scene_.motor.stator.foundation_n_m2 + d_.EI_s * std::pow(q, 4)) + d_.rhoA_s * v_w * v_w * q * q;
+    const double R = std::abs(scene_.motor.rotor.foundation_n_m2 + d_.EI_r * std::pow(q, 4)) + d_.rhoA_r * v_d * v_d * q * q;
+    rs(i - 1) = rs(N + i - 1) = 1.0 / (F0 + half * S * a0);
+    if (!rigid)
+      rs(2 * N + i - 1) = rs(3 * N + i - 1) = 1.0 / (F0 + half * R * a0);
+  }
   rs(ib) = 1.0 / a0;
   rs(ic) = 1.0 / (kz * a0);
   if (amplitude_mode)
@@ -447,7 +458,7 @@ NormalSolution NormalContactModel::solve_full_contact(const bool amplitude_mode,
   const int    n = 4 * N + 1;
   const double k = basis_.wave_number(), lambda = wavelength(), half = 0.5 * lambda;
   const double v_w = d_.v_w, v_d = d_.v_d, dz = damping_scale_ * d_.d_z, kz = d_.k_z;
-  const double eta = scene_.motor.stator.loss_factor;
+  const double eta = scene_.motor.stator.loss_factor / d_.omega_ref; // eta_s of eq. (24) [s]
   const double hs = scene_.motor.stator.height_m, hr = scene_.motor.rotor.height_m;
   const Eigen::MatrixXd Q = basis_.gram(-half, half);
   const Eigen::MatrixXd W = kz * Q + dz * v_d * Q * basis_.derivative_matrix();
@@ -640,6 +651,7 @@ NormalSolution NormalContactModel::solve_for_moment(const double moment, const N
   };
   const double a0 = std::max(d_.static_compression, 1e-12);
   double best = 0.0;
+  int    roots = 0;
   for (const double sign : {1.0, -1.0})
   {
     double prev_w = sign * a0 * 1e-3, prev_r = residual_1(prev_w);
@@ -656,6 +668,7 @@ NormalSolution NormalContactModel::solve_for_moment(const double moment, const N
           if ((rm > 0) == (rlo > 0))
             rlo = rm;
         }
+        ++roots;
         if (std::abs(lo) > std::abs(best))
           best = lo;
       }
@@ -666,6 +679,7 @@ NormalSolution NormalContactModel::solve_for_moment(const double moment, const N
   if (best == 0.0)
     throw NotConverged(fmt::format("normal contact: no steady state found for M_hat = {:.6g} N m", moment), {});
   NormalSolution s = solve_for_amplitude(std::abs(best));
+  s.candidate_states = roots;
   if ((s.moment_amplitude > 0) != (moment > 0))
   {
     // shift by half a wavelength: M(x + lambda/2) = -M(x), so the same contact state at -M_hat
@@ -687,7 +701,9 @@ NormalSolution NormalContactModel::solve_for_moment(const double moment, const N
       return f;
     throw NotConverged("normal contact: full contact state is not consistent", {});
   }
-  return run(s);
+  NormalSolution result = run(s);
+  result.candidate_states = roots;
+  return result;
 }
 
 NormalSolution NormalContactModel::solve() const

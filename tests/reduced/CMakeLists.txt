@@ -1,1 +1,3 @@
-
+foreach(t projections normal_contact)
+  usm_add_test(test_${t} SOURCES test_${t}.cpp LIBS usm_reduced LABEL unit)
+endforeach()

@@ -35,6 +35,9 @@ struct NormalSolution
   double frequency_hz = 0, rotor_speed_m_s = 0; ///< where it was solved
   int    iterations = 0;
   std::vector<double> residual_history;
+  /// Moment mode without a start: how many first-harmonic steady states the root search found
+  /// (more than one: the largest amplitude was taken; continue from a guess to pick another).
+  int    candidate_states = 0;
 
   double alpha(double wavelength) const { return (b + c) / wavelength; } // eq. (B4)
   double stator_amplitude() const { return std::hypot(A(0), B(0)); }   ///< first harmonic

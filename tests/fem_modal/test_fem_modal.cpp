@@ -1,0 +1,396 @@
+// Tests of the FE modal models against references derived here independently: the Rayleigh-Lamb
+// antisymmetric branch of a free elastic strip, rigid-body and foundation modes, the torsional
+// Bessel modes of a clamped annulus, 2p convergence of eigenvalues, M-orthogonality of the pair,
+// monotonicity of f(alpha), and clear errors from the eigensolver.
+#define BOOST_TEST_MODULE fem_modal
+#include <boost/test/unit_test.hpp>
+
+#include <usm/fem/mesh_cache.hpp>
+#include <usm/fem/modal.hpp>
+#include <usm/results.hpp>
+#include <usm/scene.hpp>
+
+#include <boost/math/special_functions/bessel.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <limits>
+
+using namespace usm::fem;
+using Partner = PeriodicCellProblem::Partner;
+
+namespace
+{
+struct Environment
+{
+  Environment()
+  {
+    auto &suite = boost::unit_test::framework::master_test_suite();
+    env         = std::make_unique<ParallelEnvironment>(suite.argc, suite.argv);
+  }
+  std::unique_ptr<ParallelEnvironment> env;
+};
+
+/// First sign change of f on (a, b) by a uniform scan, refined by bisection.
+double first_root(const std::function<double(double)> &f, const double a, const double b, const int n_scan = 4000)
+{
+  double x0 = a, f0 = f(a);
+  for (int i = 1; i <= n_scan; ++i)
+  {
+    const double x1 = a + (b - a) * i / n_scan, f1 = f(x1);
+    if ((f0 < 0) != (f1 < 0))
+    {
+      double lo = x0, hi = x1;
+      for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it)
+      {
+        const double mid = 0.5 * (lo + hi);
+        ((f(mid) < 0) == (f0 < 0) ? lo : hi) = mid;
+      }
+      return 0.5 * (lo + hi);
+    }
+    x0 = x1;
+    f0 = f1;
+  }
+  throw std::runtime_error("no root in the scanned interval");
+}
+
+/// Lowest antisymmetric (flexural) Rayleigh-Lamb root of a free plate of thickness h at wave
+/// number k in 2D elastodynamics with Lame constants (lambda, mu): below the shear speed,
+/// (k^2 + qb^2)^2 tanh(pb d) = 4 k^2 pb qb tanh(qb d), d = h/2,
+/// pb^2 = k^2 - w^2/c_L^2, qb^2 = k^2 - w^2/c_T^2. Returns omega^2.
+double rayleigh_lamb_a0(const double lambda, const double mu, const double rho, const double h, const double k)
+{
+  const double cl2 = (lambda + 2 * mu) / rho, ct2 = mu / rho, d = 0.5 * h;
+  auto F = [&](const double w) {
+    const double pb = std::sqrt(k * k - w * w / cl2), qb = std::sqrt(k * k - w * w / ct2);
+    return std::pow(k * k + qb * qb, 2) * std::tanh(pb * d) - 4 * k * k * pb * qb * std::tanh(qb * d);
+  };
+  // omega = 0 is a trivial root; start the scan just above it.
+  const double w = first_root(F, 1e-4 * std::sqrt(ct2) * k, std::sqrt(ct2) * k * (1 - 1e-12));
+  return w * w;
+}
+
+PeriodicCellProblem free_strip(const double E, const double nu, const bool plane_stress)
+{
+  PeriodicCellProblem p;
+  p.wavelength_m         = 0.0234;
+  p.stator_height_m      = 0.00654;
+  p.stator               = {E, nu, 8800, 0.02};
+  p.plane_stress         = plane_stress;
+  p.degree               = 2;
+  p.cells_per_wavelength = 32;
+  p.stator_cells         = 6;
+  p.solver.tolerance     = 1e-12;
+  return p;
+}
+
+std::pair<double, double> lame_2d(const double E, const double nu, const bool plane_stress)
+{
+  const double mu = E / (2 * (1 + nu));
+  const double lambda = plane_stress ? E * nu / (1 - nu * nu) : E * nu / ((1 + nu) * (1 - 2 * nu));
+  return {lambda, mu};
+}
+
+double torsion_omega2(const double ri, const double ra, const double E, const double nu, const double rho)
+{
+  // u_theta = A J1(kr) + B Y1(kr); clamped at ri, tau_rtheta ~ d/dr(u/r) = -k J2 = 0 at ra.
+  using boost::math::cyl_bessel_j;
+  using boost::math::cyl_neumann;
+  auto D = [&](const double kappa) {
+    return cyl_bessel_j(1, kappa * ri) * cyl_neumann(2, kappa * ra) -
+           cyl_neumann(1, kappa * ri) * cyl_bessel_j(2, kappa * ra);
+  };
+  const double kappa = first_root(D, 0.05 / (ra - ri), 10.0 / (ra - ri));
+  return kappa * kappa * E / (2 * (1 + nu) * rho);
+}
+
+AxisymmetricProblem torsion_annulus(const unsigned int degree)
+{
+  AxisymmetricProblem p;
+  p.inner_radius_m    = 0.01;
+  p.outer_radius_m    = 0.03;
+  p.height_m          = 0.004;
+  p.youngs_modulus_pa = 1.1e11;
+  p.poisson_ratio     = 0.34;
+  p.density_kg_m3     = 8800;
+  p.harmonic          = 0;
+  p.contact_width_m   = 0.0;
+  p.degree            = degree;
+  p.radial_cells      = 3;
+  p.strip_cells       = 1;
+  p.height_cells      = 1;
+  p.solver            = {10, std::numeric_limits<double>::quiet_NaN(), 1e-12, 500};
+  return p;
+}
+
+/// The lowest mode that is (almost) pure U_theta.
+double lowest_torsional(const AxisymmetricResult &r)
+{
+  for (unsigned int i = 0; i < r.modes.size(); ++i)
+    if (r.component_shares[i][1] > 0.999)
+      return r.modes[i].omega2;
+  throw std::runtime_error("no torsional mode among the computed eigenpairs");
+}
+
+usm::Scene reference_scene()
+{
+  return usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json");
+}
+} // namespace
+
+BOOST_TEST_GLOBAL_FIXTURE(Environment);
+
+BOOST_AUTO_TEST_CASE(rayleigh_lamb_root_has_the_bernoulli_euler_thin_limit)
+{
+  // Test of the test: at k h = 0.02 the A0 root approaches D k^4 / (rho h), D = E' h^3 / 12.
+  const double E = 1e11, nu = 0.3, rho = 8000, k = 2 * M_PI / 0.1, h = 0.02 / k;
+  const auto [lambda, mu] = lame_2d(E, nu, false);
+  const double be = E / (1 - nu * nu) * h * h * std::pow(k, 4) / (12 * rho);
+  BOOST_TEST(rayleigh_lamb_a0(lambda, mu, rho, h, k) / be == 1.0, boost::test_tools::tolerance(1e-3));
+}
+
+BOOST_AUTO_TEST_CASE(free_strip_matches_rayleigh_lamb_a0)
+{
+  for (const bool plane_stress : {false, true})
+  {
+    const double E = 0.3 * 1.1e11, nu = 0.34;
+    const PeriodicCellProblem p = free_strip(E, nu, plane_stress);
+    const PeriodicCellResult  r = solve_periodic_cell(p);
+    const auto [lambda, mu] = lame_2d(E, nu, plane_stress);
+    const double exact = rayleigh_lamb_a0(lambda, mu, p.stator.density_kg_m3, p.stator_height_m, 2 * M_PI / p.wavelength_m);
+    BOOST_TEST_MESSAGE("plane " << (plane_stress ? "stress" : "strain") << ": FE "
+                                << r.frequency_symmetric_hz() << " Hz, Rayleigh-Lamb "
+                                << std::sqrt(exact) / (2 * M_PI) << " Hz");
+    // 32 x 6 cells of degree 2: about 7e-5 (the convergence test below takes the error to zero)
+    BOOST_TEST(r.modes[r.symmetric].omega2 / exact == 1.0, boost::test_tools::tolerance(1.5e-4));
+    BOOST_TEST(r.modes[r.antisymmetric].omega2 / exact == 1.0, boost::test_tools::tolerance(1.5e-4));
+    // the continuum is far softer than the beam at k h = 1.76 (shear and rotary inertia)
+    BOOST_TEST(r.modes[r.symmetric].omega2 < 0.8 * r.beam_estimate_omega2);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(eigenvalues_converge_at_rate_2p)
+{
+  const double E = 0.3 * 1.1e11, nu = 0.34;
+  for (const unsigned int degree : {1u, 2u})
+  {
+    PeriodicCellProblem p = free_strip(E, nu, false);
+    p.degree               = degree;
+    p.cells_per_wavelength = degree == 1 ? 8 : 4;
+    p.stator_cells         = degree == 1 ? 2 : 1;
+    const auto [lambda, mu] = lame_2d(E, nu, false);
+    const double exact = rayleigh_lamb_a0(lambda, mu, p.stator.density_kg_m3, p.stator_height_m, 2 * M_PI / p.wavelength_m);
+    std::vector<double> errors;
+    const unsigned int first = degree == 1 ? 2 : 0, last = degree == 1 ? 4 : 2;
+    for (unsigned int ref = first; ref <= last; ++ref)
+    {
+      p.refinements = ref;
+      const PeriodicCellResult r = solve_periodic_cell(p);
+      errors.push_back(r.modes[r.symmetric].omega2 / exact - 1);
+      BOOST_TEST(errors.back() > 0); // conforming Galerkin: upper bounds
+    }
+    for (std::size_t i = 1; i < errors.size(); ++i)
+    {
+      const double rate = std::log2(errors[i - 1] / errors[i]);
+      BOOST_TEST_MESSAGE("p = " << degree << ": error " << errors[i - 1] << " -> " << errors[i] << ", rate " << rate);
+      if (i + 1 == errors.size())
+        BOOST_TEST(std::abs(rate - 2.0 * degree) < 0.25);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(operational_pair_is_m_orthogonal_and_degenerate)
+{
+  const usm::Scene scene = reference_scene();
+  for (const Partner partner : {Partner::none, Partner::rigid, Partner::flexible})
+  {
+    const PeriodicCellResult r = solve_periodic_cell(periodic_cell_problem(scene, partner));
+    BOOST_TEST(r.symmetric != r.antisymmetric);
+    BOOST_TEST(r.m_orthogonality < 1e-8);
+    BOOST_TEST(std::abs(r.frequency_symmetric_hz() / r.frequency_antisymmetric_hz() - 1) < 1e-9);
+    BOOST_TEST(r.modes[r.symmetric].residual < 1e-8);
+    BOOST_TEST(r.modes[r.antisymmetric].residual < 1e-8);
+    BOOST_TEST(r.modes[r.symmetric].bending_score > 0.8);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(foundation_springs_give_the_exact_thickness_mode)
+{
+  // A mode uniform in x with u_x = 0 is 1D: C u'' + rho omega^2 u = 0 through the height,
+  // C = E / (1 - nu^2) (plane stress), with springs per unit area kappa = k / b at the bottom
+  // (k_s, eq. 24) and, for the point layer, at the top (k_z over the whole wavelength). With
+  // u = A cos(beta s) + B sin(beta s), s = z - z_bottom: C beta B = kappa_b A and
+  // -C u'(h) = kappa_t u(h) give the root of
+  // g(beta) = -C beta sin(beta h) + (kappa_b + kappa_t) cos(beta h) + kappa_b kappa_t sin(beta h) / (C beta).
+  const usm::Scene scene = reference_scene();
+  const auto &s = scene.motor.stator;
+  const double C = s.effective_modulus_pa() / (1 - s.poisson_ratio * s.poisson_ratio), h = s.height_m;
+  PeriodicCellProblem p = periodic_cell_problem(scene, Partner::none);
+  BOOST_REQUIRE(p.plane_stress);
+  for (const bool with_point_layer : {false, true})
+  {
+    const double kappa_b = s.foundation_n_m2 / s.width_m;
+    double kappa_t = 0;
+    if (with_point_layer)
+    {
+      p.partner     = Partner::rigid;
+      p.layer_model = PeriodicCellProblem::LayerModel::foundation;
+      kappa_t       = p.layer_normal_stiffness_n_m2 / s.width_m;
+    }
+    auto g = [&](const double beta) {
+      return -C * beta * std::sin(beta * h) + (kappa_b + kappa_t) * std::cos(beta * h) +
+             kappa_b * kappa_t * std::sin(beta * h) / (C * beta);
+    };
+    const double beta  = first_root(g, 1e-6 / h, 3.0 / h);
+    const double exact = beta * beta * C / s.density_kg_m3;
+    p.solver.n_eigenpairs  = 8; // enough to hold the bending pair as well
+    p.solver.target_omega2 = 0.9 * exact;
+    const PeriodicCellResult r = solve_periodic_cell(p);
+    double nearest = r.modes[0].omega2;
+    for (const auto &m : r.modes)
+      if (std::abs(m.omega2 - exact) < std::abs(nearest - exact))
+        nearest = m.omega2;
+    BOOST_TEST_MESSAGE("thickness mode " << std::sqrt(nearest) / (2 * M_PI) << " Hz, exact "
+                                         << std::sqrt(exact) / (2 * M_PI) << " Hz, rigid-body estimate "
+                                         << std::sqrt((kappa_b + kappa_t) / (s.density_kg_m3 * h)) / (2 * M_PI));
+    BOOST_TEST(nearest / exact == 1.0, boost::test_tools::tolerance(1e-7));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(contact_raises_the_frequency_monotonically_in_alpha)
+{
+  // Bonding more nodes restricts the trial space, more springs add stiffness: by the min-max
+  // principle (within the symmetric class) f(alpha) cannot decrease.
+  const usm::Scene scene = reference_scene();
+  for (const auto model : {PeriodicCellProblem::LayerModel::continuum, PeriodicCellProblem::LayerModel::foundation})
+  {
+    PeriodicCellProblem p = periodic_cell_problem(scene, Partner::rigid);
+    p.layer_model = model;
+    p.cells_per_wavelength = 16;
+    double previous = 0;
+    for (const double alpha : {0.0, 0.125, 0.25, 0.5, 0.75, 1.0})
+    {
+      p.alpha = alpha;
+      const double f = solve_periodic_cell(p).frequency_symmetric_hz();
+      BOOST_TEST(f >= previous * (1 - 1e-10));
+      previous = f;
+    }
+  }
+  const double f_free = solve_periodic_cell(periodic_cell_problem(scene, Partner::none)).frequency_symmetric_hz();
+  PeriodicCellProblem zero = periodic_cell_problem(scene, Partner::rigid);
+  zero.alpha = 0;
+  BOOST_TEST(solve_periodic_cell(zero).frequency_symmetric_hz() / f_free == 1.0, boost::test_tools::tolerance(1e-9));
+}
+
+BOOST_AUTO_TEST_CASE(axisymmetric_torsion_matches_bessel_and_converges)
+{
+  const double exact = torsion_omega2(0.01, 0.03, 1.1e11, 0.34, 8800);
+  for (const unsigned int degree : {1u, 2u})
+  {
+    std::vector<double> errors;
+    for (unsigned int ref = 1; ref <= 3; ++ref)
+    {
+      AxisymmetricProblem p = torsion_annulus(degree);
+      p.refinements = ref;
+      errors.push_back(lowest_torsional(solve_axisymmetric(p)) / exact - 1);
+      BOOST_TEST(errors.back() > 0);
+    }
+    const double rate = std::log2(errors[1] / errors[2]);
+    BOOST_TEST_MESSAGE("torsion p = " << degree << ": errors " << errors[0] << ", " << errors[1] << ", "
+                                      << errors[2] << ", rate " << rate);
+    BOOST_TEST(std::abs(rate - 2.0 * degree) < 0.3);
+    BOOST_TEST(errors.back() < (degree == 1 ? 1e-3 : 1e-6));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(axisymmetric_rigid_body_modes_of_harmonic_one)
+{
+  // Free annulus, n = 1: translation (U_r, U_t, U_z) = (1, -1, 0) and rotation about a diameter
+  // (z, -z, -r) are strain free, so exactly two zero eigenvalues; n = 2 has none.
+  AxisymmetricProblem p = torsion_annulus(2);
+  p.clamp_inner = false;
+  p.radial_cells = 8;
+  p.height_cells = 2;
+  for (const unsigned int n : {1u, 2u})
+  {
+    p.harmonic = n;
+    const AxisymmetricResult r = solve_axisymmetric(p);
+    const double scale = r.modes.back().omega2;
+    BOOST_TEST_MESSAGE("n = " << n << ": omega^2 = " << r.modes[0].omega2 << ", " << r.modes[1].omega2 << ", "
+                              << r.modes[2].omega2);
+    if (n == 1)
+    {
+      BOOST_TEST(std::abs(r.modes[0].omega2) < 1e-9 * scale);
+      BOOST_TEST(std::abs(r.modes[1].omega2) < 1e-9 * scale);
+      BOOST_TEST(r.modes[2].omega2 > 1e-4 * scale);
+    }
+    else
+      BOOST_TEST(r.modes[0].omega2 > 1e-4 * scale);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(eigensolver_failures_are_clear_errors)
+{
+  PeriodicCellProblem p = free_strip(3.3e10, 0.34, true);
+  p.cells_per_wavelength = 8;
+  p.stator_cells = 2;
+  p.solver.max_iterations = 1;
+  p.solver.tolerance = 1e-300;
+  p.solver.n_eigenpairs = 6;
+  auto mentions_slepc = [](const EigenSolverError &e) {
+    return std::string(e.what()).find("SLEPc Krylov-Schur") != std::string::npos;
+  };
+  BOOST_CHECK_EXCEPTION(solve_periodic_cell(p), EigenSolverError, mentions_slepc);
+  p.solver = EigenSolverSettings{};
+  p.solver.n_eigenpairs = 100000;
+  BOOST_CHECK_THROW(solve_periodic_cell(p), EigenSolverError);
+}
+
+BOOST_AUTO_TEST_CASE(mesh_cache_reuses_meshes_by_parameters)
+{
+  const std::string a = generate_mesh("periodic_cell.geo", {{"nx", 6}, {"ns", 2}});
+  const std::string b = generate_mesh("periodic_cell.geo", {{"nx", 6}, {"ns", 2}});
+  const std::string c = generate_mesh("periodic_cell.geo", {{"nx", 7}, {"ns", 2}});
+  BOOST_TEST(a == b);
+  BOOST_TEST(a != c);
+  BOOST_TEST(std::filesystem::exists(a));
+  BOOST_CHECK_THROW(generate_mesh("no_such_mesh.geo", {}), std::runtime_error);
+}
+
+BOOST_AUTO_TEST_CASE(modal_study_of_the_reference_scene)
+{
+  const usm::Scene scene = reference_scene();
+  const std::string out = (std::filesystem::temp_directory_path() / "usm_test_fem_modal").string();
+  std::filesystem::remove_all(out);
+  const nlohmann::json m = run_modal_study(scene, out);
+  BOOST_TEST_MESSAGE(m.dump(1));
+
+  const double f_free = m.at("f_free_hz"), f_full = m.at("f_full_contact_hz");
+  BOOST_TEST(f_full > f_free);
+  BOOST_TEST(double(m.at("f_full_contact_rigid_hz")) > double(m.at("f_full_contact_flexible_hz")));
+  BOOST_TEST(double(m.at("f_full_contact_flexible_hz")) > f_free);
+  BOOST_TEST(m.at("f_alpha").size() >= 9u);
+  BOOST_TEST(double(m.at("f_alpha").front().at("frequency_hz")) / f_free == 1.0, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(double(m.at("f_alpha").back().at("frequency_hz")) / f_full == 1.0, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(double(m.at("radial_profile_ratio")) >= 1.0);
+
+  // The equivalent modulus factor puts the Bernoulli-Euler beam on the axisymmetric frequency.
+  const auto &s = scene.motor.stator;
+  const double k = 2 * M_PI / scene.motor.wavelength_m, factor = m.at("modulus_factor_equivalent");
+  const double omega2 = (factor * s.youngs_modulus_pa * s.width_m * std::pow(s.height_m, 3) / 12 * std::pow(k, 4) +
+                         s.foundation_n_m2) / (s.density_kg_m3 * s.width_m * s.height_m);
+  BOOST_TEST(std::sqrt(omega2) / (2 * M_PI) / double(m.at("f_axisymmetric_hz")) == 1.0,
+             boost::test_tools::tolerance(1e-12));
+
+  for (const char *file : {"f_alpha.csv", "radial_profile.csv", "mode_free.vtu", "mode_full_contact_rigid.vtu",
+                           "mode_full_contact_flexible.vtu", "mode_axisymmetric.vtu"})
+    BOOST_TEST(std::filesystem::exists(std::filesystem::path(out) / file), file);
+  std::ifstream csv(std::filesystem::path(out) / "f_alpha.csv");
+  std::string header;
+  std::getline(csv, header);
+  BOOST_TEST(header.rfind("alpha,frequency_hz,", 0) == 0u);
+  std::filesystem::remove_all(out);
+}

@@ -1,0 +1,237 @@
+// Tests of the planar FE model (fem/planar): operator convergence, the moment excitation against
+// the Bernoulli-Euler beam, normal contact against the Winkler limit, penalty independence and
+// the failure path. Every expected value is derived here independently of the model code.
+#define BOOST_TEST_MODULE fem_planar
+#include <usm/derived.hpp>
+#include <usm/fem/planar.hpp>
+
+#include <boost/test/unit_test.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+using nlohmann::json;
+
+namespace
+{
+json reference_json()
+{
+  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
+  BOOST_REQUIRE(in.good());
+  json j;
+  in >> j;
+  j["models"].erase("reduced");
+  j["models"]["fem"] = {{"degree", 2},
+                        {"cells_per_wavelength", 64},
+                        {"plane_condition", "stress"},
+                        {"layer_model", "foundation"}};
+  j["studies"] = {{"normal_contact", json::object()}};
+  return j;
+}
+
+usm::Scene scene_from(const json &j) { return usm::parse_scene(j.dump(), "test-scene.json"); }
+
+usm::fem::SolveOptions quiet()
+{
+  usm::fem::SolveOptions o;
+  o.verbose = false;
+  return o;
+}
+
+/// Winkler limit, derived independently: rigid rotor, stator w cos(kx), layer k_z:
+/// k_z w (2/k)(sin th - th cos th) = p lambda = F_axial / n_w, c = th / k.
+double winkler_c(const usm::Scene &s, double w)
+{
+  const usm::Derived d = usm::derive(s);
+  const double rhs = s.motor.axial_force_n / s.motor.n_waves * d.k / (2 * d.k_z * w);
+  double a = 0, b = M_PI;
+  for (int i = 0; i < 200; ++i)
+  {
+    const double m = 0.5 * (a + b);
+    (std::sin(m) - m * std::cos(m) < rhs ? a : b) = m;
+  }
+  return 0.5 * (a + b) / d.k;
+}
+
+/// A slender, effectively rigid stator of height lambda/div with E scaled to keep E h^3.
+json slender_stiff(int div, int cells)
+{
+  json j = reference_json();
+  const double h = 0.0234 / div;
+  j["motor"]["stator"]["height_m"]          = h;
+  j["motor"]["stator"]["youngs_modulus_pa"] = 1.1e11 * 3000 * std::pow(0.00654 / h, 3);
+  j["operating_point"]["excitation"]        = "first_harmonic";
+  j["motor"]["layer"]["normal_damping_factor"] = 0.0;
+  j["models"]["fem"]["cells_per_wavelength"] = cells;
+  return j;
+}
+} // namespace
+
+// Stage 1: the stator operator (elasticity, convected inertia, foundation, periodicity, mean-u_x
+// multiplier) on a manufactured solution; optimal rates for degrees 1-3.
+BOOST_AUTO_TEST_CASE(manufactured_solution_rates)
+{
+  for (int p = 1; p <= 3; ++p)
+    for (bool plane_stress : {false, true})
+    {
+      std::vector<usm::fem::ManufacturedErrors> e;
+      for (int r : {1, 2, 4})
+        e.push_back(usm::fem::run_manufactured(p, 8 * r, 2 * r, plane_stress));
+      for (std::size_t i = 1; i < e.size(); ++i)
+      {
+        const double rl2 = std::log2(e[i - 1].l2_error / e[i].l2_error);
+        const double rh1 = std::log2(e[i - 1].h1_error / e[i].h1_error);
+        BOOST_TEST_MESSAGE("degree " << p << (plane_stress ? " stress" : " strain") << " level " << i
+                                     << ": L2 rate " << rl2 << ", H1 rate " << rh1 << ", L2 error "
+                                     << e[i].l2_error);
+        BOOST_TEST(rl2 > p + 1 - 0.25);
+        BOOST_TEST(rh1 > p - 0.25);
+      }
+    }
+}
+
+// Stage 1: a slender strip under the moment eigenstress against Bernoulli-Euler, eq. (36) without
+// contact: A_1 = <M'', cos kx> / (EI k^4 + k_s - rho A v_w^2 k^2) / (lambda/2); for M = M^ cos kx
+// the projection gives -k^2 M^, for the square wave of eq. (22) -k^2 (4/pi) M^.
+BOOST_AUTO_TEST_CASE(slender_strip_vs_beam)
+{
+  const double M_hat = 0.5;
+  for (const std::string excitation : {"first_harmonic", "square_wave"})
+  {
+    std::vector<double> err;
+    for (int div : {10, 20, 40})
+    {
+      json j = reference_json();
+      const double h = 0.0234 / div, h0 = 0.00654;
+      j["motor"]["stator"]["height_m"]          = h;
+      j["motor"]["stator"]["youngs_modulus_pa"] = 1.1e11 * std::pow(h0 / h, 3); // EI fixed
+      j["motor"]["stator"]["density_kg_m3"]     = 8800 * h0 / h;                 // rho A fixed
+      j["operating_point"]["frequency_hz"]      = 20000.0;
+      j["operating_point"].erase("stator_amplitude_m");
+      j["operating_point"]["moment_amplitude_n"] = M_hat;
+      j["operating_point"]["excitation"]         = excitation;
+      j["models"]["fem"]["cells_per_wavelength"] = 64;
+      const usm::Scene s = scene_from(j);
+      auto             o = quiet();
+      o.contact          = false;
+      const auto r       = usm::fem::solve_normal_contact(s, o);
+      BOOST_REQUIRE(r.converged);
+      const usm::Derived d = usm::derive(s);
+      const double den = d.EI_s * std::pow(d.k, 4) + s.motor.stator.foundation_n_m2 - d.rhoA_s * d.v_w * d.v_w * d.k * d.k;
+      const double proj = excitation == "square_wave" ? 4 / M_PI : 1.0;
+      const double A1   = -d.k * d.k * proj * M_hat / den;
+      err.push_back(std::abs(r.stator_A1_m - A1) / std::abs(A1));
+      BOOST_TEST_MESSAGE(excitation << " h = lambda/" << div << ": A1 FE " << r.stator_A1_m << ", beam " << A1
+                                    << ", rel. difference " << err.back());
+      BOOST_TEST(std::abs(r.stator_B1_m) < 1e-8 * std::abs(A1)); // undamped: in phase
+      BOOST_TEST(std::abs(r.moment_amplitude_n - M_hat) < 1e-12);
+    }
+    // shear and rotary inertia vanish as (kh)^2: the difference falls by ~4 per halving of h
+    for (std::size_t i = 1; i < err.size(); ++i)
+      BOOST_TEST(err[i - 1] / err[i] > 3.0);
+    BOOST_TEST(err.back() < 5e-3);
+  }
+}
+
+// Target amplitude mode: M^ is solved for so that |A_1, B_1| equals the scene's value.
+BOOST_AUTO_TEST_CASE(target_amplitude_inverts_moment)
+{
+  json j = reference_json();
+  j["operating_point"]["frequency_hz"] = 30000.0;
+  const usm::Scene s = scene_from(j);
+  auto o = quiet();
+  o.contact = false;
+  const auto r = usm::fem::solve_normal_contact(s, o);
+  BOOST_REQUIRE(r.converged);
+  BOOST_TEST(std::abs(r.stator_amplitude_m - 2e-6) < 1e-12 * 2e-6 + 1e-18);
+  // linearity: the prescribed-moment run with the solved M^ reproduces the amplitude
+  j["operating_point"].erase("stator_amplitude_m");
+  j["operating_point"]["moment_amplitude_n"] = r.moment_amplitude_n;
+  const auto r2 = usm::fem::solve_normal_contact(scene_from(j), o);
+  BOOST_TEST(std::abs(r2.stator_amplitude_m - 2e-6) / 2e-6 < 1e-9);
+}
+
+// Stage 2: point Kelvin-Voigt layer (elastic), rigid rotor, slender and effectively rigid
+// stator: the contact half-length converges to the Winkler limit as (h_s/lambda)^2.
+BOOST_AUTO_TEST_CASE(winkler_limit_convergence)
+{
+  std::vector<double> err;
+  for (int div : {10, 20, 40})
+  {
+    const usm::Scene s = scene_from(slender_stiff(div, 64));
+    const auto       r = usm::fem::solve_normal_contact(s, quiet());
+    BOOST_REQUIRE(r.converged);
+    const double c_w = winkler_c(s, r.stator_amplitude_m);
+    err.push_back(std::abs(r.c_m - c_w) / c_w);
+    BOOST_TEST_MESSAGE("h = lambda/" << div << ": c FE " << r.c_m << ", b FE " << r.b_m << ", Winkler " << c_w
+                                     << ", rel. error " << err.back() << ", Newton " << r.iterations);
+    BOOST_TEST(std::abs(r.b_m - r.c_m) < 1e-7 * r.c_m);             // elastic: symmetric zone
+    BOOST_TEST(std::abs(r.normal_force_integral_n - s.motor.axial_force_n / s.motor.n_waves) <
+               1e-8 * s.motor.axial_force_n / s.motor.n_waves);      // eq. (26): all preload in contact
+    BOOST_TEST(r.iterations <= 8);
+  }
+  for (std::size_t i = 1; i < err.size(); ++i)
+    BOOST_TEST(err[i - 1] / err[i] > 3.0);
+  BOOST_TEST(err.back() < 1e-3);
+}
+
+// Stage 2: the contact length converges in h at fixed geometry; exact sub-segment integration
+// keeps Newton quadratic (few iterations) on every mesh.
+BOOST_AUTO_TEST_CASE(contact_length_mesh_convergence)
+{
+  std::vector<double> c;
+  for (int n : {16, 32, 64, 128})
+  {
+    json j = reference_json();
+    j["models"]["fem"]["cells_per_wavelength"] = n;
+    j["models"]["fem"]["plane_condition"]      = "strain";
+    const auto r = usm::fem::solve_normal_contact(scene_from(j), quiet());
+    BOOST_REQUIRE(r.converged);
+    BOOST_TEST(r.iterations <= 12);
+    BOOST_TEST(r.b_m < r.c_m); // Kelvin-Voigt damping: the zone leans towards the entry side C
+    c.push_back(r.c_m + r.b_m);
+    BOOST_TEST_MESSAGE(n << " cells/lambda: b " << r.b_m << ", c " << r.c_m << ", alpha " << r.alpha
+                         << ", Newton " << r.iterations);
+  }
+  const double d1 = std::abs(c[1] - c[0]), d2 = std::abs(c[2] - c[1]), d3 = std::abs(c[3] - c[2]);
+  BOOST_TEST_MESSAGE("successive differences " << d1 << " " << d2 << " " << d3);
+  BOOST_TEST(d2 < 0.5 * d1);
+  BOOST_TEST(d3 < 0.5 * d2);
+  BOOST_TEST(d3 < 1e-3 * c[3]);
+}
+
+// Non-convergence: reported, non-zero status through an exception, nothing that looks converged.
+BOOST_AUTO_TEST_CASE(non_convergence_is_reported)
+{
+  json j = reference_json();
+  j["models"]["fem"]["max_iterations"] = 1;
+  const usm::Scene s = scene_from(j);
+  const auto r = usm::fem::solve_normal_contact(s, quiet());
+  BOOST_TEST(!r.converged);
+  BOOST_TEST(!r.failure.empty());
+  BOOST_TEST(!r.residual_history.empty());
+  const std::string out = (std::filesystem::temp_directory_path() / "usm_fem_planar_fail").string();
+  std::filesystem::remove_all(out);
+  BOOST_CHECK_THROW(usm::fem::run_planar_studies(s, out), std::runtime_error);
+  std::ifstream in(out + "/summary.json");
+  BOOST_REQUIRE(in.good());
+  json summary;
+  in >> summary;
+  BOOST_TEST(summary["converged"].get<bool>() == false);
+  BOOST_TEST(!summary.contains("normal_contact"));
+}
+
+// Scenes the model cannot handle are refused with the reason.
+BOOST_AUTO_TEST_CASE(unsupported_scenes_are_refused)
+{
+  json j = reference_json();
+  j["motor"]["rotor"]["rigid"] = false;
+  BOOST_CHECK_THROW(usm::fem::solve_normal_contact(scene_from(j), quiet()), std::runtime_error);
+  j = reference_json();
+  j["models"]["fem"]["cells_per_wavelength"] = 66; // square wave needs cells at +-lambda/4
+  BOOST_CHECK_THROW(usm::fem::solve_normal_contact(scene_from(j), quiet()), std::runtime_error);
+}
