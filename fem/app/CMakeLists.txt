@@ -1,0 +1,8 @@
+add_executable(usm-fem main.cpp)
+target_link_libraries(usm-fem usm_fem_planar usm_common)
+if(TARGET usm_fem_modal)
+  target_link_libraries(usm-fem usm_fem_modal)
+  target_compile_definitions(usm-fem PRIVATE USM_HAVE_FEM_MODAL)
+endif()
+target_compile_options(usm-fem PRIVATE ${USM_WARNINGS})
+DEAL_II_SETUP_TARGET(usm-fem RELEASE)

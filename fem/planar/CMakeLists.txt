@@ -1,0 +1,6 @@
+# Planar steady contact model (deal.II): stator strip, point or continuum layer, rigid rotor.
+add_library(usm_fem_planar STATIC src/planar_model.cpp src/manufactured.cpp src/studies.cpp)
+target_include_directories(usm_fem_planar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(usm_fem_planar usm_common) # plain signature: DEAL_II_SETUP_TARGET uses it
+target_compile_options(usm_fem_planar PRIVATE ${USM_WARNINGS})
+DEAL_II_SETUP_TARGET(usm_fem_planar RELEASE)

@@ -1,0 +1,121 @@
+// The scene's FE planar studies -> summary.json, CSV, VTU (contracts.md, "Results").
+#include <usm/derived.hpp>
+#include <usm/fem/planar.hpp>
+#include <usm/results.hpp>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+namespace usm::fem
+{
+namespace
+{
+/// Winkler limit of the reduced model: rigid rotor, sinusoidal stator of amplitude w, elastic
+/// point layer k_z: sin th - th cos th = (F_axial / n_w) k / (2 k_z w), c~ = th / k.
+double winkler_contact_half_length(const Scene &scene, double w)
+{
+  const Derived d   = derive(scene);
+  const double  rhs = scene.motor.axial_force_n / scene.motor.n_waves * d.k / (2 * d.k_z * w);
+  if (rhs >= M_PI)
+    return 0.5 * scene.motor.wavelength_m; // full contact
+  double a = 0, b = M_PI;
+  for (int i = 0; i < 200; ++i)
+  {
+    const double m = 0.5 * (a + b);
+    (std::sin(m) - m * std::cos(m) < rhs ? a : b) = m;
+  }
+  return 0.5 * (a + b) / d.k;
+}
+} // namespace
+
+nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir)
+{
+  using nlohmann::json;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!scene.fem)
+    throw std::runtime_error(scene.source_file + ": the scene has no models.fem section");
+  std::filesystem::create_directories(out_dir);
+  write_atomically(out_dir + "/scene.json", scene.resolved_json + "\n");
+
+  json summary;
+  summary["scene"]     = scene.name;
+  summary["model"]     = "fem";
+  summary["converged"] = true;
+  json not_run         = json::array();
+
+  if (scene.studies.normal_contact || scene.studies.reference_state)
+  {
+    progress("fem planar: normal contact");
+    SolveOptions opts;
+    opts.vtu_file = out_dir + "/normal_contact.vtu";
+    const NormalContactResult r = solve_normal_contact(scene, opts);
+    if (!r.converged)
+    {
+      // nothing that looks converged: only the failure and its residual history
+      json fail;
+      fail["scene"]            = scene.name;
+      fail["model"]            = "fem";
+      fail["converged"]        = false;
+      fail["failure"]          = r.failure;
+      fail["iterations"]       = r.iterations;
+      fail["residual_history"] = r.residual_history;
+      fail["wall_time_s"]      = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      write_json(out_dir + "/summary.json", fail);
+      throw std::runtime_error("fem planar normal contact: " + r.failure);
+    }
+    json nc;
+    nc["b_m"]                = r.b_m;
+    nc["c_m"]                = r.c_m;
+    nc["alpha"]              = r.alpha;
+    nc["stator_amplitude_m"] = r.stator_amplitude_m;
+    nc["rotor_mean_m"]       = r.rotor_mean_m;
+    nc["stator_peak_m"]      = r.stator_peak_m;
+    nc["stator_A1_m"]        = r.stator_A1_m;
+    nc["stator_B1_m"]        = r.stator_B1_m;
+    nc["stator_mean_m"]      = r.stator_mean_m;
+    nc["moment_amplitude_n"] = r.moment_amplitude_n;
+    nc["normal_force_integral_n"] = r.normal_force_integral_n;
+    nc["w_s_at_c_m"]         = r.w_s_at_c_m;
+    nc["iterations"]         = r.iterations;
+    nc["residual_history"]   = r.residual_history;
+    nc["n_unknowns"]         = r.n_dofs;
+    nc["n_cells"]            = r.n_cells;
+    nc["wall_time_s"]        = r.wall_time_s;
+    json zones = json::array();
+    for (const auto &z : r.zones)
+      zones.push_back({{"x_begin_m", z.x_begin}, {"x_end_m", z.x_end}});
+    nc["zones"] = zones;
+    // the reduced model's Winkler limit at the FE's own stator amplitude (a sinusoidal stator)
+    const double c_w = winkler_contact_half_length(scene, r.stator_amplitude_m);
+    nc["winkler_limit"] = {{"c_m", c_w}, {"alpha", std::min(1.0, 2 * c_w / scene.motor.wavelength_m)}};
+    nc["settings"] = {{"degree", scene.fem->degree},
+                      {"cells_per_wavelength", scene.fem->cells_per_wavelength},
+                      {"stator_cells_through_height", scene.fem->stator_cells_through_height},
+                      {"layer_cells_through_height", scene.fem->layer_cells_through_height},
+                      {"layer_model", scene.fem->layer_model},
+                      {"plane_condition", scene.fem->plane_condition},
+                      {"normal_penalty_factor", scene.fem->normal_penalty_factor}};
+    summary["normal_contact"] = nc;
+
+    Table t({"x_m", "normal_force_n_m", "layer_compression_m", "stator_top_w_m"});
+    for (const auto &s : r.samples)
+      t.add({s[0], s[1], s[2], s[3]});
+    write_csv(out_dir + "/normal_force.csv", t);
+    if (scene.studies.reference_state)
+      summary["reference_state"] = {{"c_star_m", r.c_m}, {"w_s_at_c_star_m", r.w_s_at_c_m}};
+  }
+  if (scene.studies.speed_force)
+    not_run.push_back("speed_force: tangential contact (stage 3) is not implemented in the FE model");
+  if (scene.studies.resonance)
+    not_run.push_back("resonance: not implemented in the FE model");
+  if (!not_run.empty())
+    summary["not_run"] = not_run;
+  summary["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_json(out_dir + "/summary.json", summary);
+  return summary;
+}
+} // namespace usm::fem
