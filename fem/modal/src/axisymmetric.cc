@@ -198,7 +198,8 @@ AxisymmetricResult AxisymmetricStator::solve()
     for (unsigned int i = 0; i < phi.size(); ++i)
       phi[i] = pairs.vectors[m][i];
     constraints.distribute(phi);
-    double t_z = 0, t = 0;
+    std::array<double, 3> t_c{{0, 0, 0}};
+    double t = 0;
     for (const auto &cell : dof_handler.active_cell_iterators())
     {
       fe_values.reinit(cell);
@@ -206,14 +207,15 @@ AxisymmetricResult AxisymmetricStator::solve()
       for (unsigned int q = 0; q < quadrature.size(); ++q)
       {
         const double w = fe_values.quadrature_point(q)[0] * fe_values.JxW(q);
-        t_z += u_q[q][2] * u_q[q][2] * w;
+        for (unsigned int c = 0; c < 3; ++c)
+          t_c[c] += u_q[q][c] * u_q[q][c] * w;
         t += u_q[q].norm_sqr() * w;
       }
     }
     ModeInfo info;
     info.omega2        = pairs.omega2[m];
     info.frequency_hz  = std::sqrt(std::max(info.omega2, 0.0)) / (2 * M_PI);
-    info.bending_score = t_z / t;
+    info.bending_score = t_c[2] / t;
     info.cos_share     = 0;
     info.residual      = pairs.residuals[m];
     if (!found && info.bending_score > 0.5 && info.omega2 > 1e-6 * scale)
@@ -222,6 +224,7 @@ AxisymmetricResult AxisymmetricStator::solve()
       found = true;
     }
     result.modes.push_back(info);
+    result.component_shares.push_back({{t_c[0] / t, t_c[1] / t, t_c[2] / t}});
     modes.push_back(std::move(phi));
   }
   if (!found)

@@ -431,9 +431,13 @@ PeriodicCellResult PeriodicCell::solve()
     modes.push_back(std::move(phi));
   }
 
-  // The operational pair: the two best-scoring modes; the symmetric one has its crest at x = 0.
-  std::vector<unsigned int> order(result.modes.size());
-  std::iota(order.begin(), order.end(), 0u);
+  // The operational pair: the two best-scoring converged modes; the symmetric one has its crest at
+  // x = 0. (Shift-invert may return pairs far from the target whose residual in the original
+  // problem is poor; they take no part.)
+  std::vector<unsigned int> order;
+  for (unsigned int m = 0; m < result.modes.size(); ++m)
+    if (result.modes[m].residual < 1e-6)
+      order.push_back(m);
   std::sort(order.begin(), order.end(), [&](unsigned a, unsigned b) {
     return result.modes[a].bending_score > result.modes[b].bending_score;
   });

@@ -39,6 +39,7 @@ PeriodicCellProblem periodic_cell_problem(const usm::Scene &scene, const Periodi
   p.rotor_height_m = m.rotor.height_m;
   p.rotor = {m.rotor.youngs_modulus_pa, m.rotor.poisson_ratio, m.rotor.density_kg_m3, m.rotor.width_m};
   p.rotor_foundation_n_m2 = m.rotor.foundation_n_m2;
+  p.stator_grading        = 0.85; // stator cells shrink toward the contact surface
   if (scene.fem)
   {
     const FemModelSettings &f = *scene.fem;
@@ -69,6 +70,7 @@ AxisymmetricProblem axisymmetric_problem(const usm::Scene &scene)
   p.density_kg_m3     = m.stator.density_kg_m3;
   p.harmonic          = m.n_waves;
   p.contact_width_m   = m.contact_width_m;
+  p.radial_grading    = 0.9; // inner block refined toward the contact strip
   if (scene.fem)
   {
     p.degree = scene.fem->degree;
@@ -178,6 +180,11 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
   modal["f_full_contact_beam_hz"]      = std::sqrt(rigid.beam_estimate_omega2) / (2 * M_PI);
   modal["f_alpha"]                     = f_alpha;
   modal["modulus_factor_equivalent"]   = beam_modulus_factor(scene, omega_axi);
+  // Table 1's lambda (23.4 mm) is not 2 pi r_a / n_w (17.1 mm at r_a = 30 mm): the same factor
+  // for a beam with the outer circumference's wavelength.
+  usm::Scene at_outer_radius = scene;
+  at_outer_radius.motor.wavelength_m = 2 * M_PI * scene.motor.outer_radius_m / scene.motor.n_waves;
+  modal["modulus_factor_equivalent_outer_wavelength"] = beam_modulus_factor(at_outer_radius, omega_axi);
   modal["continuum_modulus_factor_equivalent"] = factor;
   modal["radial_profile_ratio"]        = axi.radial_profile_ratio;
   modal["pair_m_orthogonality"]        = free.m_orthogonality;

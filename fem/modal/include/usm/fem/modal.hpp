@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -149,6 +150,7 @@ struct AxisymmetricProblem
 struct AxisymmetricResult
 {
   std::vector<ModeInfo> modes;  ///< bending_score here: kinetic share of U_z; cos_share unused
+  std::vector<std::array<double, 3>> component_shares; ///< kinetic shares of U_r, U_theta, U_z per mode
   unsigned int operational = 0; ///< lowest mode whose U_z share exceeds 1/2
   std::vector<double> profile_r_m, profile_uz; ///< U_z on the top surface across the strip
   double radial_profile_ratio = 0; ///< max |U_z| / min |U_z| over the strip
