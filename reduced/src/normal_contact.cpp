@@ -363,19 +363,28 @@ void NormalContactModel::residual(const Eigen::VectorXd &y, const double moment,
 
 NormalSolution NormalContactModel::initial_guess(const double amplitude) const
 {
+  // A sinusoid w cos(k(x - x_c)) on the Winkler layer against a rigid rotor: the elastic half
+  // angle theta, and the crest position x_c from the first-harmonic balance in the crest frame,
+  //   (lambda/2) S w + P_cos = M L cos(k x_c),  (lambda/2) H w + P_sin = -M L sin(k x_c),
+  // where P_sin comes from the layer damping (d_z v_d g') and H from the stator loss.
   const int    N = basis_.harmonics();
-  const double k = basis_.wave_number(), lambda = wavelength();
+  const double k = basis_.wave_number(), lambda = wavelength(), half = 0.5 * lambda;
   NormalSolution s;
   s.A = s.B = s.C = s.D = Eigen::VectorXd::Zero(N);
   const double kappa = d_.p * lambda * k / (2.0 * d_.k_z * amplitude);
-  const double theta = winkler_half_angle(std::min(kappa, 0.95 * M_PI));
-  s.A(0) = amplitude;
-  s.b = s.c = theta / k;
-  s.w_r0 = amplitude * std::cos(theta);
-  const double c = s.c;
-  const double P1 = d_.k_z * amplitude * (c + std::sin(2 * k * c) / (2 * k) - std::cos(theta) * 2 * std::sin(k * c) / k);
+  const double theta = winkler_half_angle(std::min(kappa, 0.95 * M_PI)), c = theta / k;
+  const double p_cos = d_.k_z * amplitude * (c + std::sin(2 * theta) / (2 * k) - std::cos(theta) * 2 * std::sin(theta) / k);
+  const double p_sin = -damping_scale_ * d_.d_z * d_.v_d * amplitude * k * (c - std::sin(2 * theta) / (2 * k));
   const double S1 = scene_.motor.stator.foundation_n_m2 + d_.EI_s * std::pow(k, 4) - d_.rhoA_s * d_.v_w * d_.v_w * k * k;
-  s.moment_amplitude = (0.5 * lambda * S1 * amplitude + P1) / load_(TrigBasis::cos_index(1));
+  const double H1 = scene_.motor.stator.loss_factor / d_.omega_ref * d_.EI_s * d_.v_w * std::pow(k, 5);
+  const double X = half * S1 * amplitude + p_cos, Y = half * H1 * amplitude + p_sin;
+  const double kxc = std::atan2(-Y, X), xc = kxc / k;
+  s.A(0) = amplitude * std::cos(kxc);
+  s.B(0) = amplitude * std::sin(kxc);
+  s.b    = c - xc;
+  s.c    = c + xc;
+  s.w_r0 = amplitude * std::cos(theta);
+  s.moment_amplitude = std::hypot(X, Y) / load_(TrigBasis::cos_index(1));
   s.frequency_hz    = scene_.operating_point.frequency_hz;
   s.rotor_speed_m_s = scene_.operating_point.rotor_speed_m_s;
   return s;
