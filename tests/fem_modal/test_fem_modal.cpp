@@ -260,6 +260,65 @@ BOOST_AUTO_TEST_CASE(foundation_springs_give_the_exact_thickness_mode)
   }
 }
 
+BOOST_AUTO_TEST_CASE(point_layer_between_stator_and_flexible_rotor_gives_the_exact_thickness_mode)
+{
+  // Uniform in x, u_x = 0: two 1D bars (stator, rotor) through their heights, u = A cos(beta s) +
+  // B sin(beta s), beta = omega / c, c^2 = C / rho, C = E / (1 - nu^2), joined by the point layer
+  // k_z per unit length, on k_s (stator bottom) and k_r (rotor top). Stationarity of
+  // sum b C u'^2 / 2 + k_z [u_s(h_s) - u_r(0)]^2 / 2 + k_s u_s(0)^2 / 2 + k_r u_r(h_r)^2 / 2 gives
+  //   -b_s C_s u_s'(0) + k_s u_s(0) = 0,      b_s C_s u_s'(h_s) + k_z [u_s(h_s) - u_r(0)] = 0,
+  //   -b_r C_r u_r'(0) - k_z [u_s(h_s) - u_r(0)] = 0,   b_r C_r u_r'(h_r) + k_r u_r(h_r) = 0.
+  const usm::Scene scene = reference_scene();
+  PeriodicCellProblem p = periodic_cell_problem(scene, Partner::flexible);
+  p.layer_model = PeriodicCellProblem::LayerModel::foundation;
+  BOOST_REQUIRE(p.plane_stress);
+  const BodyMaterial &ms = p.stator, &mr = p.rotor;
+  const double Cs = ms.youngs_modulus_pa / (1 - ms.poisson_ratio * ms.poisson_ratio);
+  const double Cr = mr.youngs_modulus_pa / (1 - mr.poisson_ratio * mr.poisson_ratio);
+  const double hs = p.stator_height_m, hr = p.rotor_height_m, kz = p.layer_normal_stiffness_n_m2;
+  const double ks = p.stator_foundation_n_m2, kr = p.rotor_foundation_n_m2;
+  auto det = [&](const double omega) {
+    const double bs = omega / std::sqrt(Cs / ms.density_kg_m3), br = omega / std::sqrt(Cr / mr.density_kg_m3);
+    const double Ss = ms.width_m * Cs * bs, Sr = mr.width_m * Cr * br; // b C beta
+    // unknowns A_s, B_s, A_r, B_r
+    double a[4][4] = {
+      {ks, -Ss, 0, 0},
+      {-Ss * std::sin(bs * hs) + kz * std::cos(bs * hs), Ss * std::cos(bs * hs) + kz * std::sin(bs * hs), -kz, 0},
+      {-kz * std::cos(bs * hs), -kz * std::sin(bs * hs), kz, -Sr},
+      {0, 0, -Sr * std::sin(br * hr) + kr * std::cos(br * hr), Sr * std::cos(br * hr) + kr * std::sin(br * hr)}};
+    double d = 1; // Gaussian elimination with partial pivoting
+    for (int c = 0; c < 4; ++c)
+    {
+      int piv = c;
+      for (int r = c + 1; r < 4; ++r)
+        if (std::abs(a[r][c]) > std::abs(a[piv][c]))
+          piv = r;
+      if (piv != c)
+      {
+        std::swap(a[piv], a[c]);
+        d = -d;
+      }
+      d *= a[c][c];
+      for (int r = c + 1; r < 4; ++r)
+        for (int k = 3; k >= c; --k)
+          a[r][k] -= a[r][c] / a[c][c] * a[c][k];
+    }
+    return d;
+  };
+  // the rigid-body (lowest) root lies well below the first thickness resonance of either bar
+  const double omega = first_root(det, 1.0, 0.5 * M_PI * std::sqrt(Cr / mr.density_kg_m3) / hr, 20000);
+  const double exact = omega * omega;
+  p.solver.target_omega2 = 0.9 * exact;
+  const PeriodicCellResult r = solve_periodic_cell(p);
+  double nearest = r.modes[0].omega2;
+  for (const auto &m : r.modes)
+    if (std::abs(m.omega2 - exact) < std::abs(nearest - exact))
+      nearest = m.omega2;
+  BOOST_TEST_MESSAGE("stator-layer-rotor thickness mode " << std::sqrt(nearest) / (2 * M_PI) << " Hz, exact "
+                                                          << omega / (2 * M_PI) << " Hz");
+  BOOST_TEST(nearest / exact == 1.0, boost::test_tools::tolerance(1e-7));
+}
+
 BOOST_AUTO_TEST_CASE(contact_raises_the_frequency_monotonically_in_alpha)
 {
   // Bonding more nodes restricts the trial space, more springs add stiffness: by the min-max

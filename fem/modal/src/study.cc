@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 
@@ -159,8 +160,62 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
     f_calibrated = solve_periodic_cell(calibrated).frequency_symmetric_hz();
   }
 
+  // Convergence in h and p of the free stator and the axisymmetric stator: uniform refinements of
+  // the scene's meshes for degrees 1..3, errors against the finest degree-3 solution.
+  usm::progress("modal: convergence in h and p");
+  json convergence = json::array();
+  std::vector<usm::Table> conv_tables;
+  for (const int model : {0, 1})
+  {
+    usm::Table conv({"degree", "refinements", "dofs", "frequency_hz", "relative_error", "wall_time_s"});
+    std::vector<std::array<double, 4>> rows; // degree, refinements, dofs, frequency
+    std::vector<double> times;
+    for (unsigned int degree = 1; degree <= 3; ++degree)
+      for (unsigned int ref = 0; ref <= 2; ++ref)
+      {
+        if (model == 0)
+        {
+          PeriodicCellProblem q = periodic_cell_problem(scene, Partner::none);
+          q.degree = degree;
+          q.refinements = ref;
+          const PeriodicCellResult r = solve_periodic_cell(q);
+          rows.push_back({{double(degree), double(ref), double(r.n_dofs), r.frequency_symmetric_hz()}});
+          times.push_back(r.wall_time_s);
+        }
+        else
+        {
+          AxisymmetricProblem q = axi_problem;
+          q.degree = degree;
+          q.refinements = ref;
+          const AxisymmetricResult r = solve_axisymmetric(q);
+          rows.push_back({{double(degree), double(ref), double(r.n_dofs), r.frequency_hz()}});
+          times.push_back(r.wall_time_s);
+        }
+      }
+    const double reference = rows.back()[3];
+    json entries = json::array();
+    for (std::size_t i = 0; i < rows.size(); ++i)
+    {
+      const double error = std::abs(rows[i][3] / reference - 1);
+      conv.add({rows[i][0], rows[i][1], rows[i][2], rows[i][3], error, times[i]});
+      json e = {{"degree", int(rows[i][0])}, {"refinements", int(rows[i][1])}, {"dofs", int(rows[i][2])},
+                {"frequency_hz", rows[i][3]}, {"wall_time_s", times[i]}};
+      if (i + 1 < rows.size())
+        e["relative_error"] = error;
+      // observed order in h of the frequency error (degree 3, refinement 1: against its own
+      // refinement, an estimate only)
+      if (rows[i][1] >= 1 && i + 1 < rows.size())
+        e["observed_rate"] = std::log2(std::abs(rows[i - 1][3] / reference - 1) / error);
+      entries.push_back(e);
+    }
+    convergence.push_back({{"model", model == 0 ? "free_stator" : "axisymmetric"}, {"resolutions", entries}});
+    conv_tables.push_back(conv);
+  }
+
   if (writer)
   {
+    usm::write_csv(path_in(out_dir, "modal_convergence_free_stator.csv"), conv_tables[0]);
+    usm::write_csv(path_in(out_dir, "modal_convergence_axisymmetric.csv"), conv_tables[1]);
     usm::write_csv(path_in(out_dir, "f_alpha.csv"), curve);
     usm::Table profile({"r_m", "u_z"});
     for (std::size_t i = 0; i < axi.profile_r_m.size(); ++i)
@@ -199,6 +254,7 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
     {"axisymmetric_harmonic", axi_problem.harmonic}, {"axisymmetric_degree", axi_problem.degree},
     {"axisymmetric_cells", {axi_problem.radial_cells, axi_problem.strip_cells, axi_problem.height_cells}},
     {"axisymmetric_clamped_at_inner_radius", axi_problem.clamp_inner}};
+  modal["convergence"] = convergence;
   modal["wall_time_s"] = timer.wall_time();
   return modal;
 }
