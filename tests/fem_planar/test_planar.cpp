@@ -235,3 +235,35 @@ BOOST_AUTO_TEST_CASE(unsupported_scenes_are_refused)
   j["models"]["fem"]["cells_per_wavelength"] = 66; // square wave needs cells at +-lambda/4
   BOOST_CHECK_THROW(usm::fem::solve_normal_contact(scene_from(j), quiet()), std::runtime_error);
 }
+
+// Stage 2, continuum layer with penalty contact: the global response (rotor mean position) does
+// not depend on eps_N once it is large (the penalty acts in series with the layer: error ~ 1/eps),
+// and a thin, Poisson-free layer gives the point foundation's value (formulation §7, item 2).
+BOOST_AUTO_TEST_CASE(continuum_layer_penalty_independence)
+{
+  auto base = [](const std::string &layer_model, double penalty) {
+    json j = slender_stiff(40, 64);
+    j["motor"]["layer"]["loss_tangent"]          = 0.0;
+    j["motor"]["layer"]["poisson_ratio"]         = 0.0;
+    j["models"]["fem"]["layer_model"]            = layer_model;
+    j["models"]["fem"]["normal_penalty_factor"]  = penalty;
+    j["models"]["fem"]["max_iterations"]         = 60;
+    return scene_from(j);
+  };
+  const auto f = usm::fem::solve_normal_contact(base("foundation", 1.0), quiet());
+  BOOST_REQUIRE(f.converged);
+  std::vector<double> dev;
+  for (double eps : {10.0, 100.0, 1000.0})
+  {
+    const auto r = usm::fem::solve_normal_contact(base("continuum", eps), quiet());
+    BOOST_REQUIRE(r.converged);
+    dev.push_back(std::abs(r.rotor_mean_m - f.rotor_mean_m) / std::abs(f.rotor_mean_m));
+    BOOST_TEST_MESSAGE("eps_N = " << eps << " k_z: rotor mean " << r.rotor_mean_m << " (foundation "
+                                  << f.rotor_mean_m << "), c " << r.c_m << " (foundation " << f.c_m << "), zones "
+                                  << r.zones.size() << ", Newton " << r.iterations);
+    BOOST_TEST(std::abs(r.normal_force_integral_n - f.normal_force_integral_n) < 1e-6 * f.normal_force_integral_n);
+  }
+  for (std::size_t i = 1; i < dev.size(); ++i)
+    BOOST_TEST(dev[i - 1] / dev[i] > 5.0); // ~1/eps
+  BOOST_TEST(dev.back() < 1e-3);
+}

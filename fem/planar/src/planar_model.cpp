@@ -186,6 +186,7 @@ private:
   double k_z_eff = 0, d_z_eff = 0, penalty = 0, kappa_x = 0, kappa_A = 0, preload_total = 0;
   double A1 = 0, B1 = 0;
   double residual_scale = 1;
+  std::vector<bool> stator_dof; ///< dof belongs to the stator (per-body convergence measure)
 
   NormalContactResult result;
   double t_assemble = 0, t_solve = 0;
@@ -339,6 +340,17 @@ void PlanarModel::setup_system()
   i_M     = n_dofs + 2;
   n_total = n_dofs + 3;
 
+  stator_dof.assign(n_dofs, false);
+  {
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->material_id() == stator_id)
+      {
+        cell->get_dof_indices(dofs);
+        for (auto i : dofs)
+          stator_dof[i] = true;
+      }
+  }
   constraints.clear();
   {
     std::vector<GridTools::PeriodicFacePair<DoFHandler<2>::cell_iterator>> pairs;
@@ -714,22 +726,29 @@ bool PlanarModel::newton(const std::string &stage)
   const double tol    = scene.fem->tolerance;
   assemble(true);
   double r0 = residual.l2_norm();
-  auto scale = [&]() {
-    // forces of the problem: the preload over a wavelength and the excitation's nodal loads
-    // the preload over a wavelength, plus a floor for the round-off of the stator's internal
-    // forces (E b times the amplitude), which dominates for very stiff stators
-    // (E b |u|_max, times 1e-3: the tolerance then asks for 1e-13 of the internal forces)
-    double u_max = 0;
-    for (types::global_dof_index i = 0; i < n_dofs; ++i)
-      u_max = std::max(u_max, std::abs(solution(i)));
-    return preload_total + 1e-3 * kappa_A * u_max;
+  // Convergence measure: the residual of each body relative to its own force scale, the preload
+  // over a wavelength plus a round-off floor 1e-3 (E b) |u|_max of that body (so the tolerance
+  // asks for ~1e-13 of its internal forces; this matters for very stiff stators). The rotor's
+  // equilibrium, eq. (26), is checked on its own against p lambda.
+  auto measure = [&]() {
+    double r2[2] = {0, 0}, u_max[2] = {0, 0};
+    for (types::global_dof_index i = 0; i < n_total; ++i)
+    {
+      const int b = i < n_dofs ? (stator_dof[i] ? 0 : 1) : (i == i_wr ? 1 : 0);
+      r2[b] += residual(i) * residual(i);
+      if (i < n_dofs)
+        u_max[b] = std::max(u_max[b], std::abs(solution(i)));
+    }
+    const double es = kappa_A, el = scene.motor.layer.youngs_modulus_pa * scene.motor.contact_width_m;
+    residual_scale = preload_total + 1e-3 * es * u_max[0];
+    double rel = std::max(std::sqrt(r2[0]) / residual_scale, std::sqrt(r2[1]) / (preload_total + 1e-3 * el * u_max[1]));
+    if (contact_on)
+      rel = std::max(rel, std::abs(residual(i_wr)) / preload_total);
+    return rel;
   };
   for (int it = 0; it < max_it; ++it)
   {
-    residual_scale = scale();
-    // the rotor's equilibrium (eq. 26) is checked on its own: its round-off is that of the
-    // contact forces only, so p lambda is its scale
-    const double rel = std::max(r0 / residual_scale, contact_on ? std::abs(residual(i_wr)) / preload_total : 0.0);
+    const double rel = measure();
     result.residual_history.push_back(rel);
     if (opts.verbose)
       std::cerr << fmt::format("  [{}] Newton {:2d}: |R|/R_ref = {:.3e}\n", stage, it, rel);
@@ -763,7 +782,7 @@ bool PlanarModel::newton(const std::string &stage)
       solution.add(step, delta);
       assemble(false);
       r_new = residual.l2_norm();
-      if (r_new < (1 - 1e-4 * step) * r0 || r_new / residual_scale < tol)
+      if (r_new < (1 - 1e-4 * step) * r0 || measure() < tol)
         break;
       step *= 0.5;
     }
@@ -772,8 +791,7 @@ bool PlanarModel::newton(const std::string &stage)
     assemble(true);
     r0 = residual.l2_norm();
   }
-  residual_scale = scale();
-  const double rel = std::max(r0 / residual_scale, contact_on ? std::abs(residual(i_wr)) / preload_total : 0.0);
+  const double rel = measure();
   result.residual_history.push_back(rel);
   return rel < tol;
 }
