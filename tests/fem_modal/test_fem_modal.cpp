@@ -391,6 +391,25 @@ BOOST_AUTO_TEST_CASE(axisymmetric_rigid_body_modes_of_harmonic_one)
   }
 }
 
+BOOST_AUTO_TEST_CASE(tooth_ring_without_hoop_stiffness_softens_the_stator)
+{
+  // Same total height: a taller ring of hoop-free teeth leaves a thinner base plate, and removing
+  // the hoop stiffness of the teeth (the only difference from a solid ring of the same
+  // material) cannot stiffen the section: the frequency falls with the tooth height.
+  AxisymmetricProblem p = axisymmetric_problem(reference_scene());
+  double previous = solve_axisymmetric(p).frequency_hz();
+  for (const double fraction : {0.2, 0.4, 0.6})
+  {
+    p.tooth_height_m = fraction * p.height_m;
+    const AxisymmetricResult r = solve_axisymmetric(p);
+    BOOST_TEST(r.frequency_hz() < previous);
+    BOOST_TEST(r.modes[r.operational].residual < 1e-8);
+    previous = r.frequency_hz();
+  }
+  p.tooth_fill = 0;
+  BOOST_CHECK_THROW(solve_axisymmetric(p), std::exception);
+}
+
 BOOST_AUTO_TEST_CASE(eigensolver_failures_are_clear_errors)
 {
   PeriodicCellProblem p = free_strip(3.3e10, 0.34, true);

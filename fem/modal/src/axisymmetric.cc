@@ -42,6 +42,7 @@ namespace
 using namespace dealii;
 
 constexpr types::boundary_id inner_id = 1, top_id = 4;
+constexpr types::material_id tooth_material_id = 2;
 
 class AxisymmetricStator
 {
@@ -53,6 +54,10 @@ public:
                 ExcMessage("axisymmetric stator: need 0 < r_i < r_a and h > 0"));
     AssertThrow(p.contact_width_m < p.outer_radius_m - p.inner_radius_m,
                 ExcMessage("axisymmetric stator: the contact strip is wider than the annulus"));
+    AssertThrow(p.tooth_height_m == 0 || (p.contact_width_m > 0 && p.tooth_height_m < p.height_m &&
+                                          p.tooth_fill > 0 && p.tooth_fill <= 1),
+                ExcMessage("axisymmetric stator: a tooth ring needs the strip width, 0 < h_t < h, "
+                           "0 < fill <= 1"));
   }
 
   AxisymmetricResult run(const std::string &vtu_file);
@@ -93,7 +98,8 @@ void AxisymmetricStator::make_grid()
   const std::string file = generate_mesh(
     "annulus_rz.geo", {{"ri", p.inner_radius_m}, {"ra", p.outer_radius_m}, {"h", p.height_m}, {"s", s},
                        {"n1", double(p.radial_cells)}, {"n2", double(p.strip_cells)},
-                       {"nz", double(p.height_cells)}, {"g", p.radial_grading}});
+                       {"nz", double(p.height_cells)}, {"g", p.radial_grading},
+                       {"ht", p.tooth_height_m}, {"nt", double(p.tooth_cells)}});
   GridIn<2> grid_in;
   grid_in.attach_triangulation(triangulation);
   std::ifstream in(file);
@@ -128,8 +134,26 @@ void AxisymmetricStator::assemble_system()
   // B rows: eps_rr, eps_tt, eps_zz, gamma_rz, gamma_rt, gamma_tz
   std::vector<std::array<double, 6>> B(dofs_per_cell);
 
+  // Elasticity in the order (eps_rr, eps_tt, eps_zz, gamma_rz, gamma_rt, gamma_tz). Solid: isotropic.
+  // Tooth ring: sigma_tt = 0 (slots interrupt the hoop direction), leaving plane stress in
+  // (rr, zz), and every term and the density times the fill factor.
+  FullMatrix<double> D_solid(6, 6), D_tooth(6, 6);
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    for (unsigned int b = 0; b < 3; ++b)
+      D_solid(a, b) = lambda + (a == b ? 2 * mu : 0.0);
+    D_solid(a + 3, a + 3) = mu;
+    D_tooth(a + 3, a + 3) = p.tooth_fill * mu;
+  }
+  const double Ep = p.tooth_fill * E / (1 - nu * nu);
+  D_tooth(0, 0) = D_tooth(2, 2) = Ep;
+  D_tooth(0, 2) = D_tooth(2, 0) = Ep * nu;
+
   for (const auto &cell : dof_handler.active_cell_iterators())
   {
+    const bool tooth = cell->material_id() == tooth_material_id;
+    const FullMatrix<double> &D = tooth ? D_tooth : D_solid;
+    const double rho = tooth ? p.tooth_fill * p.density_kg_m3 : p.density_kg_m3;
     fe_values.reinit(cell);
     cell_K = 0;
     cell_M = 0;
@@ -152,17 +176,19 @@ void AxisymmetricStator::assemble_system()
       }
       for (unsigned int i = 0; i < dofs_per_cell; ++i)
       {
-        const auto &a = B[i];
-        const double tr_a = a[0] + a[1] + a[2];
+        std::array<double, 6> Da{{0, 0, 0, 0, 0, 0}}; // D B_i
+        for (unsigned int a = 0; a < 6; ++a)
+          for (unsigned int b = 0; b < 6; ++b)
+            Da[a] += D(a, b) * B[i][b];
         const unsigned int ci = fe.system_to_component_index(i).first;
         for (unsigned int j = 0; j < dofs_per_cell; ++j)
         {
-          const auto &b = B[j];
-          const double tr_b = b[0] + b[1] + b[2];
-          cell_K(i, j) += (lambda * tr_a * tr_b + 2 * mu * (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) +
-                           mu * (a[3] * b[3] + a[4] * b[4] + a[5] * b[5])) * w;
+          double e = 0;
+          for (unsigned int a = 0; a < 6; ++a)
+            e += Da[a] * B[j][a];
+          cell_K(i, j) += e * w;
           if (ci == fe.system_to_component_index(j).first)
-            cell_M(i, j) += p.density_kg_m3 * fe_values.shape_value(i, q) * fe_values.shape_value(j, q) * w;
+            cell_M(i, j) += rho * fe_values.shape_value(i, q) * fe_values.shape_value(j, q) * w;
         }
       }
     }
@@ -199,7 +225,7 @@ AxisymmetricResult AxisymmetricStator::solve()
       phi[i] = pairs.vectors[m][i];
     constraints.distribute(phi);
     std::array<double, 3> t_c{{0, 0, 0}};
-    double t = 0;
+    double t = 0, t_base = 0, t_base_z = 0; // the base (solid) part decides what bends
     for (const auto &cell : dof_handler.active_cell_iterators())
     {
       fe_values.reinit(cell);
@@ -210,12 +236,17 @@ AxisymmetricResult AxisymmetricStator::solve()
         for (unsigned int c = 0; c < 3; ++c)
           t_c[c] += u_q[q][c] * u_q[q][c] * w;
         t += u_q[q].norm_sqr() * w;
+        if (cell->material_id() != tooth_material_id)
+        {
+          t_base += u_q[q].norm_sqr() * w;
+          t_base_z += u_q[q][2] * u_q[q][2] * w;
+        }
       }
     }
     ModeInfo info;
     info.omega2        = pairs.omega2[m];
     info.frequency_hz  = std::sqrt(std::max(info.omega2, 0.0)) / (2 * M_PI);
-    info.bending_score = t_c[2] / t;
+    info.bending_score = t_base_z / t_base;
     info.cos_share     = 0;
     info.residual      = pairs.residuals[m];
     if (!found && info.bending_score > 0.5 && info.omega2 > 1e-6 * scale)
@@ -229,7 +260,7 @@ AxisymmetricResult AxisymmetricStator::solve()
   }
   if (!found)
     throw EigenSolverError(fmt::format("axisymmetric stator: none of the {} lowest eigenpairs of harmonic "
-                                       "n = {} is a bending mode (U_z share > 1/2)",
+                                       "n = {} is a bending mode (U_z share of the base > 1/2)",
                                        pairs.omega2.size(), p.harmonic));
 
   // U_z on the top surface across the contact strip [r_a - s, r_a] (formulation.md §6).

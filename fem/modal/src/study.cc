@@ -149,6 +149,37 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
   const AxisymmetricResult  axi = solve_axisymmetric(axi_problem, file("mode_axisymmetric.vtu"));
   const double omega_axi = 2 * M_PI * axi.frequency_hz();
 
+  // Tooth ring (Table 1 gives no tooth geometry): teeth over the contact strip, slotted, without
+  // hoop stiffness, full volume fraction; frequency versus tooth height at the same total height,
+  // and the tooth height that brings the operational frequency to the reference frequency.
+  usm::progress("modal: tooth ring");
+  auto with_teeth = [&](const double tooth_height) {
+    AxisymmetricProblem q = axi_problem;
+    q.tooth_height_m = tooth_height;
+    return solve_axisymmetric(q);
+  };
+  json teeth = json::array();
+  for (const double fraction : {0.25, 0.5, 0.75})
+  {
+    const AxisymmetricResult r = with_teeth(fraction * axi_problem.height_m);
+    teeth.push_back({{"tooth_height_m", fraction * axi_problem.height_m}, {"frequency_hz", r.frequency_hz()},
+                     {"radial_profile_ratio", r.radial_profile_ratio}});
+  }
+  const double f_target = scene.motor.reference_frequency_hz;
+  json tooth_height_for_reference = nullptr;
+  {
+    double lo = 0, hi = 0.9 * axi_problem.height_m;
+    if (axi.frequency_hz() > f_target && with_teeth(hi).frequency_hz() < f_target)
+    {
+      while (hi - lo > 1e-4 * axi_problem.height_m)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (with_teeth(mid).frequency_hz() > f_target ? lo : hi) = mid;
+      }
+      tooth_height_for_reference = 0.5 * (lo + hi);
+    }
+  }
+
   // The modulus factor that makes the 2D continuum cell (not the beam) match: omega^2 scales with
   // E up to the foundation, so two fixed-point steps suffice.
   PeriodicCellProblem calibrated = periodic_cell_problem(scene, Partner::none);
@@ -242,6 +273,10 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
   modal["modulus_factor_equivalent_outer_wavelength"] = beam_modulus_factor(at_outer_radius, omega_axi);
   modal["continuum_modulus_factor_equivalent"] = factor;
   modal["radial_profile_ratio"]        = axi.radial_profile_ratio;
+  modal["tooth_ring"] = {{"model", "teeth over [r_a - s, r_a], slotted (sigma_theta = 0), fill 1"},
+                         {"samples", teeth},
+                         {"reference_frequency_hz", f_target},
+                         {"tooth_height_for_reference_frequency_m", tooth_height_for_reference}};
   modal["pair_m_orthogonality"]        = free.m_orthogonality;
   modal["pair_splitting_free_hz"]      = std::abs(free.frequency_symmetric_hz() - free.frequency_antisymmetric_hz());
   modal["dofs"] = {{"free", free.n_dofs}, {"full_contact_rigid", rigid.n_dofs},

@@ -138,6 +138,12 @@ struct AxisymmetricProblem
   unsigned int harmonic            = 11;
   bool         clamp_inner         = true; ///< clamp all components at r = r_i
   double       contact_width_m     = 0.0;  ///< strip [r_a - s, r_a] for the radial profile; 0: none
+  /// Optional ring of teeth [r_a - s, r_a] x [h - h_t, h] on a base plate of height h - h_t
+  /// (0: solid section). Slotted teeth homogenised without hoop stiffness: sigma_theta = 0 is
+  /// condensed out, the other terms and the mass are scaled by the material's volume fraction.
+  double       tooth_height_m      = 0.0;
+  double       tooth_fill          = 1.0;
+  unsigned int tooth_cells         = 2;
   unsigned int degree              = 2;
   unsigned int radial_cells        = 16;   ///< over [r_i, r_a - s]
   unsigned int strip_cells         = 4;    ///< over the strip
@@ -149,9 +155,9 @@ struct AxisymmetricProblem
 
 struct AxisymmetricResult
 {
-  std::vector<ModeInfo> modes;  ///< bending_score here: kinetic share of U_z; cos_share unused
+  std::vector<ModeInfo> modes;  ///< bending_score: U_z share of |U|^2 r in the base (solid part); cos_share unused
   std::vector<std::array<double, 3>> component_shares; ///< kinetic shares of U_r, U_theta, U_z per mode
-  unsigned int operational = 0; ///< lowest mode whose U_z share exceeds 1/2
+  unsigned int operational = 0; ///< lowest mode whose U_z share in the base exceeds 1/2
   std::vector<double> profile_r_m, profile_uz; ///< U_z on the top surface across the strip
   double radial_profile_ratio = 0; ///< max |U_z| / min |U_z| over the strip
   unsigned int n_dofs = 0;
