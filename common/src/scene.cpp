@@ -256,6 +256,13 @@ StudySettings read_studies(Reader &r)
       r.integer(st + "convergence.reference_harmonics", 2, 8192, 128)};
   if (r.section(st + "modal"))
     s.modal = StudySettings::Modal{r.integer(st + "modal.n_eigenvalues", 1, 1000, 4)};
+  s.assumption_audit = r.section(st + "assumption_audit");
+  s.stability        = r.section(st + "stability");
+  if (r.section(st + "fem_convergence"))
+    s.fem_convergence = StudySettings::FemConvergence{
+      r.integers(st + "fem_convergence.cells_per_wavelength", 4, 1 << 16, {32, 64, 128, 256, 512}),
+      r.integers(st + "fem_convergence.degrees", 1, 6, {1, 2}),
+      r.numbers(st + "fem_convergence.penalty_factors", 1e-3, 1e12, {10, 100, 1e3, 1e4, 1e5, 1e6})};
   return s;
 }
 
@@ -375,6 +382,9 @@ std::vector<std::string> StudySettings::names() const
   if (speed_force_families) n.push_back("speed_force_families");
   if (convergence) n.push_back("convergence");
   if (modal) n.push_back("modal");
+  if (assumption_audit) n.push_back("assumption_audit");
+  if (stability) n.push_back("stability");
+  if (fem_convergence) n.push_back("fem_convergence");
   return n;
 }
 
@@ -456,6 +466,9 @@ void restrict_to_study(Scene &scene, const std::string &study)
   if (study == "speed_force_families") only.speed_force_families = s.speed_force_families;
   if (study == "convergence") only.convergence = s.convergence;
   if (study == "modal") only.modal = s.modal;
+  if (study == "assumption_audit") only.assumption_audit = true;
+  if (study == "stability") only.stability = true;
+  if (study == "fem_convergence") only.fem_convergence = s.fem_convergence;
   scene.studies = only;
 }
 } // namespace usm

@@ -154,6 +154,13 @@ struct StudySettings
   {
     int n_eigenvalues;
   };
+  /// Harness only: FE convergence in h and p, and in the penalty parameter.
+  struct FemConvergence
+  {
+    std::vector<int>    cells_per_wavelength;
+    std::vector<int>    degrees;
+    std::vector<double> penalty_factors;
+  };
 
   bool                              normal_contact = false;
   bool                              reference_state = false;
@@ -166,6 +173,9 @@ struct StudySettings
   std::optional<SpeedForceFamilies> speed_force_families;
   std::optional<Convergence>        convergence;
   std::optional<Modal>              modal;
+  bool                              assumption_audit = false; ///< harness: formulation §7
+  bool                              stability = false;        ///< harness: stiff and extreme cases
+  std::optional<FemConvergence>     fem_convergence;          ///< harness
 
   std::vector<std::string> names() const;
 };

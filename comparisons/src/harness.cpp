@@ -1,0 +1,624 @@
+#include <usm/compare/harness.hpp>
+#include <usm/reduced/studies.hpp>
+#include <usm/results.hpp>
+
+#ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/planar.hpp>
+#endif
+#ifdef USM_HAVE_FEM_MODAL
+#include <usm/fem/modal.hpp>
+#endif
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <cmath>
+#include <functional>
+
+namespace usm::compare
+{
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace
+{
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double get(const json &j, const std::string &pointer)
+{
+  const json::json_pointer p(pointer);
+  if (!j.contains(p) || !j.at(p).is_number())
+    return NAN;
+  return j.at(p).get<double>();
+}
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+double rel(double a, double b) { return (std::isfinite(a) && std::isfinite(b) && b != 0) ? (a - b) / std::abs(b) : NAN; }
+
+Scene with(const Scene &base, const std::function<void(Scene &)> &change)
+{
+  Scene s = base;
+  change(s);
+  return s;
+}
+
+/// One row of the summary table: quantity | paper | reduced | FE.
+json row(const std::string &quantity, const std::string &unit, double paper, double reduced, double fem,
+         const std::string &note = "")
+{
+  json r{{"quantity", quantity}, {"unit", unit}, {"paper", num(paper)}, {"reduced", num(reduced)}, {"fem", num(fem)}, {"note", note}};
+  const double d_red = rel(reduced, paper), d_fem = rel(fem, std::isfinite(reduced) ? reduced : paper);
+  r["reduced_vs_paper"] = num(d_red);
+  r["fem_vs_reduced"]   = num(std::isfinite(reduced) ? d_fem : NAN);
+  r["fem_vs_paper"]     = num(std::isfinite(reduced) ? rel(fem, paper) : d_fem);
+  r["verdict_reduced_vs_paper"] = std::isfinite(d_red) ? json(verdict(d_red)) : json(nullptr);
+  r["verdict_fem_vs_reduced"]   = std::isfinite(reduced) && std::isfinite(d_fem) ? json(verdict(d_fem)) : json(nullptr);
+  return r;
+}
+
+struct ReducedPoint
+{
+  bool   converged = false;
+  std::string error;
+  double alpha = NAN, b = NAN, c = NAN, amplitude_peak = NAN, moment = NAN, condition = NAN;
+  int    iterations = 0;
+  double stall = NAN, no_load = NAN, relaxation = NAN;
+  double time = 0;
+};
+
+/// Normal state (+ speed-force if asked) of the reduced model, with a conditioning estimate of
+/// the Newton matrix at the solution (2-norm condition number of the scaled Jacobian).
+ReducedPoint reduced_point(const Scene &scene, const bool speed_force, const int harmonics)
+{
+  ReducedPoint p;
+  const auto   t0 = Clock::now();
+  try
+  {
+    reduced::NormalContactModel   m(scene, harmonics);
+    const reduced::NormalSolution s = m.solve();
+    p.alpha = s.alpha(scene.motor.wavelength_m);
+    p.b = s.b;
+    p.c = s.c;
+    p.moment = s.moment_amplitude;
+    p.iterations = s.iterations;
+    p.relaxation = m.relaxation_residual(s);
+    if (!s.full_contact)
+    {
+      Eigen::VectorXd r;
+      Eigen::MatrixXd J;
+      m.residual(m.pack(s), s.moment_amplitude, 2 * M_PI * scene.operating_point.frequency_hz, r, &J, nullptr);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+      const auto sv = svd.singularValues();
+      p.condition = sv(0) / sv(sv.size() - 1);
+      if (speed_force)
+      {
+        const reduced::SpeedForceCurve c = reduced::speed_force_curve(scene, harmonics, 5, 1.0);
+        p.stall   = c.stall_force_n;
+        p.no_load = c.no_load_speed_m_s;
+      }
+    }
+    p.converged = true;
+  }
+  catch (const std::exception &e)
+  {
+    p.error = e.what();
+  }
+  p.time = seconds_since(t0);
+  return p;
+}
+
+json point_json(const ReducedPoint &p)
+{
+  return json{{"converged", p.converged}, {"error", p.error},        {"alpha", num(p.alpha)},
+              {"b_m", num(p.b)},          {"c_m", num(p.c)},         {"newton_iterations", p.iterations},
+              {"condition_number", num(p.condition)}, {"stall_force_n", num(p.stall)},
+              {"no_load_speed_m_s", num(p.no_load)},  {"wall_time_s", p.time}};
+}
+
+#ifdef USM_HAVE_FEM_PLANAR
+json fem_normal_json(const fem::NormalContactResult &r)
+{
+  return json{{"converged", r.converged},   {"failure", r.failure},         {"b_m", r.b_m},
+              {"c_m", r.c_m},               {"alpha", r.alpha},             {"stator_amplitude_m", r.stator_amplitude_m},
+              {"stator_peak_m", r.stator_peak_m}, {"rotor_mean_m", r.rotor_mean_m},
+              {"moment_amplitude_n", r.moment_amplitude_n}, {"iterations", r.iterations},
+              {"n_dofs", r.n_dofs},         {"wall_time_s", r.wall_time_s}, {"w_s_at_c_m", r.w_s_at_c_m}};
+}
+
+fem::NormalContactResult fem_normal(const Scene &scene, const std::string &vtu = "")
+{
+  fem::SolveOptions o;
+  o.vtu_file = vtu;
+  o.verbose  = false;
+  return fem::solve_normal_contact(scene, o);
+}
+#endif
+
+class SceneRun
+{
+public:
+  SceneRun(const Scene &scene, const Options &o) : scene_(scene), o_(o) {}
+
+  json run()
+  {
+    const auto t0 = Clock::now();
+    json out{{"scene", scene_.name}, {"source", scene_.source_file}, {"inputs", json::parse(scene_.resolved_json)}};
+    json models = json::object();
+    if (scene_.reduced)
+    {
+      say("reduced model: all studies of the scene");
+      reduced_ = reduced::run_reduced_studies(scene_, o_.out_dir + "/reduced", o_.show_progress);
+      reduced_["inputs"] = out["inputs"];
+      write_json(o_.out_dir + "/reduced/summary.json", reduced_);
+      models["reduced"] = reduced_;
+    }
+    if (scene_.fem)
+    {
+      fem_ = run_fem();
+      models["fem"] = fem_;
+    }
+    out["models"] = models;
+    out["comparison"] = comparison_rows();
+    if (scene_.studies.assumption_audit)
+      out["assumption_audit"] = audit();
+    if (scene_.studies.fem_convergence)
+      out["convergence_and_cost"] = convergence_and_cost();
+    if (scene_.studies.stability)
+      out["stability"] = stability();
+    out["wall_time_s"] = seconds_since(t0);
+    bool ok = true;
+    for (auto &[name, m] : models.items())
+      ok = ok && m.value("converged", false);
+    out["converged"] = ok;
+    return out;
+  }
+
+private:
+  void say(const std::string &m) const
+  {
+    if (o_.show_progress)
+      progress(fmt::format("compare [{}]: {}", scene_.name, m));
+  }
+
+  json run_fem()
+  {
+    json f{{"model", "fem"}, {"converged", true}};
+    std::filesystem::create_directories(o_.out_dir + "/fem");
+    const Capabilities cap = capabilities();
+    if (scene_.studies.normal_contact)
+    {
+#ifdef USM_HAVE_FEM_PLANAR
+      say("FE planar model: normal contact");
+      const auto r = fem_normal(scene_, o_.out_dir + "/fem/normal_contact.vtu");
+      f["normal_contact"] = fem_normal_json(r);
+      f["converged"] = r.converged;
+      if (r.converged)
+      {
+        Table t({"x_m", "normal_force_n_m", "compression_m", "stator_top_m"});
+        for (const auto &s : r.samples)
+          t.add({s[0], s[1], s[2], s[3]});
+        write_csv(o_.out_dir + "/fem/normal_force.csv", t);
+        fem_samples_ = t;
+      }
+#else
+      f["normal_contact"] = {{"converged", false}, {"error", "this build has no FE planar model"}};
+#endif
+    }
+    if (scene_.studies.modal)
+    {
+#ifdef USM_HAVE_FEM_MODAL
+      say("FE modal analyses (periodic cell, axisymmetric)");
+      try
+      {
+        f["modal"] = fem::run_modal_study(scene_, o_.out_dir + "/fem_modal");
+      }
+      catch (const std::exception &e)
+      {
+        f["modal"] = {{"converged", false}, {"error", e.what()}};
+        f["converged"] = false;
+      }
+#else
+      f["modal"] = {{"converged", false}, {"error", "this build has no FE modal model"}};
+#endif
+    }
+    for (const char *s : {"speed_force", "resonance"})
+      if ((std::string(s) == "speed_force" && scene_.studies.speed_force) || (std::string(s) == "resonance" && scene_.studies.resonance))
+        f[s] = {{"run", false}, {"reason", "not implemented in the FE model yet (issue 3, stages 3-4)"}};
+    (void)cap;
+    return f;
+  }
+
+  json comparison_rows()
+  {
+    json rows = json::array();
+    const json &r = reduced_;
+    const json &f = fem_;
+    const double lambda = scene_.motor.wavelength_m;
+    rows.push_back(row("c* (App. B reference state)", "mm", 3.25, 1e3 * get(r, "/reference_state/c_star_m"), NAN,
+                       "rigid rotor, d = 0, 2 um"));
+    rows.push_back(row("w_s(c*)", "um", 1.75, 1e6 * get(r, "/reference_state/w_s_at_c_star_m"), NAN));
+    rows.push_back(row("[v_r] by eq. (B1)", "m/s", 0.47, get(r, "/reference_state/v_r_ref_m_s"), NAN));
+    rows.push_back(row("pure-stick no-load speed (derived)", "m/s", 0.47, get(r, "/reference_state/v_r_pure_stick_m_s"), NAN,
+                       "eq. (B1) re-derived: h_s v_w |w_s'(c)| / (2c)"));
+    rows.push_back(row("stall force (reference state)", "N", 0.1 * scene_.motor.axial_force_n,
+                       get(r, "/reference_state/stall_force_n"), NAN));
+    rows.push_back(row("f(alpha = 0), free stator", "kHz", 42.0, 1e-3 * get(r, "/reference_state/f_free_hz"),
+                       1e-3 * get(f, "/modal/f_free_hz"), "reduced: beam; FE: periodic cell, 2D continuum"));
+    rows.push_back(row("f(alpha = 1), full contact, rigid rotor", "kHz", 48.0,
+                       1e-3 * get(r, "/reference_state/f_full_contact_rigid_hz"), 1e-3 * get(f, "/modal/f_full_contact_hz")));
+    rows.push_back(row("f(alpha = 1), full contact, flexible rotor", "kHz", 48.0,
+                       1e-3 * get(r, "/reference_state/f_full_contact_flexible_hz/0"),
+                       1e-3 * get(f, "/modal/f_full_contact_flexible_hz")));
+    rows.push_back(row("f axisymmetric stator, n = n_w", "kHz", 42.0, NAN, 1e-3 * get(f, "/modal/f_axisymmetric_hz"),
+                       "real radii, clamped at r_i"));
+    rows.push_back(row("contact fraction alpha (operating point)", "-", NAN, get(r, "/normal_contact/alpha"),
+                       get(f, "/normal_contact/alpha")));
+    rows.push_back(row("contact end b", "mm", NAN, 1e3 * get(r, "/normal_contact/b_m"), 1e3 * get(f, "/normal_contact/b_m")));
+    rows.push_back(row("contact begin c", "mm", NAN, 1e3 * get(r, "/normal_contact/c_m"), 1e3 * get(f, "/normal_contact/c_m")));
+    rows.push_back(row("moment amplitude for the target amplitude", "N m", NAN, get(r, "/normal_contact/moment_amplitude_n"),
+                       get(f, "/normal_contact/moment_amplitude_n"), "distance from the stator resonance"));
+    rows.push_back(row("stall force (operating point)", "N", 0.1 * scene_.motor.axial_force_n, get(r, "/speed_force/stall_force_n"), NAN,
+                       "FE: tangential contact not implemented yet"));
+    rows.push_back(row("no-load speed (operating point)", "m/s", -0.47, get(r, "/speed_force/no_load_speed_m_s"), NAN,
+                       "paper: v_r/[v_r] ~ -1 at no load"));
+    rows.push_back(row("sweep-down jump frequency", "kHz", 42.0, 1e-3 * get(r, "/resonance/sweep_down_jump_hz"), NAN,
+                       r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_down_end", std::string()) : ""));
+    rows.push_back(row("sweep-up jump frequency", "kHz", NAN, 1e-3 * get(r, "/resonance/sweep_up_jump_hz"), NAN,
+                       r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_up_end", std::string()) : ""));
+    (void)lambda;
+    // drop rows that no model filled
+    json kept = json::array();
+    for (const auto &x : rows)
+      if (!x["reduced"].is_null() || !x["fem"].is_null())
+        kept.push_back(x);
+    // F_N overlay
+    if (scene_.reduced && !fem_samples_.rows.empty())
+    {
+      reduced::NormalContactModel   m(scene_, scene_.reduced->harmonics);
+      const reduced::NormalSolution s = m.solve();
+      Table t({"x_m", "normal_force_n_m"});
+      for (int i = 0; i <= 800; ++i)
+      {
+        const double x = lambda * (i / 800.0 - 0.5);
+        t.add({x, m.normal_force(s, x)});
+      }
+      const double ps = derive(scene_).pressure_scale;
+      write_plot(o_.out_dir + "/normal_force_overlay.png",
+                 {"Normal contact force: reduced vs FE", "x / lambda", "F_N / [p]",
+                  {{&t, "x_m", "normal_force_n_m", "reduced (beam + point layer)", 1 / lambda, 1 / ps},
+                   {&fem_samples_, "x_m", "normal_force_n_m", "FE (2D stator)", 1 / lambda, 1 / ps}},
+                  ""});
+    }
+    return kept;
+  }
+
+  json audit()
+  {
+    say("assumption audit (formulation 7)");
+    const int   n = scene_.reduced ? scene_.reduced->harmonics : 16;
+    const auto  base = reduced_point(scene_, true, n);
+    json        items = json::array();
+    const double f_beam = reduced::linearised_frequency_hz(scene_, 0.0);
+    auto effect = [&](const std::string &name, const std::string &how, const ReducedPoint &v, double d_freq,
+                      const std::string &note) {
+      items.push_back({{"assumption", name},
+                       {"test", how},
+                       {"contact_length", num(rel(v.alpha, base.alpha))},
+                       {"resonance_frequency", num(d_freq)},
+                       {"stall_force", num(rel(v.stall, base.stall))},
+                       {"no_load_speed", num(rel(v.no_load, base.no_load))},
+                       {"note", note}});
+    };
+    const json f = fem_;
+    // 1. Bernoulli-Euler beams
+    {
+      ReducedPoint v;
+      v.alpha = get(f, "/normal_contact/alpha");
+      effect("1. Bernoulli-Euler stator and rotor (k h_s = " + fmt::format("{:.2f}", derive(scene_).k * scene_.motor.stator.height_m) + ")",
+             "FE 2D stator (same layer model) vs reduced beam; FE periodic-cell frequency vs beam", v,
+             rel(get(f, "/modal/f_free_hz"), f_beam), std::isfinite(v.alpha) ? "" : "FE normal contact not run");
+    }
+    // 2. point foundation vs continuum layer
+    {
+      ReducedPoint v;
+      std::string  note = "FE continuum-layer run not available";
+#ifdef USM_HAVE_FEM_PLANAR
+      if (scene_.fem)
+      {
+        // both layer models elastic (the FE continuum layer has no Kelvin-Voigt damping yet)
+        Scene pt = scene_, ct = scene_;
+        pt.motor.layer.loss_tangent = ct.motor.layer.loss_tangent = 0.0;
+        pt.fem->layer_model = "foundation";
+        ct.fem->layer_model = "continuum";
+        try
+        {
+          const auto a = fem_normal(pt), b = fem_normal(ct);
+          if (a.converged && b.converged)
+          {
+            v.alpha = base.alpha * (1 + rel(a.alpha, b.alpha));
+            note = fmt::format("FE, elastic layer (tan delta = 0): alpha {:.4f} with the point layer, {:.4f} with the continuum",
+                               a.alpha, b.alpha);
+          }
+          else
+            note = "FE solve did not converge: " + a.failure + " " + b.failure;
+        }
+        catch (const std::exception &e)
+        {
+          note = std::string("FE solve failed: ") + e.what();
+        }
+      }
+#endif
+      effect("2. point (decoupled) layer instead of a continuum", "FE with layer_model foundation vs continuum", v, NAN, note);
+    }
+    effect("3. massless layer (T_c = 0)", "not measured: no model here carries layer inertia in contact", ReducedPoint{}, NAN,
+           "with inertia |v_d| ~ 990 m/s exceeds the layer's shear wave speed (~" +
+             fmt::format("{:.0f}", std::sqrt(derive(scene_).shear_modulus_c / scene_.motor.layer.density_kg_m3)) +
+             " m/s): the steady problem is hyperbolic");
+    {
+      const auto v = reduced_point(with(scene_, [](Scene &s) { s.reduced->coupled = true; }), true, n);
+      effect("4. normal and tangential problems decoupled", "reduced, coupled fixed point vs decoupled", v, NAN,
+             v.converged ? "" : v.error);
+    }
+    {
+      reduced::NormalContactModel m(scene_, n);
+      std::string d;
+      for (int h = 2; h <= 5; ++h)
+        d += fmt::format("{}n={}: {:.3f}", h > 2 ? ", " : "", h, m.stator_resonance_distance(h));
+      effect("5. steady state, higher harmonics of the excitation neglected",
+             "dynamic/static stiffness of the stator for the contact-force harmonics (0 = resonance)", ReducedPoint{}, NAN,
+             "beam: " + d);
+    }
+    effect("6. layer relaxes before the next crest (eq. 41)", "residual compression at re-entry, exp(-free time / tau)",
+           ReducedPoint{}, NAN, fmt::format("residual fraction {:.2e}", base.relaxation));
+    effect("7. no radial variation across the contact strip", "FE axisymmetric mode: max/min |U_z| over [r_a - s, r_a]",
+           ReducedPoint{}, NAN,
+           std::isfinite(get(f, "/modal/radial_profile_ratio")) ? fmt::format("ratio {:.4f}", get(f, "/modal/radial_profile_ratio"))
+                                                                : "FE modal not run");
+    {
+      const auto v = reduced_point(with(scene_, [](Scene &s) { s.reduced->normal_at_rotor_speed = true; }), true, n);
+      effect("8. normal state computed at v_r = 0", "reduced, normal problem re-solved at each v_r", v, NAN, v.converged ? "" : v.error);
+    }
+    effect("9. mu_stick = mu_slip", "not measured: the models have one friction coefficient", ReducedPoint{}, NAN, "");
+    {
+      const auto v = reduced_point(with(scene_, [](Scene &s) { s.motor.stator.width_m = s.motor.contact_width_m; }), true, n);
+      const double f1 = reduced::reference_state(scene_, n).f_full_rigid_hz;
+      const double f2 = reduced::reference_state(with(scene_, [](Scene &s) { s.motor.stator.width_m = s.motor.contact_width_m; }), n).f_full_rigid_hz;
+      effect("10. modulus factor 0.3 and unstated cross sections",
+             "reduced with stator width = contact width s instead of the annulus width; FE equivalent modulus factor", v,
+             rel(f2, f1),
+             fmt::format("f(alpha=1): {:.2f} kHz (width {:.1f} mm) vs {:.2f} kHz (width {:.1f} mm); FE equivalent modulus factor {}",
+                         f1 * 1e-3, scene_.motor.stator.width_m * 1e3, f2 * 1e-3, scene_.motor.contact_width_m * 1e3,
+                         std::isfinite(get(f, "/modal/modulus_factor_equivalent")) ? fmt::format("{:.3f}", get(f, "/modal/modulus_factor_equivalent")) : "n/a"));
+    }
+    {
+      const auto v = reduced_point(with(scene_, [](Scene &s) { s.motor.rotor.rigid = !s.motor.rotor.rigid; }), true, n);
+      effect(std::string("11. ") + (scene_.motor.rotor.rigid ? "rigid rotor (flexible instead)" : "flexible rotor (rigid instead)"),
+             "reduced, rotor model switched", v, NAN, v.converged ? "" : v.error);
+    }
+    return json{{"base", point_json(base)}, {"items", items}};
+  }
+
+  json convergence_and_cost()
+  {
+    json out;
+    const auto &q = *scene_.studies.fem_convergence;
+    // reduced: from its own convergence study (error of c against N = reference)
+    if (reduced_.contains("convergence") && reduced_["convergence"].contains("c_m"))
+      out["reduced"] = reduced_["convergence"];
+#ifdef USM_HAVE_FEM_PLANAR
+    if (scene_.fem)
+    {
+      say("FE convergence in h and p");
+      struct Run
+      {
+        int    cells, degree;
+        double alpha, c, time, dofs;
+        bool   ok;
+      };
+      std::vector<Run> runs;
+      for (int p : q.degrees)
+        for (int cpw : q.cells_per_wavelength)
+        {
+          Scene s = scene_;
+          s.fem->degree = p;
+          s.fem->cells_per_wavelength = cpw;
+          const auto t0 = Clock::now();
+          const auto r  = fem_normal(s);
+          runs.push_back({cpw, p, r.alpha, r.c_m, seconds_since(t0), double(r.n_dofs), r.converged});
+          say(fmt::format("  FE p = {}, {} cells/wavelength: alpha = {:.6f} ({:.2f} s)", p, cpw, r.alpha, runs.back().time));
+        }
+      // reference: the finest run of the highest degree
+      const Run &ref = runs.back();
+      Table t({"degree", "cells_per_wavelength", "dofs", "wall_time_s", "alpha", "error_alpha", "error_c"});
+      json pts = json::array();
+      for (const auto &r : runs)
+      {
+        const double ea = std::abs(r.alpha - ref.alpha) / ref.alpha, ec = std::abs(r.c - ref.c) / std::abs(ref.c);
+        t.add({double(r.degree), double(r.cells), r.dofs, r.time, r.alpha, ea, ec});
+        pts.push_back({{"resolution", fmt::format("p{}-h{}", r.degree, r.cells)}, {"degree", r.degree}, {"cells_per_wavelength", r.cells},
+                       {"dofs", r.dofs}, {"error", num(&r == &ref ? NAN : ea)}, {"wall_time_s", r.time}, {"converged", r.ok}});
+      }
+      write_csv(o_.out_dir + "/fem_convergence.csv", t);
+      // observed orders in h per degree (error of alpha vs cells), excluding the reference
+      json orders;
+      for (int p : q.degrees)
+      {
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        int    m = 0;
+        for (const auto &r : runs)
+          if (r.degree == p && &r != &ref)
+          {
+            const double e = std::abs(r.alpha - ref.alpha) / ref.alpha;
+            if (e <= 1e-13)
+              continue;
+            const double x = std::log(r.cells), y = std::log(e);
+            sx += x; sy += y; sxx += x * x; sxy += x * y; ++m;
+          }
+        orders[fmt::format("p{}", p)] = m >= 2 ? num(-(m * sxy - sx * sy) / (m * sxx - sx * sx)) : json(nullptr);
+      }
+      // cheapest settings reaching 1 % and 0.1 %
+      auto cheapest = [&](double tol) {
+        const Run *best = nullptr;
+        for (const auto &r : runs)
+          if (&r != &ref && std::abs(r.alpha - ref.alpha) / ref.alpha <= tol && (!best || r.time < best->time))
+            best = &r;
+        return best ? json{{"degree", best->degree}, {"cells_per_wavelength", best->cells}, {"wall_time_s", best->time}} : json(nullptr);
+      };
+      out["fem"] = {{"quantity", "alpha"}, {"reference", fmt::format("p{} with {} cells per wavelength", ref.degree, ref.cells)},
+                    {"points", pts}, {"observed_order_in_h", orders}, {"cheapest_1_percent", cheapest(0.01)},
+                    {"cheapest_0_1_percent", cheapest(0.001)}};
+      // work-precision: error against wall time for each degree, and the reduced model in N
+      std::vector<Table> by_degree;
+      for (int p : q.degrees)
+      {
+        Table d({"wall_time_s", "error_alpha", "dofs"});
+        for (const auto &r : runs)
+          if (r.degree == p && &r != &ref)
+            d.add({r.time, std::max(std::abs(r.alpha - ref.alpha) / ref.alpha, 1e-16), r.dofs});
+        by_degree.push_back(d);
+      }
+      Table red({"wall_time_s", "error"});
+      if (out.contains("reduced"))
+        for (const auto &e : out["reduced"]["c_m"])
+          red.add({e["wall_time_s"].get<double>(), std::max(e["error"].get<double>(), 1e-16)});
+      Plot wp{"Work-precision: relative error of the contact length vs wall time", "wall time [s]", "relative error", {},
+              "set logscale xy"};
+      Plot dp{"FE convergence: relative error of alpha vs unknowns", "unknowns", "relative error", {}, "set logscale xy"};
+      for (std::size_t i = 0; i < q.degrees.size(); ++i)
+      {
+        wp.curves.push_back({&by_degree[i], "wall_time_s", "error_alpha", fmt::format("FE p = {} (alpha)", q.degrees[i]), 1, 1, "linespoints"});
+        dp.curves.push_back({&by_degree[i], "dofs", "error_alpha", fmt::format("FE p = {}", q.degrees[i]), 1, 1, "linespoints"});
+      }
+      if (!red.rows.empty())
+        wp.curves.push_back({&red, "wall_time_s", "error", "reduced, N (c)", 1, 1, "linespoints"});
+      write_plot(o_.out_dir + "/work_precision.png", wp);
+      write_plot(o_.out_dir + "/fem_convergence.png", dp);
+
+      // penalty study (continuum layer: the penalty enforces contact; foundation: no penalty)
+      say("FE penalty study (continuum layer, elastic)");
+      json pen = json::array();
+      for (double pf : q.penalty_factors)
+      {
+        Scene s = scene_;
+        s.fem->layer_model = "continuum";
+        s.motor.layer.loss_tangent = 0.0; // no Kelvin-Voigt damping in the FE continuum layer yet
+        s.fem->normal_penalty_factor = pf;
+        s.fem->cells_per_wavelength = std::min(128, s.fem->cells_per_wavelength);
+        try
+        {
+          const auto t0 = Clock::now();
+          const auto r  = fem_normal(s);
+          pen.push_back({{"penalty_factor", pf}, {"converged", r.converged}, {"alpha", num(r.converged ? r.alpha : NAN)},
+                         {"iterations", r.iterations}, {"wall_time_s", seconds_since(t0)}, {"failure", r.failure}});
+        }
+        catch (const std::exception &e)
+        {
+          pen.push_back({{"penalty_factor", pf}, {"converged", false}, {"failure", e.what()}});
+        }
+      }
+      out["fem_penalty"] = pen;
+    }
+#endif
+    (void)q;
+    return out;
+  }
+
+  json stability()
+  {
+    say("stability suite (stiff and extreme cases)");
+    const int n = scene_.reduced ? scene_.reduced->harmonics : 16;
+    json sweeps = json::array();
+    auto sweep = [&](const std::string &name, const std::vector<double> &values, const std::function<void(Scene &, double)> &apply,
+                     const bool speed_force, const std::string &quantity) {
+      json cases = json::array();
+      std::vector<double> q;
+      for (double v : values)
+      {
+        const auto p = reduced_point(with(scene_, [&](Scene &s) { apply(s, v); }), speed_force, n);
+        json c = point_json(p);
+        c["value"] = v;
+        cases.push_back(c);
+        q.push_back(quantity == "alpha" ? p.alpha : quantity == "stall" ? p.stall : p.no_load);
+      }
+      // roughness: largest second difference over the range of the quantity (values are
+      // given on a geometric or uniform grid); > 0.5 flags a jump
+      double lo = INFINITY, hi = -INFINITY, worst = 0;
+      bool all = true;
+      for (double x : q)
+      {
+        all = all && std::isfinite(x);
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+      for (std::size_t i = 1; i + 1 < q.size(); ++i)
+        worst = std::max(worst, std::abs(q[i + 1] - 2 * q[i] + q[i - 1]));
+      const double roughness = all && hi > lo ? worst / (hi - lo) : NAN;
+      sweeps.push_back({{"parameter", name}, {"quantity", quantity}, {"cases", cases}, {"roughness", num(roughness)},
+                        {"smooth", all && (!std::isfinite(roughness) || roughness < 0.5)}, {"all_converged", all}});
+    };
+    sweep("motor.layer.tangential_stiffness_factor", {1, 10, 100, 1000},
+          [](Scene &s, double v) { s.motor.layer.tangential_stiffness_factor = v; }, true, "no_load");
+    sweep("motor.layer.youngs_modulus_pa (x 1/100 .. 100)", {1e7, 1e8, 1e9, 1e10, 1e11},
+          [](Scene &s, double v) { s.motor.layer.youngs_modulus_pa = v; }, true, "alpha");
+    sweep("motor.layer.loss_tangent", {0.0, 0.1, 0.25, 0.5}, [](Scene &s, double v) { s.motor.layer.loss_tangent = v; }, true,
+          "no_load");
+    sweep("motor.axial_force_n (alpha -> 0 .. 1)", {1, 10, 100, 900, 3000, 10000, 30000},
+          [](Scene &s, double v) { s.motor.axial_force_n = v; }, false, "alpha");
+    sweep("motor.rotor.height_m (flexible rotor)", {0.001, 0.002, 0.0035, 0.007},
+          [](Scene &s, double v) { s.motor.rotor.height_m = v; s.motor.rotor.rigid = false; }, true, "alpha");
+    sweep("models.reduced.harmonics", {8, 16, 32, 64}, [](Scene &s, double v) { s.reduced->harmonics = int(v); }, true, "alpha");
+    // rotor speed at stall and beyond no-load
+    json speeds = json::array();
+    try
+    {
+      reduced::NormalContactModel   m(scene_, n);
+      const reduced::NormalSolution s = m.solve();
+      const reduced::SpeedForceCurve c = reduced::speed_force_curve(scene_, n, 3, 1.0);
+      for (double f : {0.0, 0.5, 1.0, 1.5, 2.0, 4.0})
+      {
+        const double v = f * c.no_load_speed_m_s;
+        const auto   t = reduced::TangentialContactModel(m, s, v).solve();
+        speeds.push_back({{"rotor_speed_m_s", v}, {"multiple_of_no_load", f}, {"motor_force_n", t.motor_force}, {"subzones", t.zones.size()}});
+      }
+    }
+    catch (const std::exception &e)
+    {
+      speeds.push_back({{"error", e.what()}});
+    }
+    return json{{"reduced_sweeps", sweeps}, {"rotor_speed", speeds}};
+  }
+
+  Scene   scene_;
+  Options o_;
+  json    reduced_;
+  json    fem_;
+  Table   fem_samples_{{"x_m", "normal_force_n_m", "compression_m", "stator_top_m"}};
+};
+} // namespace
+
+std::string verdict(const double d)
+{
+  const double a = std::abs(d);
+  return a < 0.02 ? "agrees" : a < 0.10 ? "close" : "differs";
+}
+
+Capabilities capabilities()
+{
+  Capabilities c;
+#ifdef USM_HAVE_FEM_PLANAR
+  c.fem_planar = true;
+#endif
+#ifdef USM_HAVE_FEM_MODAL
+  c.fem_modal = true;
+#endif
+  return c;
+}
+
+nlohmann::json compare_scene(const Scene &scene, const Options &options)
+{
+  SceneRun r(scene, options);
+  return r.run();
+}
+} // namespace usm::compare

@@ -1,0 +1,157 @@
+// The validation report: Markdown beside the PNGs, with the exact inputs of every run.
+#include <usm/compare/harness.hpp>
+#include <usm/results.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace usm::compare
+{
+using nlohmann::json;
+namespace
+{
+std::string cell(const json &v, const char *format = "{:.4g}")
+{
+  if (!v.is_number())
+    return "—";
+  return fmt::format(fmt::runtime(format), v.get<double>());
+}
+
+std::string pct(const json &v)
+{
+  if (!v.is_number())
+    return "—";
+  return fmt::format("{:+.2f} %", 100 * v.get<double>());
+}
+
+std::string image(const std::string &dir, const std::string &file, const std::string &caption)
+{
+  if (!std::filesystem::exists(dir + "/" + file))
+    return "";
+  return fmt::format("![{}]({})\n\n", caption, file);
+}
+
+std::string scene_section(const json &r, const std::string &top)
+{
+  const std::string name = r["scene"];
+  const std::string dir  = top + "/" + name;
+  std::string md = fmt::format("## Scene `{}`\n\nSource: `{}`. Wall time {:.1f} s. All model runs converged: **{}**.\n\n", name,
+                               r.value("source", std::string()), r.value("wall_time_s", 0.0), r.value("converged", false) ? "yes" : "no");
+  md += "### Summary: paper, reduced model, FE model\n\n"
+        "| quantity | unit | paper | reduced | FE | reduced vs paper | FE vs reduced | verdict | note |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto &row : r["comparison"])
+  {
+    std::string v;
+    if (row["verdict_fem_vs_reduced"].is_string())
+      v = "FE/reduced " + row["verdict_fem_vs_reduced"].get<std::string>();
+    else if (row["verdict_reduced_vs_paper"].is_string())
+      v = "reduced/paper " + row["verdict_reduced_vs_paper"].get<std::string>();
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", row["quantity"].get<std::string>(), row["unit"].get<std::string>(),
+                      cell(row["paper"]), cell(row["reduced"], "{:.5g}"), cell(row["fem"], "{:.5g}"), pct(row["reduced_vs_paper"]),
+                      pct(row["fem_vs_reduced"]), v, row["note"].get<std::string>());
+  }
+  md += "\nVerdicts: agrees < 2 %, close < 10 %, differs otherwise. Paper values are Table 1, Sec. 4 and App. B.\n\n";
+  const std::string red = name + "/reduced/";
+  md += image(top, name + "/normal_force_overlay.png", "F_N overlay");
+  for (const auto &[f, c] : std::vector<std::pair<std::string, std::string>>{
+         {"resonance.png", "Resonance (Fig. 5)"}, {"resonance_alpha.png", "alpha along the resonance curve"},
+         {"alpha_vs_amplitude.png", "Fig. 6"}, {"rotor_deformation.png", "Fig. 7"}, {"distribution_v-0.8_forces.png", "Fig. 8"},
+         {"distribution_v-0.8_velocities.png", "Fig. 9"}, {"tangential_stiffness.png", "Fig. 10"},
+         {"speed_force.png", "speed-force"}, {"speed_force_stator_amplitude.png", "Fig. 12"}, {"speed_force_axial_force.png", "Fig. 13"},
+         {"speed_force_layer_height.png", "Fig. 14"}, {"speed_force_rotor_height.png", "Fig. 15"},
+         {"frequency_vs_alpha.png", "f(alpha)"}})
+    md += image(top, red + f, c);
+
+  if (r.contains("assumption_audit"))
+  {
+    md += "### Assumption audit (formulation §7)\n\nEffect of each assumption, as the relative change of the quantity when the "
+          "assumption is lifted (or, for 1, the FE value against the reduced one).\n\n"
+          "| assumption | how tested | contact length | resonance frequency | stall force | no-load speed | note |\n"
+          "|---|---|---|---|---|---|---|\n";
+    for (const auto &a : r["assumption_audit"]["items"])
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", a["assumption"].get<std::string>(), a["test"].get<std::string>(),
+                        pct(a["contact_length"]), pct(a["resonance_frequency"]), pct(a["stall_force"]), pct(a["no_load_speed"]),
+                        a["note"].get<std::string>());
+    md += "\n";
+  }
+  if (r.contains("convergence_and_cost"))
+  {
+    const json &c = r["convergence_and_cost"];
+    md += "### Convergence and cost\n\n";
+    if (c.contains("reduced"))
+    {
+      md += "Reduced model, relative error against N = " + cell(c["reduced"]["reference_harmonics"], "{:.0f}") + ":\n\n| N | b | c | no-load speed | F_motor at 3/4 no-load | wall time [s] |\n|---|---|---|---|---|---|\n";
+      for (std::size_t i = 0; i < c["reduced"]["c_m"].size(); ++i)
+        md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", c["reduced"]["c_m"][i]["resolution"].get<int>(),
+                          cell(c["reduced"]["b_m"][i]["error"], "{:.2e}"), cell(c["reduced"]["c_m"][i]["error"], "{:.2e}"),
+                          cell(c["reduced"]["no_load_speed_m_s"][i]["error"], "{:.2e}"),
+                          cell(c["reduced"]["motor_force_at_3_4_no_load_n"][i]["error"], "{:.2e}"),
+                          cell(c["reduced"]["c_m"][i]["wall_time_s"], "{:.2e}"));
+      md += "\nObserved orders in N: " + c["reduced"]["observed_order"].dump() + "\n\n";
+    }
+    if (c.contains("fem"))
+    {
+      md += "FE model, relative error of alpha against " + c["fem"]["reference"].get<std::string>() +
+            ":\n\n| setting | unknowns | error | wall time [s] |\n|---|---|---|---|\n";
+      for (const auto &p : c["fem"]["points"])
+        md += fmt::format("| {} | {} | {} | {} |\n", p["resolution"].get<std::string>(), cell(p["dofs"], "{:.0f}"), cell(p["error"], "{:.2e}"),
+                          cell(p["wall_time_s"], "{:.3f}"));
+      md += "\nObserved orders in h: " + c["fem"]["observed_order_in_h"].dump() + ". Cheapest setting within 1 %: " +
+            c["fem"]["cheapest_1_percent"].dump() + "; within 0.1 %: " + c["fem"]["cheapest_0_1_percent"].dump() + ".\n\n";
+      md += image(top, name + "/work_precision.png", "work-precision") + image(top, name + "/fem_convergence.png", "FE convergence");
+    }
+    if (c.contains("fem_penalty"))
+    {
+      md += "FE penalty study (continuum layer, elastic, 128 cells per wavelength at most):\n\n| penalty / (E_c/h_c) | converged | alpha | Newton iterations |\n|---|---|---|---|\n";
+      for (const auto &p : c["fem_penalty"])
+        md += fmt::format("| {} | {} | {} | {} |\n", cell(p["penalty_factor"], "{:g}"), p.value("converged", false) ? "yes" : "no",
+                          cell(p.value("alpha", json(nullptr)), "{:.6f}"), p.value("iterations", 0));
+      md += "\n";
+    }
+  }
+  if (r.contains("stability"))
+  {
+    md += "### Stiff and extreme cases (reduced model)\n\n| parameter | value | converged | Newton its | condition | alpha | stall [N] | no-load [m/s] |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto &s : r["stability"]["reduced_sweeps"])
+      for (const auto &c : s["cases"])
+        md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", s["parameter"].get<std::string>(), cell(c["value"], "{:g}"),
+                          c["converged"].get<bool>() ? "yes" : "no: " + c["error"].get<std::string>(), c["newton_iterations"].get<int>(),
+                          cell(c["condition_number"], "{:.2e}"), cell(c["alpha"], "{:.4f}"), cell(c["stall_force_n"], "{:.3f}"),
+                          cell(c["no_load_speed_m_s"], "{:.4f}"));
+    md += "\nSmoothness in each parameter (largest second difference / range of the quantity):\n\n";
+    for (const auto &s : r["stability"]["reduced_sweeps"])
+      md += fmt::format("- {} ({}): roughness {}, {}\n", s["parameter"].get<std::string>(), s["quantity"].get<std::string>(),
+                        cell(s["roughness"], "{:.3f}"), s["smooth"].get<bool>() ? "smooth" : "NOT smooth or not all converged");
+    md += "\nRotor speed at stall and beyond no-load:\n\n| v_r / no-load | v_r [m/s] | F_motor [N] | subzones |\n|---|---|---|---|\n";
+    for (const auto &s : r["stability"]["rotor_speed"])
+      if (s.contains("rotor_speed_m_s"))
+        md += fmt::format("| {} | {} | {} | {} |\n", cell(s["multiple_of_no_load"], "{:g}"), cell(s["rotor_speed_m_s"], "{:.4f}"),
+                          cell(s["motor_force_n"], "{:.3f}"), s["subzones"].get<int>());
+    md += "\n";
+  }
+  md += "### Inputs of this run\n\n```json\n" + r["inputs"].dump(2) + "\n```\n\n";
+  (void)dir;
+  return md;
+}
+} // namespace
+
+void write_report(const std::vector<json> &scenes, const std::string &out_dir)
+{
+  std::string md = "# usm-contact validation report\n\nReduced model (the paper's Bernoulli-Euler / Fourier-Galerkin "
+                   "model, Sec. 3) beside the deal.II finite-element models, on the scenes below. Every number is computed "
+                   "in this run; the paper's values are quoted for comparison only.\n\n";
+  const Capabilities cap = capabilities();
+  md += fmt::format("Build: FE planar model {}, FE modal model {}.\n\n", cap.fem_planar ? "yes" : "no", cap.fem_modal ? "yes" : "no");
+  json all = json::array();
+  for (const auto &s : scenes)
+  {
+    md += scene_section(s, out_dir);
+    all.push_back(s);
+  }
+  write_atomically(out_dir + "/report.md", md);
+  write_json(out_dir + "/summary.json", json{{"model", "compare"}, {"scenes", all}});
+}
+} // namespace usm::compare

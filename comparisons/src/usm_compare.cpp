@@ -1,0 +1,65 @@
+// usm-compare: runs every model each scene names, compares them and writes the report.
+//
+//   usm-compare comparisons/scenes/reference.json --out out/report
+//
+// Output: report.md and summary.json in the output folder, one subfolder per scene with each
+// model's files. Exit status 0 when every model run converged, 2 otherwise, 1 on bad input.
+#include <usm/cli.hpp>
+#include <usm/compare/harness.hpp>
+#include <usm/results.hpp>
+
+#ifdef USM_HAVE_FEM_MODAL
+#include <usm/fem/modal.hpp>
+#endif
+
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+int main(int argc, char **argv)
+{
+#ifdef USM_HAVE_FEM_MODAL
+  usm::fem::ParallelEnvironment mpi(argc, argv); // PETSc/SLEPc for the modal analyses
+#endif
+  usm::CommandLine cl;
+  int              code = 0;
+  try
+  {
+    if (!usm::parse_command_line(argc, argv, "usm-compare", "Runs the models a scene names and writes the validation report",
+                                 true, cl, code))
+      return code;
+    const std::string out = cl.out_dir.empty() ? "out/report" : cl.out_dir;
+    std::vector<usm::Scene> scenes;
+    for (const auto &f : cl.scene_files)
+      scenes.push_back(usm::load_scene(cl, f)); // all scenes are validated before anything runs
+    std::vector<nlohmann::json> results;
+    bool ok = true;
+    for (const auto &s : scenes)
+    {
+      if (!cl.quiet)
+        usm::progress(fmt::format("usm-compare: scene '{}' ({}), studies: {}", s.name, s.source_file, fmt::join(s.studies.names(), ", ")));
+      results.push_back(usm::compare::compare_scene(s, {out + "/" + s.name, !cl.quiet}));
+      ok = ok && results.back()["converged"].get<bool>();
+    }
+    usm::compare::write_report(results, out);
+    if (!cl.quiet)
+      usm::progress("usm-compare: report written to " + out + "/report.md");
+    if (!ok)
+    {
+      std::cerr << "usm-compare: some model runs did not converge (see " << out << "/report.md)\n";
+      return 2;
+    }
+    return 0;
+  }
+  catch (const usm::SceneError &e)
+  {
+    std::cerr << "usm-compare: " << e.what() << "\n";
+    return 1;
+  }
+  catch (const std::exception &e)
+  {
+    std::cerr << "usm-compare: " << e.what() << "\n";
+    return 3;
+  }
+}
