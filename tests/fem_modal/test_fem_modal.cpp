@@ -440,35 +440,43 @@ BOOST_AUTO_TEST_CASE(mesh_cache_reuses_meshes_by_parameters)
 
 BOOST_AUTO_TEST_CASE(modal_study_of_the_reference_scene)
 {
-  const usm::Scene scene = reference_scene();
-  const std::string out = (std::filesystem::temp_directory_path() / "usm_test_fem_modal").string();
-  std::filesystem::remove_all(out);
-  const nlohmann::json m = run_modal_study(scene, out);
-  BOOST_TEST_MESSAGE(m.dump(1));
+  // as the scene is, and with the point layer on a coarser mesh
+  for (const bool point_layer : {false, true})
+  {
+    const usm::Scene scene =
+      point_layer ? usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json",
+                                    {{"models.fem.degree", "2"}, {"models.fem.cells_per_wavelength", "32"},
+                                     {"models.fem.plane_condition", "stress"}, {"models.fem.layer_model", "foundation"}})
+                  : reference_scene();
+    const std::string out = (std::filesystem::temp_directory_path() / "usm_test_fem_modal").string();
+    std::filesystem::remove_all(out);
+    const nlohmann::json m = run_modal_study(scene, out);
+    BOOST_TEST_MESSAGE(m.dump(1));
 
-  const double f_free = m.at("f_free_hz"), f_full = m.at("f_full_contact_hz");
-  BOOST_TEST(f_full > f_free);
-  BOOST_TEST(double(m.at("f_full_contact_rigid_hz")) > double(m.at("f_full_contact_flexible_hz")));
-  BOOST_TEST(double(m.at("f_full_contact_flexible_hz")) > f_free);
-  BOOST_TEST(m.at("f_alpha").size() >= 9u);
-  BOOST_TEST(double(m.at("f_alpha").front().at("frequency_hz")) / f_free == 1.0, boost::test_tools::tolerance(1e-9));
-  BOOST_TEST(double(m.at("f_alpha").back().at("frequency_hz")) / f_full == 1.0, boost::test_tools::tolerance(1e-9));
-  BOOST_TEST(double(m.at("radial_profile_ratio")) >= 1.0);
+    const double f_free = m.at("f_free_hz"), f_full = m.at("f_full_contact_hz");
+    BOOST_TEST(f_full > f_free);
+    BOOST_TEST(double(m.at("f_full_contact_rigid_hz")) > double(m.at("f_full_contact_flexible_hz")));
+    BOOST_TEST(double(m.at("f_full_contact_flexible_hz")) > f_free);
+    BOOST_TEST(m.at("f_alpha").size() >= 9u);
+    BOOST_TEST(double(m.at("f_alpha").front().at("frequency_hz")) / f_free == 1.0, boost::test_tools::tolerance(1e-9));
+    BOOST_TEST(double(m.at("f_alpha").back().at("frequency_hz")) / f_full == 1.0, boost::test_tools::tolerance(1e-9));
+    BOOST_TEST(double(m.at("radial_profile_ratio")) >= 1.0);
 
-  // The equivalent modulus factor puts the Bernoulli-Euler beam on the axisymmetric frequency.
-  const auto &s = scene.motor.stator;
-  const double k = 2 * M_PI / scene.motor.wavelength_m, factor = m.at("modulus_factor_equivalent");
-  const double omega2 = (factor * s.youngs_modulus_pa * s.width_m * std::pow(s.height_m, 3) / 12 * std::pow(k, 4) +
-                         s.foundation_n_m2) / (s.density_kg_m3 * s.width_m * s.height_m);
-  BOOST_TEST(std::sqrt(omega2) / (2 * M_PI) / double(m.at("f_axisymmetric_hz")) == 1.0,
-             boost::test_tools::tolerance(1e-12));
+    // The equivalent modulus factor puts the Bernoulli-Euler beam on the axisymmetric frequency.
+    const auto &s = scene.motor.stator;
+    const double k = 2 * M_PI / scene.motor.wavelength_m, factor = m.at("modulus_factor_equivalent");
+    const double omega2 = (factor * s.youngs_modulus_pa * s.width_m * std::pow(s.height_m, 3) / 12 * std::pow(k, 4) +
+                           s.foundation_n_m2) / (s.density_kg_m3 * s.width_m * s.height_m);
+    BOOST_TEST(std::sqrt(omega2) / (2 * M_PI) / double(m.at("f_axisymmetric_hz")) == 1.0,
+               boost::test_tools::tolerance(1e-12));
 
-  for (const char *file : {"f_alpha.csv", "radial_profile.csv", "mode_free.vtu", "mode_full_contact_rigid.vtu",
-                           "mode_full_contact_flexible.vtu", "mode_axisymmetric.vtu"})
-    BOOST_TEST(std::filesystem::exists(std::filesystem::path(out) / file), file);
-  std::ifstream csv(std::filesystem::path(out) / "f_alpha.csv");
-  std::string header;
-  std::getline(csv, header);
-  BOOST_TEST(header.rfind("alpha,frequency_hz,", 0) == 0u);
-  std::filesystem::remove_all(out);
+    for (const char *file : {"f_alpha.csv", "radial_profile.csv", "mode_free.vtu", "mode_full_contact_rigid.vtu",
+                             "mode_full_contact_flexible.vtu", "mode_axisymmetric.vtu"})
+      BOOST_TEST(std::filesystem::exists(std::filesystem::path(out) / file), file);
+    std::ifstream csv(std::filesystem::path(out) / "f_alpha.csv");
+    std::string header;
+    std::getline(csv, header);
+    BOOST_TEST(header.rfind("alpha,frequency_hz,", 0) == 0u);
+    std::filesystem::remove_all(out);
+  }
 }

@@ -115,17 +115,20 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
                                                           file("mode_full_contact_flexible.vtu"));
 
   // f(alpha): contact linearised about a zone |x| <= alpha lambda / 2 at the crest, for both layer
-  // models. The bonded continuum acts node by node: alpha is sampled on the node grid so that the
-  // zone ends on nodes. The Winkler springs are integrated exactly on the zone.
+  // models; frequency_hz follows the scene's layer model. The bonded continuum acts node by node:
+  // alpha is sampled on the node grid so that the zone ends on nodes. The Winkler springs are
+  // integrated exactly on the zone.
   usm::progress("modal: f(alpha)");
   PeriodicCellProblem cont = periodic_cell_problem(scene, scene_partner);
-  cont.layer_model         = PeriodicCellProblem::LayerModel::continuum;
+  const bool scene_point_layer = cont.layer_model == PeriodicCellProblem::LayerModel::foundation;
+  cont.layer_model          = PeriodicCellProblem::LayerModel::continuum;
   PeriodicCellProblem point = cont;
   point.layer_model         = PeriodicCellProblem::LayerModel::foundation;
-  const unsigned int node_intervals = cont.cells_per_wavelength * cont.degree << cont.refinements;
+  const unsigned int node_intervals = (cont.cells_per_wavelength * cont.degree) << cont.refinements;
   const unsigned int steps = std::max(1u, node_intervals / 2 / 16); // node pairs per alpha step
   const double d_alpha = 2.0 * steps / node_intervals;
-  usm::Table curve({"alpha", "frequency_hz", "frequency_antisymmetric_hz", "frequency_point_layer_hz",
+  usm::Table curve({"alpha", "frequency_hz", "frequency_antisymmetric_hz", "frequency_continuum_hz",
+                    "frequency_continuum_antisymmetric_hz", "frequency_point_layer_hz",
                     "frequency_point_layer_antisymmetric_hz", "beam_estimate_hz"});
   json f_alpha = json::array();
   for (double alpha = 0; alpha <= 1 + 1e-12; alpha += d_alpha)
@@ -133,12 +136,15 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
     cont.alpha = point.alpha = std::min(alpha, 1.0);
     const PeriodicCellResult rc = solve_periodic_cell(cont);
     const PeriodicCellResult rp = solve_periodic_cell(point);
+    const PeriodicCellResult &rs = scene_point_layer ? rp : rc;
     const double beam_hz = std::sqrt(rp.beam_estimate_omega2) / (2 * M_PI);
-    curve.add({cont.alpha, rc.frequency_symmetric_hz(), rc.frequency_antisymmetric_hz(),
-               rp.frequency_symmetric_hz(), rp.frequency_antisymmetric_hz(), beam_hz});
+    curve.add({cont.alpha, rs.frequency_symmetric_hz(), rs.frequency_antisymmetric_hz(), rc.frequency_symmetric_hz(),
+               rc.frequency_antisymmetric_hz(), rp.frequency_symmetric_hz(), rp.frequency_antisymmetric_hz(), beam_hz});
     f_alpha.push_back({{"alpha", cont.alpha},
-                       {"frequency_hz", rc.frequency_symmetric_hz()},
-                       {"frequency_antisymmetric_hz", rc.frequency_antisymmetric_hz()},
+                       {"frequency_hz", rs.frequency_symmetric_hz()},
+                       {"frequency_antisymmetric_hz", rs.frequency_antisymmetric_hz()},
+                       {"frequency_continuum_hz", rc.frequency_symmetric_hz()},
+                       {"frequency_continuum_antisymmetric_hz", rc.frequency_antisymmetric_hz()},
                        {"frequency_point_layer_hz", rp.frequency_symmetric_hz()},
                        {"frequency_point_layer_antisymmetric_hz", rp.frequency_antisymmetric_hz()},
                        {"beam_estimate_hz", beam_hz}});
@@ -192,7 +198,8 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
   }
 
   // Convergence in h and p of the free stator and the axisymmetric stator: uniform refinements of
-  // the scene's meshes for degrees 1..3, errors against the finest degree-3 solution.
+  // coarse meshes (whatever the scene's resolution, so that the cost stays bounded) for degrees
+  // 1..3, errors against the finest degree-3 solution.
   usm::progress("modal: convergence in h and p");
   json convergence = json::array();
   std::vector<usm::Table> conv_tables;
@@ -202,11 +209,14 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
     std::vector<std::array<double, 4>> rows; // degree, refinements, dofs, frequency
     std::vector<double> times;
     for (unsigned int degree = 1; degree <= 3; ++degree)
-      for (unsigned int ref = 0; ref <= 2; ++ref)
+      for (unsigned int ref = 0; ref <= 3; ++ref)
       {
         if (model == 0)
         {
           PeriodicCellProblem q = periodic_cell_problem(scene, Partner::none);
+          q.cells_per_wavelength = 8;
+          q.stator_cells = 2;
+          q.stator_grading = 1;
           q.degree = degree;
           q.refinements = ref;
           const PeriodicCellResult r = solve_periodic_cell(q);
@@ -216,6 +226,10 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
         else
         {
           AxisymmetricProblem q = axi_problem;
+          q.radial_cells = 6;
+          q.strip_cells = 2;
+          q.height_cells = 2;
+          q.radial_grading = 1;
           q.degree = degree;
           q.refinements = ref;
           const AxisymmetricResult r = solve_axisymmetric(q);
