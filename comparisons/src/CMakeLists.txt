@@ -13,3 +13,7 @@ endforeach()
 add_executable(usm-compare usm_compare.cpp)
 target_link_libraries(usm-compare PRIVATE usm_compare)
 target_compile_options(usm-compare PRIVATE ${USM_WARNINGS})
+
+add_executable(usm-regress usm_regress.cpp)
+target_link_libraries(usm-regress PRIVATE usm_common)
+target_compile_options(usm-regress PRIVATE ${USM_WARNINGS})

@@ -1,0 +1,42 @@
+# Program-level checks: command-line errors, non-convergence, regression baselines, the main job.
+set(scene ${USM_SCENE_DIR}/reference.json)
+set(regression ${USM_SCENE_DIR}/regression.json)
+set(baselines ${CMAKE_SOURCE_DIR}/comparisons/baselines)
+set(out ${CMAKE_CURRENT_BINARY_DIR}/out)
+
+add_test(NAME cli_unknown_override COMMAND usm-reduced ${scene} --set motor.stator.colour=3 --out ${out}/cli1)
+set_tests_properties(cli_unknown_override PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "reference.json: key 'motor.stator.colour' \\(set by --set\\): unknown key")
+add_test(NAME cli_out_of_range COMMAND usm-reduced ${scene} --set motor.layer.height_m=-1 --out ${out}/cli2)
+set_tests_properties(cli_out_of_range PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "motor.layer.height_m.*out of range")
+add_test(NAME cli_missing_file COMMAND usm-reduced ${CMAKE_CURRENT_BINARY_DIR}/no_such_scene.json)
+set_tests_properties(cli_missing_file PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME cli_unknown_study COMMAND usm-reduced ${scene} --study dance --out ${out}/cli3)
+set_tests_properties(cli_unknown_study PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "no such study")
+
+# A Newton run limited to one iteration: exit status 2, the study marked not converged, and no
+# converged-looking result for it.
+add_test(NAME cli_not_converged COMMAND bash -c
+  "$<TARGET_FILE:usm-reduced> ${scene} --study normal_contact --set models.reduced.max_iterations=1 --out ${out}/nc --quiet; \
+   rc=$?; test $rc -eq 2 && grep -q '\"converged\": false' ${out}/nc/summary.json && ! grep -q '\"b_m\"' ${out}/nc/summary.json")
+set_tests_properties(cli_not_converged PROPERTIES LABELS unit)
+
+add_test(NAME regression_reduced COMMAND bash -c
+  "$<TARGET_FILE:usm-reduced> ${regression} --out ${out}/regression_reduced --quiet && \
+   $<TARGET_FILE:usm-regress> ${out}/regression_reduced/summary.json ${baselines}/regression_reduced.json")
+set_tests_properties(regression_reduced PROPERTIES LABELS regression TIMEOUT 300)
+
+if(TARGET usm-fem)
+  find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec)
+  add_test(NAME regression_fem_mpirun=2 COMMAND bash -c
+    "${MPIEXEC_PROGRAM} -np 2 $<TARGET_FILE:usm-fem> ${regression} --out ${out}/regression_fem && \
+     $<TARGET_FILE:usm-regress> ${out}/regression_fem/summary.json ${baselines}/regression_fem.json")
+  set_tests_properties(regression_fem_mpirun=2 PROPERTIES LABELS "regression;fem" TIMEOUT 600
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endif()
+
+# The main job (the README's first quick-start command) on the reference scene.
+add_test(NAME main_job_report COMMAND bash -c
+  "$<TARGET_FILE:usm-compare> ${scene} --out ${out}/report --quiet && test -s ${out}/report/report.md")
+set_tests_properties(main_job_report PROPERTIES LABELS regression TIMEOUT 900
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
