@@ -1,3 +1,10 @@
 foreach(t projections normal_contact tangential_contact resonance)
   usm_add_test(test_${t} SOURCES test_${t}.cpp LIBS usm_reduced LABEL unit)
 endforeach()
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_reduced bench_reduced.cpp)
+  target_link_libraries(bench_reduced PRIVATE usm_reduced benchmark::benchmark)
+  target_compile_definitions(bench_reduced PRIVATE USM_SCENE_DIR="${USM_SCENE_DIR}")
+endif()
