@@ -183,7 +183,7 @@ private:
   bool   contact_on = true;
   bool   amplitude_linear = false; ///< first solve: target on A_1 (linear) instead of |A_1, B_1|
 
-  double k_z_eff = 0, d_z_eff = 0, penalty = 0, kappa_x = 0, kappa_A = 0, preload_total = 0;
+  double k_z_eff = 0, d_z_eff = 0, penalty = 0, kappa_x = 0, kappa_A = 0, kappa_amp = 0, preload_total = 0;
   double A1 = 0, B1 = 0;
   double residual_scale = 1;
   std::vector<bool> stator_dof; ///< dof belongs to the stator (per-body convergence measure)
@@ -218,6 +218,9 @@ PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
   preload_total = d.p * m.wavelength_m;
   kappa_x = m.stator.effective_modulus_pa() * m.stator.width_m / (m.wavelength_m * m.stator.height_m);
   kappa_A = m.stator.effective_modulus_pa() * m.stator.width_m;
+  // amplitude row weight: the contact stiffness over a wavelength (N/m), so that the curvature
+  // of |A1, B1| at B1 = 0 does not dominate the line search merit for very stiff stators
+  kappa_amp = std::min(kappa_A, d.k_z * m.wavelength_m);
   contact_on = opts.contact;
 }
 
@@ -697,7 +700,7 @@ void PlanarModel::assemble(const bool with_jacobian)
     {
       const double amp = std::hypot(A1, B1);
       const bool   lin = amplitude_linear || amp == 0;
-      residual(i_M) += kappa_A * ((lin ? A1 : amp) - *op.stator_amplitude_m);
+      residual(i_M) += kappa_amp * ((lin ? A1 : amp) - *op.stator_amplitude_m);
       if (with_jacobian)
         for (std::size_t c = 0; c < mid_cells.size(); ++c)
         {
@@ -706,7 +709,7 @@ void PlanarModel::assemble(const bool with_jacobian)
           l.push_back(i_M);
           FullMatrix<double> A(nd + 1, nd + 1);
           for (unsigned int j = 0; j < nd; ++j)
-            A(nd, j) = kappa_A * (lin ? ca[c][j] : (A1 * ca[c][j] + B1 * sa[c][j]) / amp);
+            A(nd, j) = kappa_amp * (lin ? ca[c][j] : (A1 * ca[c][j] + B1 * sa[c][j]) / amp);
           constraints.distribute_local_to_global(A, l, jacobian_matrix);
         }
     }
@@ -772,6 +775,31 @@ bool PlanarModel::newton(const std::string &stage)
       if (opts.verbose)
         std::cerr << fmt::format("  [{}] step at round-off level; accepted at |R|/R_ref = {:.3e}\n", stage, rel);
       return true;
+    }
+    if (std::getenv("USM_FD_CHECK")) // debugging aid: directional derivative of R vs J delta
+    {
+      Vector<double> Jd(n_total), R0(residual), Rp(n_total);
+      jacobian_matrix.vmult(Jd, delta);
+      constraints.set_zero(Jd); // constrained rows carry only a diagonal
+      const Vector<double> u0 = solution;
+      for (double e : {1e-3, 1e-5, 1e-7})
+      {
+        solution = u0;
+        solution.add(e, delta);
+        assemble(false);
+        Rp = residual;
+        Rp -= R0;
+        Rp /= e;
+        Rp -= Jd;
+        types::global_dof_index imax = 0;
+        for (types::global_dof_index i = 0; i < n_total; ++i)
+          if (std::abs(Rp(i)) > std::abs(Rp(imax)))
+            imax = i;
+        std::cerr << fmt::format("    FD check eps {:.0e}: |dR - J d| / |J d| = {:.3e}, worst row {} of {} ({}), {:.3e} vs Jd {:.3e}\n", e,
+                                 Rp.l2_norm() / Jd.l2_norm(), imax, n_total, imax < n_dofs ? (stator_dof[imax] ? "stator" : "layer") : "extra", Rp(imax), Jd(imax));
+      }
+      solution = u0;
+      assemble(true);
     }
     // backtracking line search on |R|
     const Vector<double> u_old = solution;
