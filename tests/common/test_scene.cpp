@@ -93,7 +93,7 @@ BOOST_AUTO_TEST_CASE(bad_input_names_key_and_file)
                {"operating_point.excitation", "not one of"});
   expect_error(replace(t, "\"harmonics\": 16", "\"harmonics\": 2.5"), {},
                {"models.reduced.harmonics", "integer"});
-  expect_error(replace(t, "\"stator_amplitude_m\": 2e-6", "\"stator_amplitude_m\": 2e-6, \"moment_amplitude_n\": 1"),
+  expect_error(replace(t, "\"stator_amplitude_m\": 2e-06", "\"stator_amplitude_m\": 2e-06, \"moment_amplitude_n\": 1"),
                {}, {"exactly one"});
   expect_error(replace(t, "\"normal_contact\": {}", "\"normal_contact\": {}, \"dance\": {}"), {},
                {"studies.dance", "unknown key"});
