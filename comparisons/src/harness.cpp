@@ -542,21 +542,22 @@ private:
         cases.push_back(c);
         q.push_back(quantity == "alpha" ? p.alpha : quantity == "stall" ? p.stall : p.no_load);
       }
-      // roughness: largest second difference over the range of the quantity (values are
-      // given on a geometric or uniform grid); > 0.5 flags a jump
-      double lo = INFINITY, hi = -INFINITY, worst = 0;
-      bool all = true;
-      for (double x : q)
+      // smoothness: the results should vary monotonically with these parameters; the excess
+      // total variation over the net change, relative to the range, measures reversals (0 for a
+      // monotone sequence); > 0.1 or a failed case flags the sweep
+      double lo = INFINITY, hi = -INFINITY, variation = 0;
+      bool   all = true;
+      for (std::size_t i = 0; i < q.size(); ++i)
       {
-        all = all && std::isfinite(x);
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
+        all = all && std::isfinite(q[i]);
+        lo = std::min(lo, q[i]);
+        hi = std::max(hi, q[i]);
+        if (i > 0)
+          variation += std::abs(q[i] - q[i - 1]);
       }
-      for (std::size_t i = 1; i + 1 < q.size(); ++i)
-        worst = std::max(worst, std::abs(q[i + 1] - 2 * q[i] + q[i - 1]));
-      const double roughness = all && hi > lo ? worst / (hi - lo) : NAN;
+      const double roughness = all && hi > lo ? (variation - std::abs(q.back() - q.front())) / (hi - lo) : all ? 0.0 : NAN;
       sweeps.push_back({{"parameter", name}, {"quantity", quantity}, {"cases", cases}, {"roughness", num(roughness)},
-                        {"smooth", all && (!std::isfinite(roughness) || roughness < 0.5)}, {"all_converged", all}});
+                        {"smooth", all && roughness < 0.1}, {"all_converged", all}});
     };
     sweep("motor.layer.tangential_stiffness_factor", {1, 10, 100, 1000},
           [](Scene &s, double v) { s.motor.layer.tangential_stiffness_factor = v; }, true, "no_load");

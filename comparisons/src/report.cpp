@@ -121,10 +121,10 @@ std::string scene_section(const json &r, const std::string &top)
                           c["converged"].get<bool>() ? "yes" : "no: " + c["error"].get<std::string>(), c["newton_iterations"].get<int>(),
                           cell(c["condition_number"], "{:.2e}"), cell(c["alpha"], "{:.4f}"), cell(c["stall_force_n"], "{:.3f}"),
                           cell(c["no_load_speed_m_s"], "{:.4f}"));
-    md += "\nSmoothness in each parameter (largest second difference / range of the quantity):\n\n";
+    md += "\nSmoothness in each parameter (reversals: excess total variation over the net change, relative to the range; 0 = monotone):\n\n";
     for (const auto &s : r["stability"]["reduced_sweeps"])
-      md += fmt::format("- {} ({}): roughness {}, {}\n", s["parameter"].get<std::string>(), s["quantity"].get<std::string>(),
-                        cell(s["roughness"], "{:.3f}"), s["smooth"].get<bool>() ? "smooth" : "NOT smooth or not all converged");
+      md += fmt::format("- {} ({}): reversals {}, {}\n", s["parameter"].get<std::string>(), s["quantity"].get<std::string>(),
+                        cell(s["roughness"], "{:.3f}"), s["smooth"].get<bool>() ? "smooth (monotone)" : "NOT monotone or not all converged");
     md += "\nRotor speed at stall and beyond no-load:\n\n| v_r / no-load | v_r [m/s] | F_motor [N] | subzones |\n|---|---|---|---|\n";
     for (const auto &s : r["stability"]["rotor_speed"])
       if (s.contains("rotor_speed_m_s"))
