@@ -267,3 +267,38 @@ BOOST_AUTO_TEST_CASE(continuum_layer_penalty_independence)
     BOOST_TEST(dev[i - 1] / dev[i] > 5.0); // ~1/eps
   BOOST_TEST(dev.back() < 1e-3);
 }
+
+// Stage 1/2, Kelvin-Voigt continuum layer: the discrete material velocity u_dot = v_d M_L^-1 C_x u
+// gives the damping-induced lean of the contact zone (c~ > b~) and the rotor position of the
+// point Kelvin-Voigt law, eq. (40), for a thin, Poisson-free layer (where both must agree).
+BOOST_AUTO_TEST_CASE(continuum_kelvin_voigt_vs_point_foundation)
+{
+  auto scene = [](const std::string &layer_model) {
+    json j = slender_stiff(40, 64);
+    j["motor"]["layer"]["poisson_ratio"]         = 0.0;
+    j["motor"]["layer"]["normal_damping_factor"] = 5.0;
+    j["models"]["fem"]["layer_model"]            = layer_model;
+    j["models"]["fem"]["normal_penalty_factor"]  = 100.0;
+    j["models"]["fem"]["max_iterations"]         = 60;
+    return scene_from(j);
+  };
+  const auto f = usm::fem::solve_normal_contact(scene("foundation"), quiet());
+  const auto c = usm::fem::solve_normal_contact(scene("continuum"), quiet());
+  BOOST_REQUIRE(f.converged);
+  BOOST_REQUIRE(c.converged);
+  const double lean_f = f.c_m - f.b_m, lean_c = c.c_m - c.b_m;
+  BOOST_TEST_MESSAGE("lean c-b: foundation " << lean_f << ", continuum " << lean_c << "; rotor mean "
+                                             << f.rotor_mean_m << " / " << c.rotor_mean_m);
+  BOOST_TEST(lean_f > 0.2 * f.c_m); // damping matters in this scene
+  BOOST_TEST(std::abs(lean_c - lean_f) < 0.03 * lean_f);
+  BOOST_TEST(std::abs(c.rotor_mean_m - f.rotor_mean_m) < 0.01 * f.rotor_mean_m);
+  // and without damping the continuum zone is symmetric again
+  json j = slender_stiff(40, 64);
+  j["motor"]["layer"]["poisson_ratio"]         = 0.0;
+  j["motor"]["layer"]["normal_damping_factor"] = 0.0;
+  j["models"]["fem"]["layer_model"]            = "continuum";
+  j["models"]["fem"]["normal_penalty_factor"]  = 100.0;
+  const auto e = usm::fem::solve_normal_contact(scene_from(j), quiet());
+  BOOST_REQUIRE(e.converged);
+  BOOST_TEST(std::abs(e.c_m - e.b_m) < 1e-6 * e.c_m);
+}

@@ -187,6 +187,12 @@ private:
   double A1 = 0, B1 = 0;
   double residual_scale = 1;
   std::vector<bool> stator_dof; ///< dof belongs to the stator (per-body convergence measure)
+  /// Kelvin-Voigt layer (continuum): V = theta K_l P with the discrete material velocity
+  /// u_dot = P u, P = v_d M_L^-1 C_x (formulation §5); linear and constant, so built once
+  SparsityPattern      viscous_sparsity;
+  SparseMatrix<double> viscous_matrix;
+  bool                 have_viscous = false;
+  void make_viscous_operator(DynamicSparsityPattern &dsp);
 
   NormalContactResult result;
   double t_assemble = 0, t_solve = 0;
@@ -205,9 +211,6 @@ PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
                                         "implemented in the planar FE model; set motor.rotor.rigid=true"));
   require(m.stator.loss_factor == 0, ("usm-fem: stator loss factor eta_s > 0 (eq. 24) is not implemented; set "
                          "motor.stator.loss_factor=0"));
-  if (continuum())
-    require(m.layer.loss_tangent == 0, ("usm-fem: Kelvin-Voigt damping of the continuum layer is not implemented; use "
-                           "models.fem.layer_model=foundation or motor.layer.loss_tangent=0"));
   const int N = scene.fem->cells_per_wavelength;
   if (scene.operating_point.excitation == Excitation::square_wave)
     require(N % 4 == 0, ("usm-fem: the square-wave moment (eq. 22) jumps at x = +-lambda/4; "
@@ -436,10 +439,76 @@ void PlanarModel::setup_system()
   }
   for (auto i : {i_wr, i_lx, i_M})
     dsp.add(i, i);
+  if (continuum() && d.theta_c * scene.motor.layer.normal_damping_factor > 0)
+    make_viscous_operator(dsp);
   sparsity.copy_from(dsp);
   jacobian_matrix.reinit(sparsity);
   solution.reinit(n_total);
   residual.reinit(n_total);
+}
+
+void PlanarModel::make_viscous_operator(DynamicSparsityPattern &dsp)
+{
+  // The strain of C0 elements jumps across faces, so an element-local dx eps is not a consistent
+  // strain rate. Instead the nodal material velocity u_dot = v_d M_L^-1 C_x u (lumped mass, FE_Q
+  // on Gauss-Lobatto points: positive row sums) is interpolated and sigma_visc = theta C:eps(u_dot).
+  const auto &m = scene.motor;
+  const Elastic el = elastic(m.layer.youngs_modulus_pa, m.layer.poisson_ratio, m.contact_width_m, 0.0, 0.0, plane_stress);
+  const double theta = d.theta_c * m.layer.normal_damping_factor; // eq. (28)
+  const unsigned int nd = fe.n_dofs_per_cell();
+  DynamicSparsityPattern dl(n_total);
+  std::vector<types::global_dof_index> idx(nd);
+  for (const auto &cell : dof_handler.active_cell_iterators())
+    if (cell->material_id() == layer_id)
+    {
+      cell->get_dof_indices(idx);
+      constraints.add_entries_local_to_global(idx, dl, false);
+    }
+  SparsityPattern sp_l;
+  sp_l.copy_from(dl);
+  SparseMatrix<double> K(sp_l), P(sp_l);
+  Vector<double>       lumped(n_total);
+  QGauss<2>            quad(degree + 1);
+  FEValues<2>          fv(fe, quad, update_values | update_gradients | update_JxW_values);
+  const FEValuesExtractors::Vector disp(0);
+  for (const auto &cell : dof_handler.active_cell_iterators())
+    if (cell->material_id() == layer_id)
+    {
+      FullMatrix<double> Kc(nd, nd), Cc(nd, nd);
+      Vector<double>     mc(nd);
+      fv.reinit(cell);
+      for (unsigned int q = 0; q < quad.size(); ++q)
+        for (unsigned int i = 0; i < nd; ++i)
+        {
+          const auto ei = fv[disp].symmetric_gradient(i, q);
+          const auto vi = fv[disp].value(i, q);
+          mc(i) += (vi[0] + vi[1]) * fv.JxW(q);
+          for (unsigned int j = 0; j < nd; ++j)
+          {
+            const auto ej = fv[disp].symmetric_gradient(j, q);
+            const auto gj = fv[disp].gradient(j, q);
+            Kc(i, j) += el.width * (el.lambda * trace(ei) * trace(ej) + 2 * el.mu * (ei * ej)) * fv.JxW(q);
+            Cc(i, j) += (vi[0] * gj[0][0] + vi[1] * gj[1][0]) * fv.JxW(q);
+          }
+        }
+      cell->get_dof_indices(idx);
+      constraints.distribute_local_to_global(Kc, idx, K);
+      constraints.distribute_local_to_global(Cc, idx, P);
+      constraints.distribute_local_to_global(mc, idx, lumped);
+    }
+  // P = v_d M_L^-1 C_x on the free layer dofs; zero rows for constrained dofs and w_r0 (rigid)
+  for (types::global_dof_index i = 0; i < n_total; ++i)
+    for (auto it = P.begin(i); it != P.end(i); ++it)
+      it->value() = (i < n_dofs && !stator_dof[i] && !constraints.is_constrained(i) && lumped(i) > 0)
+                      ? d.v_d * it->value() / lumped(i) : 0.0;
+  viscous_sparsity.copy_from(dl);
+  viscous_matrix.reinit(viscous_sparsity); // mmult rebuilds this pattern to that of K P
+  K.mmult(viscous_matrix, P, Vector<double>(), true);
+  viscous_matrix *= theta;
+  have_viscous = true;
+  for (types::global_dof_index i = 0; i < n_total; ++i)
+    for (auto it = viscous_matrix.begin(i); it != viscous_matrix.end(i); ++it)
+      dsp.add(i, it->column());
 }
 
 void PlanarModel::assemble(const bool with_jacobian)
@@ -523,6 +592,17 @@ void PlanarModel::assemble(const bool with_jacobian)
       constraints.distribute_local_to_global(A, r, l, jacobian_matrix, residual);
     else
       constraints.distribute_local_to_global(r, l, residual);
+  }
+
+  if (have_viscous && damping_scale > 0) // Kelvin-Voigt layer, linear in U
+  {
+    Vector<double> r(n_total);
+    viscous_matrix.vmult(r, solution);
+    residual.add(damping_scale, r);
+    if (with_jacobian)
+      for (types::global_dof_index i = 0; i < n_total; ++i)
+        for (auto it = viscous_matrix.begin(i); it != viscous_matrix.end(i); ++it)
+          jacobian_matrix.add(i, it->column(), damping_scale * it->value());
   }
 
   // contact: integrate exactly on the sub-segments between the roots of the compression c(x)
@@ -1040,7 +1120,7 @@ NormalContactResult PlanarModel::run()
     damping_scale = 0.0;
     ok            = newton("contact, elastic layer");
     // 3. continuation in d_z from the symmetric elastic solution (Sec. 3.3)
-    if (ok && d_z_eff > 0 && !continuum())
+    if (ok && (continuum() ? have_viscous : d_z_eff > 0))
     {
       double done_s = 0, ds = 1.0;
       Vector<double> last = solution;

@@ -106,7 +106,18 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
       t.add({s[0], s[1], s[2], s[3]});
     write_csv(out_dir + "/normal_force.csv", t);
     if (scene.studies.reference_state)
-      summary["reference_state"] = {{"c_star_m", r.c_m}, {"w_s_at_c_star_m", r.w_s_at_c_m}};
+    {
+      // App. B: the reference state has an elastic layer (d_z = d_x = 0) and a rigid rotor
+      Scene ref = scene;
+      ref.motor.layer.normal_damping_factor = 0.0;
+      ref.motor.layer.loss_tangent          = 0.0;
+      SolveOptions o;
+      const NormalContactResult rs = solve_normal_contact(ref, o);
+      if (!rs.converged)
+        throw std::runtime_error("fem planar reference state: " + rs.failure);
+      summary["reference_state"] = {{"c_star_m", rs.c_m}, {"w_s_at_c_star_m", rs.w_s_at_c_m},
+                                    {"note", "v_r_ref_m_s needs the tangential model (not implemented)"}};
+    }
   }
   if (scene.studies.speed_force)
     not_run.push_back("speed_force: tangential contact (stage 3) is not implemented in the FE model");
