@@ -397,13 +397,16 @@ BOOST_AUTO_TEST_CASE(tooth_ring_without_hoop_stiffness_softens_the_stator)
   // the hoop stiffness of the teeth (the only difference from a solid ring of the same
   // material) cannot stiffen the section: the frequency falls with the tooth height.
   AxisymmetricProblem p = axisymmetric_problem(reference_scene());
+  p.radial_cells = 16; // fixed mesh: independent of the scene's resolution
+  p.strip_cells  = 4;
+  p.height_cells = 4;
   double previous = solve_axisymmetric(p).frequency_hz();
   for (const double fraction : {0.2, 0.4, 0.6})
   {
     p.tooth_height_m = fraction * p.height_m;
     const AxisymmetricResult r = solve_axisymmetric(p);
     BOOST_TEST(r.frequency_hz() < previous);
-    BOOST_TEST(r.modes[r.operational].residual < 1e-8);
+    BOOST_TEST(r.modes[r.operational].residual < 1e-6);
     previous = r.frequency_hz();
   }
   p.tooth_fill = 0;

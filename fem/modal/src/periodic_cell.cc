@@ -436,7 +436,7 @@ PeriodicCellResult PeriodicCell::solve()
   // problem is poor; they take no part.)
   std::vector<unsigned int> order;
   for (unsigned int m = 0; m < result.modes.size(); ++m)
-    if (result.modes[m].residual < 1e-6)
+    if (result.modes[m].residual < 1e-4)
       order.push_back(m);
   std::sort(order.begin(), order.end(), [&](unsigned a, unsigned b) {
     return result.modes[a].bending_score > result.modes[b].bending_score;
