@@ -145,6 +145,36 @@ void write_report(const std::vector<json> &scenes, const std::string &out_dir)
                    "in this run; the paper's values are quoted for comparison only.\n\n";
   const Capabilities cap = capabilities();
   md += fmt::format("Build: FE planar model {}, FE modal model {}.\n\n", cap.fem_planar ? "yes" : "no", cap.fem_modal ? "yes" : "no");
+  md += R"(## Inconsistencies found in the seed paper
+
+Each is handled as stated; the numbers behind them are in the scene sections below.
+
+1. Eq. (22) as printed does not sum to a square wave (its "-1" terms accumulate over j); the code
+   uses M_hat sign(cos k x), symmetric about the crest, as the text describes.
+2. The load vector (62) has -4 M_hat k sin(n pi/2); projecting M'' of that square wave gives
+   -4 M_hat n k sin(n pi/2). Equal for n = 1, a factor 3 apart for n = 3 (option
+   `models.reduced.load_vector = paper`).
+3. Eqs. (13), (16) carry +v_d h_bar w_r'' with h_bar = -h_r/2 - h_c; the layer surface below the
+   rotor's neutral axis moves by +(h_r/2 + h_c) w_r', so the sign is reversed. Eq. (48) has the
+   consistent sign.
+4. Eq. (47) (from the velocity condition (15)) gives w_c' = -(v_w/v_d) w_s' - w_r', which
+   contradicts the derivative of (46) unless v_r = 0; the code uses the convected rate v_d g'. The
+   two agree where Sec. 3.3 solves the normal problem (v_r = 0).
+5. Eq. (36) has +(h_s/2) F_T'; the virtual work of -F_T at z = h_s/2 gives -(h_s/2) F_T'. Only
+   the optional coupled mode uses this term.
+6. Table 1 gives eta_s the unit s: it is a viscous time (eq. 24), not a loss factor.
+7. Eq. (B1) [v_r] = h_s Omega w_s(c*)/(2 c*) does not follow from the pure-stick derivation the
+   text describes, which gives h_s v_w |w_s'(c*)|/(2 c*); and w_s(c*) = 1.75 um is not reproducible
+   with c* = 3.25 mm and a 2 um amplitude (w_hat cos(k c*) = 1.29 um).
+8. lambda = 23.4 mm with n_w = 11 means a circumference of 257 mm (r = 41 mm), while the text gives
+   r_a = 30 mm and the torque example a 90 mm motor. The planar models use lambda only; the
+   axisymmetric model uses the scene's radii.
+9. The beam cross sections are not given; the 48 kHz full-contact frequency is reproduced with the
+   20 mm annulus width (48.8 kHz), not with the contact width s (63 kHz).
+10. With eta_s = 0 (Table 1) the sweep-down branch of the resonance curve has no turning point:
+    as alpha -> 0 the contact damping vanishes and the amplitude diverges at the free frequency.
+
+)";
   json all = json::array();
   for (const auto &s : scenes)
   {
