@@ -356,6 +356,7 @@ Scene build(Reader &r, const std::string &file)
     q.tangential_penalty_factor   = r.number(p + "tangential_penalty_factor", 0, 1e12, 1e3, true);
     q.tolerance                   = r.number(p + "tolerance", 0, 1e-2, 1e-10, true);
     q.max_iterations              = r.integer(p + "max_iterations", 1, 100000, 50);
+    q.layer_inertia               = r.boolean(p + "layer_inertia", false);
     sc.fem = q;
   }
   if (!sc.reduced && !sc.fem)

@@ -302,3 +302,31 @@ BOOST_AUTO_TEST_CASE(continuum_kelvin_voigt_vs_point_foundation)
   BOOST_REQUIRE(e.converged);
   BOOST_TEST(std::abs(e.c_m - e.b_m) < 1e-6 * e.c_m);
 }
+
+// Layer inertia: refused with the reason when |v_d| exceeds the layer's shear wave speed (the
+// reference point, |v_d| ~ 988 m/s > 524 m/s); accepted below it, where it stiffens/softens the
+// layer by a small, convected amount.
+BOOST_AUTO_TEST_CASE(layer_inertia_refused_above_shear_wave_speed)
+{
+  json j = reference_json();
+  j["models"]["fem"]["layer_model"]   = "continuum";
+  j["models"]["fem"]["layer_inertia"] = true;
+  j["motor"]["layer"]["loss_tangent"] = 0.0;
+  try
+  {
+    usm::fem::solve_normal_contact(scene_from(j), quiet());
+    BOOST_ERROR("layer inertia at |v_d| > c_s was not refused");
+  }
+  catch (const std::runtime_error &e)
+  {
+    BOOST_TEST(std::string(e.what()).find("shear wave speed") != std::string::npos);
+  }
+  j["operating_point"]["frequency_hz"] = 15000.0; // |v_d| = 351 m/s < 524 m/s
+  const auto with = usm::fem::solve_normal_contact(scene_from(j), quiet());
+  j["models"]["fem"]["layer_inertia"] = false;
+  const auto without = usm::fem::solve_normal_contact(scene_from(j), quiet());
+  BOOST_REQUIRE(with.converged);
+  BOOST_REQUIRE(without.converged);
+  BOOST_TEST(with.rotor_mean_m != without.rotor_mean_m);
+  BOOST_TEST(std::abs(with.alpha - without.alpha) < 0.05 * without.alpha);
+}

@@ -107,6 +107,7 @@ struct FemModelSettings
   double      tangential_penalty_factor; ///< epsilon_T in units of G_c / h_c
   double      tolerance;
   int         max_iterations;
+  bool        layer_inertia = false; ///< convected layer inertia (refused above the shear wave speed)
 };
 
 /// Parameters of the studies; a study is run only if the scene names it.

@@ -211,6 +211,18 @@ PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
                                         "implemented in the planar FE model; set motor.rotor.rigid=true"));
   require(m.stator.loss_factor == 0, ("usm-fem: stator loss factor eta_s > 0 (eq. 24) is not implemented; set "
                          "motor.stator.loss_factor=0"));
+  if (scene.fem->layer_inertia)
+  {
+    require(continuum(), "usm-fem: models.fem.layer_inertia needs models.fem.layer_model=continuum");
+    // steady convected inertia -rho v_d^2 (dx u, dx w) makes the layer equations hyperbolic when
+    // |v_d| exceeds the shear wave speed: no steady solution of this elliptic formulation then
+    const double c_s = std::sqrt(d.shear_modulus_c / m.layer.density_kg_m3);
+    require(std::abs(d.v_d) < c_s,
+            fmt::format("usm-fem: layer inertia refused: |v_d| = {:.1f} m/s exceeds the layer's shear wave speed "
+                        "sqrt(G_c/rho_c) = {:.1f} m/s (the steady problem is hyperbolic there); set "
+                        "models.fem.layer_inertia=false (massless layer, T_c = 0 as in the paper)",
+                        std::abs(d.v_d), c_s));
+  }
   const int N = scene.fem->cells_per_wavelength;
   if (scene.operating_point.excitation == Excitation::square_wave)
     require(N % 4 == 0, ("usm-fem: the square-wave moment (eq. 22) jumps at x = +-lambda/4; "
@@ -528,8 +540,9 @@ void PlanarModel::assemble(const bool with_jacobian)
 
   const Elastic es = elastic(m.stator.effective_modulus_pa(), m.stator.poisson_ratio, m.stator.width_m,
                              m.stator.density_kg_m3, d.v_w, plane_stress);
+  // massless layer by default (T_c = 0, Sec. 2.2.1); optional convected inertia with v_d
   const Elastic el = elastic(m.layer.youngs_modulus_pa, m.layer.poisson_ratio, m.contact_width_m,
-                             0.0, 0.0, plane_stress); // massless layer (T_c = 0, Sec. 2.2.1)
+                             scene.fem->layer_inertia ? m.layer.density_kg_m3 : 0.0, d.v_d, plane_stress);
   const double hs = m.stator.height_m;
 
   std::vector<types::global_dof_index> idx(nd);
