@@ -223,6 +223,21 @@ private:
       f["modal"] = {{"converged", false}, {"error", "this build has no FE modal model"}};
 #endif
     }
+    if (scene_.studies.reference_state)
+    {
+#ifdef USM_HAVE_FEM_PLANAR
+      // App. B reference state: rigid rotor, elastic layer, the reference frequency
+      Scene s = scene_;
+      s.motor.rotor.rigid = true;
+      s.motor.layer.loss_tangent = 0.0;
+      s.operating_point.frequency_hz = s.motor.reference_frequency_hz;
+      say("FE planar model: reference state (App. B)");
+      const auto r = fem_normal(s);
+      f["reference_state"] = {{"converged", r.converged}, {"c_star_m", num(r.converged ? r.c_m : NAN)},
+                              {"b_m", num(r.converged ? r.b_m : NAN)},
+                              {"w_s_at_c_star_m", num(r.converged ? r.w_s_at_c_m : NAN)}};
+#endif
+    }
     for (const char *s : {"speed_force", "resonance"})
       if ((std::string(s) == "speed_force" && scene_.studies.speed_force) || (std::string(s) == "resonance" && scene_.studies.resonance))
         f[s] = {{"run", false}, {"reason", "not implemented in the FE model yet (issue 3, stages 3-4)"}};
@@ -236,9 +251,10 @@ private:
     const json &r = reduced_;
     const json &f = fem_;
     const double lambda = scene_.motor.wavelength_m;
-    rows.push_back(row("c* (App. B reference state)", "mm", 3.25, 1e3 * get(r, "/reference_state/c_star_m"), NAN,
-                       "rigid rotor, d = 0, 2 um"));
-    rows.push_back(row("w_s(c*)", "um", 1.75, 1e6 * get(r, "/reference_state/w_s_at_c_star_m"), NAN));
+    rows.push_back(row("c* (App. B reference state)", "mm", 3.25, 1e3 * get(r, "/reference_state/c_star_m"),
+                       1e3 * get(f, "/reference_state/c_star_m"), "rigid rotor, d = 0, 2 um"));
+    rows.push_back(row("w_s(c*)", "um", 1.75, 1e6 * get(r, "/reference_state/w_s_at_c_star_m"),
+                       1e6 * get(f, "/reference_state/w_s_at_c_star_m"), "FE: stator top surface"));
     rows.push_back(row("[v_r] by eq. (B1)", "m/s", 0.47, get(r, "/reference_state/v_r_ref_m_s"), NAN));
     rows.push_back(row("pure-stick no-load speed (derived)", "m/s", 0.47, get(r, "/reference_state/v_r_pure_stick_m_s"), NAN,
                        "eq. (B1) re-derived: h_s v_w |w_s'(c)| / (2c)"));
@@ -257,6 +273,10 @@ private:
                        get(f, "/normal_contact/alpha")));
     rows.push_back(row("contact end b", "mm", NAN, 1e3 * get(r, "/normal_contact/b_m"), 1e3 * get(f, "/normal_contact/b_m")));
     rows.push_back(row("contact begin c", "mm", NAN, 1e3 * get(r, "/normal_contact/c_m"), 1e3 * get(f, "/normal_contact/c_m")));
+    rows.push_back(row("stator peak deflection / first-harmonic amplitude", "-", NAN,
+                       get(r, "/normal_contact/stator_peak_m") / get(r, "/normal_contact/stator_amplitude_m"),
+                       get(f, "/normal_contact/stator_peak_m") / get(f, "/normal_contact/stator_amplitude_m"),
+                       "higher harmonics of the stator shape (contact-force harmonics near a dispersion branch)"));
     rows.push_back(row("moment amplitude for the target amplitude", "N m", NAN, get(r, "/normal_contact/moment_amplitude_n"),
                        get(f, "/normal_contact/moment_amplitude_n"), "distance from the stator resonance"));
     rows.push_back(row("stall force (operating point)", "N", 0.1 * scene_.motor.axial_force_n, get(r, "/speed_force/stall_force_n"), NAN,

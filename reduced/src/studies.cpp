@@ -124,8 +124,11 @@ public:
         progress(fmt::format("reduced: {} FAILED: {}", name, e.what()));
       }
     };
-    // [v_r] of App. B is needed to scale the plots; the reference state is cheap.
-    guarded("reference_state", [&] { return reference_section(st.reference_state); });
+    // [v_r] of App. B scales the speed plots: the reference state (with its friction problem) is
+    // solved only for the studies that need it
+    const bool need_speed_scale = st.speed_force || st.distributions || st.speed_force_families || st.convergence;
+    if (st.reference_state || need_speed_scale)
+      guarded("reference_state", [&] { return reference_section(st.reference_state); });
     if (!st.reference_state)
       summary.erase("reference_state");
     if (st.normal_contact)
