@@ -175,12 +175,38 @@ double NormalContactModel::rotor_resonance_distance(const int n) const
   return (stat - d_.rhoA_r * d_.v_d * d_.v_d * q * q) / stat;
 }
 
+NormalContactModel::BeamStiffness NormalContactModel::beam_stiffness(const double q, const double v_w, const double v_d) const
+{
+  // harmonic of wave number q in eqs. (36), (37): stator k_s + EI q^4 - rho A v_w^2 q^2 and its
+  // loss eta_s EI v_w q^5 (eta_s [s] = loss factor / Omega_ref); rotor with v_d
+  const double eta = scene_.motor.stator.loss_factor / d_.omega_ref;
+  return {scene_.motor.stator.foundation_n_m2 + d_.EI_s * std::pow(q, 4) - d_.rhoA_s * v_w * v_w * q * q,
+          eta * d_.EI_s * v_w * std::pow(q, 5),
+          scene_.motor.rotor.foundation_n_m2 + d_.EI_r * std::pow(q, 4) - d_.rhoA_r * v_d * v_d * q * q};
+}
+
+Eigen::MatrixXd NormalContactModel::gap_map(const int columns) const
+{
+  // gamma = G u: gap coefficients from [A, B, C, D, w_r0, ...] (g = w_s - w_r)
+  const int       N = basis_.harmonics();
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(basis_.size(), columns);
+  G(0, 4 * N) = -1.0;
+  for (int i = 1; i <= N; ++i)
+  {
+    G(TrigBasis::cos_index(i), i - 1)         = 1.0;
+    G(TrigBasis::cos_index(i), 2 * N + i - 1) = -1.0;
+    G(TrigBasis::sin_index(i), N + i - 1)     = 1.0;
+    G(TrigBasis::sin_index(i), 3 * N + i - 1) = -1.0;
+  }
+  return G;
+}
+
 void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool amplitude_mode,
                                        const double target, const double moment, const double omega,
                                        Eigen::VectorXd &r, Eigen::MatrixXd *jac,
                                        Eigen::VectorXd *d_omega) const
 {
-  const int    N = basis_.harmonics(), nb = basis_.size(), ny = unknowns();
+  const int    N = basis_.harmonics(), ny = unknowns();
   const int    n = ny + (amplitude_mode ? 1 : 0);
   const int    iW = 4 * N, ib = 4 * N + 1, ic = 4 * N + 2, iM = 4 * N + 3;
   const double k = basis_.wave_number(), lambda = wavelength(), half = 0.5 * lambda;
@@ -211,9 +237,7 @@ void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool ampl
   for (int i = 1; i <= N; ++i)
   {
     const double q = i * k;
-    const double S = scene_.motor.stator.foundation_n_m2 + d_.EI_s * std::pow(q, 4) - d_.rhoA_s * v_w * v_w * q * q;
-    const double H = eta * d_.EI_s * v_w * std::pow(q, 5);
-    const double R = scene_.motor.rotor.foundation_n_m2 + d_.EI_r * std::pow(q, 4) - d_.rhoA_r * v_d * v_d * q * q;
+    const auto [S, H, R] = beam_stiffness(q, v_w, v_d);
     const int    jc = TrigBasis::cos_index(i), js = TrigBasis::sin_index(i);
     // stator (36), with the F_T term from virtual work of -F_T at z = h_s/2: -(h_s/2) F_T'
     r(i - 1)     = half * (S * s.A(i - 1) - H * s.B(i - 1)) + P(jc) - M * load_(jc) - 0.5 * hs * Dt(jc);
@@ -236,16 +260,7 @@ void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool ampl
   if (amplitude_mode)
     r(iM) = std::hypot(s.A(0), s.B(0)) - target;
 
-  // d gamma / d u: constant map
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nb, n);
-  G(0, iW) = -1.0;
-  for (int i = 1; i <= N; ++i)
-  {
-    G(TrigBasis::cos_index(i), i - 1)         = 1.0;
-    G(TrigBasis::cos_index(i), 2 * N + i - 1) = -1.0;
-    G(TrigBasis::sin_index(i), N + i - 1)     = 1.0;
-    G(TrigBasis::sin_index(i), 3 * N + i - 1) = -1.0;
-  }
+  const Eigen::MatrixXd G = gap_map(n); // d gamma / d u: constant
 
   if (jac)
   {
@@ -259,9 +274,7 @@ void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool ampl
     for (int i = 1; i <= N; ++i)
     {
       const double q = i * k;
-      const double S = scene_.motor.stator.foundation_n_m2 + d_.EI_s * std::pow(q, 4) - d_.rhoA_s * v_w * v_w * q * q;
-      const double H = eta * d_.EI_s * v_w * std::pow(q, 5);
-      const double R = scene_.motor.rotor.foundation_n_m2 + d_.EI_r * std::pow(q, 4) - d_.rhoA_r * v_d * v_d * q * q;
+      const auto [S, H, R] = beam_stiffness(q, v_w, v_d);
       const int jc = TrigBasis::cos_index(i), js = TrigBasis::sin_index(i);
       J.row(i - 1)     = dP.row(jc);
       J.row(N + i - 1) = dP.row(js);
@@ -463,24 +476,15 @@ NormalSolution NormalContactModel::solve_full_contact(const bool amplitude_mode,
                                                       const double moment) const
 {
   // Contact over the whole wavelength: F_N = k_z g + d_z v_d g' everywhere; the problem is linear.
-  const int    N = basis_.harmonics(), nb = basis_.size();
+  const int    N = basis_.harmonics();
   const int    n = 4 * N + 1;
   const double k = basis_.wave_number(), lambda = wavelength(), half = 0.5 * lambda;
   const double v_w = d_.v_w, v_d = d_.v_d, dz = damping_scale_ * d_.d_z, kz = d_.k_z;
-  const double eta = scene_.motor.stator.loss_factor / d_.omega_ref; // eta_s of eq. (24) [s]
   const double hs = scene_.motor.stator.height_m, hr = scene_.motor.rotor.height_m;
   const Eigen::MatrixXd Q = basis_.gram(-half, half);
   const Eigen::MatrixXd W = kz * Q + dz * v_d * Q * basis_.derivative_matrix();
   const Eigen::VectorXd Dt = basis_.derivative_matrix().transpose() * tangential_projection_;
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nb, n);
-  G(0, 4 * N) = -1.0;
-  for (int i = 1; i <= N; ++i)
-  {
-    G(TrigBasis::cos_index(i), i - 1) = 1.0;
-    G(TrigBasis::cos_index(i), 2 * N + i - 1) = -1.0;
-    G(TrigBasis::sin_index(i), N + i - 1) = 1.0;
-    G(TrigBasis::sin_index(i), 3 * N + i - 1) = -1.0;
-  }
+  const Eigen::MatrixXd G = gap_map(n);
   const Eigen::MatrixXd WG = W * G;
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd f_moment = Eigen::VectorXd::Zero(n), f_rest = Eigen::VectorXd::Zero(n);
@@ -488,9 +492,7 @@ NormalSolution NormalContactModel::solve_full_contact(const bool amplitude_mode,
   for (int i = 1; i <= N; ++i)
   {
     const double q = i * k;
-    const double S = scene_.motor.stator.foundation_n_m2 + d_.EI_s * std::pow(q, 4) - d_.rhoA_s * v_w * v_w * q * q;
-    const double H = eta * d_.EI_s * v_w * std::pow(q, 5);
-    const double R = scene_.motor.rotor.foundation_n_m2 + d_.EI_r * std::pow(q, 4) - d_.rhoA_r * v_d * v_d * q * q;
+    const auto [S, H, R] = beam_stiffness(q, v_w, v_d);
     const int jc = TrigBasis::cos_index(i), js = TrigBasis::sin_index(i);
     K.row(i - 1) = WG.row(jc);
     K.row(N + i - 1) = WG.row(js);

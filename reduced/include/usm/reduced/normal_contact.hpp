@@ -120,6 +120,12 @@ private:
                                double moment, double omega, Eigen::VectorXd &r, Eigen::MatrixXd *jac,
                                Eigen::VectorXd *d_omega) const;
   NormalSolution initial_guess(double amplitude) const;
+  struct BeamStiffness
+  {
+    double stator, stator_loss, rotor;
+  };
+  BeamStiffness   beam_stiffness(double wave_number, double v_w, double v_d) const;
+  Eigen::MatrixXd gap_map(int columns) const;
   double         amplitude_scale() const;
 
   Scene           scene_;
