@@ -97,6 +97,14 @@ ReducedPoint reduced_point(const Scene &scene, const bool speed_force, const int
         const reduced::SpeedForceCurve c = reduced::speed_force_curve(scene, harmonics, 5, 1.0);
         p.stall   = c.stall_force_n;
         p.no_load = c.no_load_speed_m_s;
+        if (scene.reduced && scene.reduced->coupled && std::isfinite(p.no_load))
+        {
+          // the coupled contact zone depends on v_r: take it at 3/4 of the no-load speed
+          const auto op = reduced::solve_operating_point(scene, harmonics, 0.75 * p.no_load, &s);
+          p.alpha = op.normal.alpha(scene.motor.wavelength_m);
+          p.b     = op.normal.b;
+          p.c     = op.normal.c;
+        }
       }
     }
     p.converged = true;
@@ -379,7 +387,9 @@ private:
     {
       const auto v = reduced_point(with(scene_, [](Scene &s) { s.reduced->coupled = true; }), true, n);
       effect("4. normal and tangential problems decoupled", "reduced, coupled fixed point vs decoupled", v, NAN,
-             v.converged ? "" : v.error);
+             v.converged ? fmt::format("coupled zone at 3/4 no-load: [-{:.4f}, {:.4f}] mm against [-{:.4f}, {:.4f}] mm decoupled",
+                                       v.b * 1e3, v.c * 1e3, base.b * 1e3, base.c * 1e3)
+                         : v.error);
     }
     {
       reduced::NormalContactModel m(scene_, n);
