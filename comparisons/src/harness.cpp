@@ -194,7 +194,6 @@ private:
   {
     json f{{"model", "fem"}, {"converged", true}};
     std::filesystem::create_directories(o_.out_dir + "/fem");
-    const Capabilities cap = capabilities();
     if (scene_.studies.normal_contact)
     {
 #ifdef USM_HAVE_FEM_PLANAR
@@ -249,7 +248,6 @@ private:
     for (const char *s : {"speed_force", "resonance"})
       if ((std::string(s) == "speed_force" && scene_.studies.speed_force) || (std::string(s) == "resonance" && scene_.studies.resonance))
         f[s] = {{"run", false}, {"reason", "not implemented in the FE model yet (issue 3, stages 3-4)"}};
-    (void)cap;
     return f;
   }
 
@@ -295,7 +293,6 @@ private:
                        r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_down_end", std::string()) : ""));
     rows.push_back(row("sweep-up jump frequency", "kHz", NAN, 1e-3 * get(r, "/resonance/sweep_up_jump_hz"), NAN,
                        r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_up_end", std::string()) : ""));
-    (void)lambda;
     // drop rows that no model filled
     json kept = json::array();
     for (const auto &x : rows)

@@ -36,7 +36,6 @@ std::string image(const std::string &dir, const std::string &file, const std::st
 std::string scene_section(const json &r, const std::string &top)
 {
   const std::string name = r["scene"];
-  const std::string dir  = top + "/" + name;
   std::string md = fmt::format("## Scene `{}`\n\nSource: `{}`. Wall time {:.1f} s. All model runs converged: **{}**.\n\n", name,
                                r.value("source", std::string()), r.value("wall_time_s", 0.0), r.value("converged", false) ? "yes" : "no");
   md += "### Summary: paper, reduced model, FE model\n\n"
@@ -133,7 +132,6 @@ std::string scene_section(const json &r, const std::string &top)
     md += "\n";
   }
   md += "### Inputs of this run\n\n```json\n" + r["inputs"].dump(2) + "\n```\n\n";
-  (void)dir;
   return md;
 }
 } // namespace

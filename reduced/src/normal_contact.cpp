@@ -73,10 +73,8 @@ Eigen::VectorXd NormalContactModel::column_scales() const
 
 Eigen::VectorXd NormalContactModel::pack(const NormalSolution &s) const
 {
-  const int       n = basis_.harmonics();
   Eigen::VectorXd y(unknowns());
   y << s.A, s.B, s.C, s.D, s.w_r0, s.b, s.c;
-  (void)n;
   return y;
 }
 
@@ -404,7 +402,7 @@ NormalSolution NormalContactModel::initial_guess(const double amplitude) const
 }
 
 NormalSolution NormalContactModel::newton(Eigen::VectorXd u, const bool amplitude_mode, const double target,
-                                          const double moment, NormalSolution meta) const
+                                          const double moment) const
 {
   const int    n       = static_cast<int>(u.size());
   const int    N       = basis_.harmonics();
@@ -464,7 +462,6 @@ NormalSolution NormalContactModel::newton(Eigen::VectorXd u, const bool amplitud
       break;
     full_residual(u, amplitude_mode, target, moment, omega, r, &J, nullptr);
   }
-  (void)meta;
   throw NotConverged(fmt::format("normal contact: Newton did not converge after {} iterations "
                                  "(scaled residual {:.3e}, tolerance {:.1e}, contact [{:.4g}, {:.4g}] mm)",
                                  history.size() - 1, history.empty() ? NAN : history.back(), tol,
@@ -580,7 +577,7 @@ NormalSolution NormalContactModel::solve_for_amplitude(const double amplitude, c
   auto run = [&](const NormalSolution &g) {
     Eigen::VectorXd u(unknowns() + 1);
     u << pack(g), g.moment_amplitude;
-    NormalSolution s = newton(u, true, amplitude, 0.0, g);
+    NormalSolution s = newton(u, true, amplitude, 0.0);
     return s;
   };
   try
@@ -630,7 +627,7 @@ NormalSolution NormalContactModel::solve_for_moment(const double moment, const N
 {
   const double lambda = wavelength(), k = basis_.wave_number(), half = 0.5 * lambda;
   auto run = [&](const NormalSolution &g) {
-    return newton(pack(g), false, 0.0, moment, g);
+    return newton(pack(g), false, 0.0, moment);
   };
   if (guess)
   {

@@ -114,8 +114,7 @@ public:
   Eigen::VectorXd column_scales() const;
 
 private:
-  NormalSolution newton(Eigen::VectorXd u, bool amplitude_mode, double target, double moment,
-                        NormalSolution meta) const;
+  NormalSolution newton(Eigen::VectorXd u, bool amplitude_mode, double target, double moment) const;
   void           full_residual(const Eigen::VectorXd &u, bool amplitude_mode, double target,
                                double moment, double omega, Eigen::VectorXd &r, Eigen::MatrixXd *jac,
                                Eigen::VectorXd *d_omega) const;
