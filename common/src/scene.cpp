@@ -357,6 +357,8 @@ Scene build(Reader &r, const std::string &file)
     q.tolerance                   = r.number(p + "tolerance", 0, 1e-2, 1e-10, true);
     q.max_iterations              = r.integer(p + "max_iterations", 1, 100000, 50);
     q.layer_inertia               = r.boolean(p + "layer_inertia", false);
+    q.tangential_coupling         = r.boolean(p + "tangential_coupling", true);
+    q.speed_force_points          = r.integer(p + "speed_force_points", 2, 10000, 30);
     sc.fem = q;
   }
   if (!sc.reduced && !sc.fem)

@@ -108,6 +108,8 @@ struct FemModelSettings
   double      tolerance;
   int         max_iterations;
   bool        layer_inertia = false; ///< convected layer inertia (refused above the shear wave speed)
+  bool        tangential_coupling = true; ///< F_T acts on the stator (false: the paper's decoupling)
+  int         speed_force_points = 30;    ///< FE speed-force curve: points from stall to beyond no-load
 };
 
 /// Parameters of the studies; a study is run only if the scene names it.

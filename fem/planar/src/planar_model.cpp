@@ -12,6 +12,7 @@
 // mean-u_x constraint), M^ (moment amplitude; its row is the target amplitude or M^ = given).
 #include <usm/derived.hpp>
 #include <usm/fem/planar.hpp>
+#include <usm/results.hpp>
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
@@ -151,7 +152,7 @@ private:
   {
     FullMatrix<double> P; ///< monomial coefficient m of u_z trace, per cell dof
   };
-  Trace make_trace(double eta) const;
+  Trace make_trace(double eta, unsigned int component = 1) const;
   std::vector<double> coefficients(const Trace &tr, const Vector<double> &u_cell) const;
   void basis_at(const Trace &tr, double t, std::vector<double> &val, std::vector<double> &dval) const;
 
@@ -176,7 +177,77 @@ private:
   std::vector<DoFHandler<2>::active_cell_iterator> mid_cells;
   double                                           eta_mid = 1;
 
-  Trace tr_top, tr_bottom, tr_mid;
+  Trace tr_top, tr_bottom, tr_mid;   ///< u_z traces
+  Trace trx_top, trx_bottom;         ///< u_x traces (tangential contact)
+
+  /// The contact face pair p at the current solution: local dof list (stator cell dofs, then the
+  /// layer cell's or w_r0), u_z trace polynomials, compression c = u_z(stator) - u_z(upper) and
+  /// normal force polynomial f on the sub-segments where the pair is in contact.
+  struct PairState
+  {
+    std::size_t                          pair;
+    std::vector<types::global_dof_index> l;
+    std::vector<double>                  cs, cu, cc, ff;
+    double                               x0, dx;
+  };
+  PairState pair_state(std::size_t p) const;
+  /// Rows dc/dU (phi) and d(dc/dx)/dU (dphi) over ps.l at t.
+  void compression_rows(const PairState &ps, double t, std::vector<double> &phi, std::vector<double> &dphi) const;
+  /// dF_N/dU_j from the compression rows (penalty, or eq. (40) for the point layer).
+  double force_row(const PairState &ps, unsigned int j, const std::vector<double> &phi,
+                   const std::vector<double> &dphi) const;
+  /// F_N at t and dF_N/dU over ps.l; false (F = 0) out of contact.
+  bool normal_force_at(const PairState &ps, double t, double &F, std::vector<double> &dF) const;
+
+  // Tangential contact (stage 3, formulation §5): an elastic slip g carried by the layer
+  // material on the interface nodes (the GL support points of the stator top), upwind from the
+  // entry C towards the exit B, v_d dg/dx = v_rel - xi, with Coulomb return mapping. For the
+  // point layer g is the layer tip displacement u_c and F_T = k_x u_c + d_x v_d u_c' (eq. 49);
+  // for the continuum F_T = eps_T g and the layer bottom's own u_x enters v_rel.
+  struct InterfaceNode
+  {
+    std::size_t  pair;         ///< contact pair containing [x, x_up]
+    double       t, t_up, x;   ///< local coordinates of the node and its upstream neighbour
+    double       weight;       ///< Gauss-Lobatto weight of the node on the interface [m]
+    unsigned int ux_stator, ux_layer; ///< local dof index of u_x at the node (stator top, layer bottom)
+  };
+  std::vector<InterfaceNode> nodes;
+  types::global_dof_index    i_g0 = 0;
+  bool   tangential_on = false;  ///< false: g = 0 (the normal problem alone)
+  double coupling_scale = 1.0;   ///< F_T on the bodies (0: the paper's decoupling, eq. 36 without F_T')
+  double k_t = 0, d_t = 0, mu = 0, w_g = 0;
+  double v_r_now = 0, v_d_now = 0;
+  struct NodeState
+  {
+    int    state = 0; ///< 0 out of contact, 1 stick, 2 slip with F_T > 0, 3 slip with F_T < 0
+    double F_N = 0, F_T = 0, v_rel = 0, margin = 0; ///< margin = mu F_N - |F_T trial|
+    int    sign = 0;
+  };
+  mutable std::vector<NodeState> node_states;
+  double tangential_integral = 0; ///< int F_T dx over the wavelength, sub-segment exact [N]
+  void make_interface_nodes();
+  void assemble_tangential(bool jacobian);
+  void postprocess_tangential();
+
+public:
+  /// Continuation in v_r from the current converged state (speed-force curves).
+  bool solve_at_speed(double v_r);
+  const NormalContactResult &last_result() const { return result; }
+  struct Checkpoint
+  {
+    Vector<double> solution;
+    double         rotor_speed;
+  };
+  Checkpoint checkpoint() const { return {solution, v_r_now}; }
+  void       restore(const Checkpoint &c)
+  {
+    solution = c.solution, v_r_now = c.rotor_speed, v_d_now = c.rotor_speed - d.v_w;
+  }
+  double surface_speed_estimate() const
+  { // peak stator surface speed (h_s/2) v_w k^2 w^ of a sinusoidal stator, eq. (12)
+    return 0.5 * scene.motor.stator.height_m * d.v_w * d.k * d.k * std::hypot(A1, B1);
+  }
+private:
 
   // current physical switches (continuation)
   double damping_scale = 1.0; ///< d_z multiplier during continuation from the elastic state
@@ -196,6 +267,9 @@ private:
 
   NormalContactResult result;
   double t_assemble = 0, t_solve = 0;
+  std::chrono::steady_clock::time_point t_start = std::chrono::steady_clock::now();
+  void finish(bool ok);
+  bool continue_coupling(double target);
 };
 
 PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
@@ -237,6 +311,23 @@ PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
   // of |A1, B1| at B1 = 0 does not dominate the line search merit for very stiff stators
   kappa_amp = std::min(kappa_A, d.k_z * m.wavelength_m);
   contact_on = opts.contact;
+  v_r_now    = d.v_r;
+  v_d_now    = d.v_d;
+  mu         = m.friction_coefficient;
+  coupling_scale = scene.fem->tangential_coupling ? 1.0 : 0.0;
+  if (continuum())
+  { // eps_T in units of the layer's own shear stiffness s G_c / h_c; the layer's damping is in the bulk
+    k_t = scene.fem->tangential_penalty_factor * m.contact_width_m * d.shear_modulus_c / m.layer.height_m;
+    d_t = 0.0;
+  }
+  else
+  { // the paper's point Kelvin-Voigt layer, eq. (49)
+    k_t = d.k_x;
+    d_t = d.d_x;
+  }
+  if (opts.tangential)
+    require(k_t > 0, "usm-fem: tangential contact needs a positive tangential stiffness "
+                     "(motor.layer.tangential_stiffness_factor / models.fem.tangential_penalty_factor)");
 }
 
 double PlanarModel::moment_shape(const double x) const
@@ -299,9 +390,9 @@ void PlanarModel::make_grid()
       }
 }
 
-PlanarModel::Trace PlanarModel::make_trace(const double eta) const
+PlanarModel::Trace PlanarModel::make_trace(const double eta, const unsigned int component) const
 {
-  // u_z trace on the line eta = const of the reference cell, as monomials in xi; exact, since
+  // u_z (or u_x) trace on the line eta = const of the reference cell, as monomials in xi; exact, since
   // the trace of FE_Q(p) is a polynomial of degree p in xi.
   const unsigned int n = degree + 1, nd = fe.n_dofs_per_cell();
   FullMatrix<double> V(n, n), T(n, nd);
@@ -311,7 +402,7 @@ PlanarModel::Trace PlanarModel::make_trace(const double eta) const
     for (unsigned int m = 0; m < n; ++m)
       V(k, m) = std::pow(t, m);
     for (unsigned int j = 0; j < nd; ++j)
-      T(k, j) = fe.shape_value_component(j, Point<2>(t, eta), 1);
+      T(k, j) = fe.shape_value_component(j, Point<2>(t, eta), component);
   }
   FullMatrix<double> Vi(n, n);
   Vi.invert(V);
@@ -345,6 +436,374 @@ void PlanarModel::basis_at(const Trace &tr, const double t, std::vector<double> 
         dv = dv * t + m * tr.P(m, j);
     }
     val[j] = v, dval[j] = dv;
+  }
+}
+
+PlanarModel::PairState PlanarModel::pair_state(const std::size_t p) const
+{
+  const auto &[sc, uc] = contact_pairs[p];
+  const unsigned int nd = fe.n_dofs_per_cell();
+  PairState ps;
+  ps.pair = p;
+  ps.x0   = sc->vertex(0)[0];
+  ps.dx   = sc->vertex(1)[0] - ps.x0;
+  std::vector<types::global_dof_index> idx(nd);
+  Vector<double>                       u_cell(nd);
+  sc->get_dof_indices(idx);
+  ps.l = idx;
+  for (unsigned int j = 0; j < nd; ++j)
+    u_cell[j] = solution(idx[j]);
+  ps.cs = coefficients(tr_top, u_cell);
+  ps.cu.assign(degree + 1, 0.0);
+  if (continuum())
+  {
+    uc->get_dof_indices(idx);
+    ps.l.insert(ps.l.end(), idx.begin(), idx.end());
+    for (unsigned int j = 0; j < nd; ++j)
+      u_cell[j] = solution(idx[j]);
+    ps.cu = coefficients(tr_bottom, u_cell);
+  }
+  else
+  {
+    ps.l.push_back(i_wr);
+    ps.cu[0] = solution(i_wr);
+  }
+  ps.cc.resize(degree + 1);
+  ps.ff.resize(degree + 1);
+  const double dz_coef = damping_scale * d_z_eff;
+  for (int k = 0; k <= degree; ++k)
+  {
+    ps.cc[k] = ps.cs[k] - ps.cu[k];
+    // layer material derivative of the compression, eqs. (15), (47): -v_w w_s' - v_d w_u'
+    const double ds = k < degree ? (k + 1) * ps.cs[k + 1] / ps.dx : 0.0;
+    const double du = k < degree ? (k + 1) * ps.cu[k + 1] / ps.dx : 0.0;
+    ps.ff[k] = continuum() ? penalty * ps.cc[k] : k_z_eff * ps.cc[k] + dz_coef * (-d.v_w * ds - v_d_now * du);
+  }
+  return ps;
+}
+
+void PlanarModel::compression_rows(const PairState &ps, const double t, std::vector<double> &phi,
+                                   std::vector<double> &dphi) const
+{
+  const unsigned int nd = fe.n_dofs_per_cell(), n = ps.l.size();
+  std::vector<double> v, dv;
+  basis_at(tr_top, t, v, dv);
+  phi.assign(n, 0.0), dphi.assign(n, 0.0);
+  for (unsigned int j = 0; j < nd; ++j)
+    phi[j] = v[j], dphi[j] = dv[j] / ps.dx;
+  if (continuum())
+  {
+    basis_at(tr_bottom, t, v, dv);
+    for (unsigned int j = 0; j < nd; ++j)
+      phi[nd + j] = -v[j], dphi[nd + j] = -dv[j] / ps.dx;
+  }
+  else
+    phi[nd] = -1.0, dphi[nd] = 0.0;
+}
+
+double PlanarModel::force_row(const PairState &, const unsigned int j, const std::vector<double> &phi,
+                              const std::vector<double> &dphi) const
+{
+  if (continuum())
+    return penalty * phi[j];
+  // eq. (40): k_z c + d_z (-v_w w_s' - v_d w_u'); the upper trace's derivative enters with v_d
+  const double dz_coef = damping_scale * d_z_eff;
+  return k_z_eff * phi[j] + dz_coef * (j < fe.n_dofs_per_cell() ? -d.v_w * dphi[j] : -v_d_now * dphi[j]);
+}
+
+bool PlanarModel::normal_force_at(const PairState &ps, const double t, double &F, std::vector<double> &dF) const
+{
+  const double c = poly(ps.cc, t);
+  F = poly(ps.ff, t);
+  dF.assign(ps.l.size(), 0.0);
+  if (!(c > 0 && F > 0))
+  {
+    F = 0;
+    return false;
+  }
+  std::vector<double> phi, dphi;
+  compression_rows(ps, t, phi, dphi);
+  for (unsigned int j = 0; j < ps.l.size(); ++j)
+    dF[j] = force_row(ps, j, phi, dphi);
+  return true;
+}
+
+void PlanarModel::make_interface_nodes()
+{
+  // Gauss-Lobatto points are FE_Q's support points for every degree (equidistant for p <= 2)
+  const QGaussLobatto<1> gl(degree + 1);
+  std::vector<std::pair<double, double>> tw;
+  for (unsigned int q = 0; q < gl.size(); ++q)
+    tw.emplace_back(gl.point(q)[0], gl.weight(q));
+  std::sort(tw.begin(), tw.end());
+  const unsigned int nd = fe.n_dofs_per_cell();
+  auto local_ux = [&](double t, double eta) {
+    for (unsigned int k = 0; k < nd; ++k)
+      if (fe.system_to_component_index(k).first == 0 &&
+          fe.unit_support_point(k).distance(Point<2>(t, eta)) < 1e-10)
+        return k;
+    throw std::logic_error("usm-fem planar: no u_x support point at an interface node");
+  };
+  const std::size_t np = contact_pairs.size();
+  for (std::size_t p = 0; p < np; ++p)
+  {
+    const auto  &sc = contact_pairs[p].first;
+    const double x0 = sc->vertex(0)[0], dx = sc->vertex(1)[0] - x0;
+    const auto  &prev = contact_pairs[(p + np - 1) % np].first;
+    const double dx_prev = prev->vertex(1)[0] - prev->vertex(0)[0];
+    for (std::size_t q = 0; q + 1 < tw.size(); ++q)
+    {
+      InterfaceNode node;
+      node.pair      = p;
+      node.t         = tw[q].first;
+      node.t_up      = tw[q + 1].first;
+      node.x         = x0 + node.t * dx;
+      node.weight    = tw[q].second * dx + (q == 0 ? tw.back().second * dx_prev : 0.0);
+      node.ux_stator = local_ux(node.t, 1.0);
+      node.ux_layer  = continuum() ? local_ux(node.t, 0.0) : 0;
+      nodes.push_back(node);
+    }
+  }
+  node_states.assign(nodes.size(), NodeState{});
+}
+
+void PlanarModel::assemble_tangential(const bool with_jacobian)
+{
+  const unsigned int nd = fe.n_dofs_per_cell();
+  const std::size_t  nn = nodes.size();
+  const double       v_w = d.v_w, v_r = v_r_now, v_d = v_d_now;
+  std::vector<double> vs, dvs, vl, dvl, dFN, phi, dphi;
+  for (std::size_t j = 0; j < nn; ++j)
+  {
+    const InterfaceNode &node = nodes[j];
+    const std::size_t    up   = (j + 1) % nn;
+    const PairState      ps   = pair_state(node.pair);
+    const unsigned int   n = ps.l.size(), ig = n, iu = n + 1;
+    std::vector<types::global_dof_index> l = ps.l;
+    l.push_back(i_g0 + j);
+    l.push_back(i_g0 + up);
+    FullMatrix<double> A(n + 2, n + 2);
+    Vector<double>     r(n + 2);
+    NodeState         &st = node_states[j];
+    st = NodeState{};
+    const double g_j = solution(i_g0 + j);
+    double       F_N = 0;
+    const bool   in_contact = contact_on && normal_force_at(ps, node.t, F_N, dFN);
+    st.F_N = F_N;
+    if (!tangential_on || !in_contact)
+    { // the layer enters the contact undeformed, eq. (41)/(44): g = 0 outside
+      r(ig)     = w_g * g_j;
+      A(ig, ig) = w_g;
+    }
+    else
+    {
+      // kinematic rows Q = -v_w u_x(stator top) - v_d u_x(layer bottom) and dQ/dx at t
+      auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) {
+        q.assign(n, 0.0), dq.assign(n, 0.0);
+        basis_at(trx_top, t, vs, dvs);
+        for (unsigned int k = 0; k < nd; ++k)
+          q[k] = -v_w * vs[k], dq[k] = -v_w * dvs[k] / ps.dx;
+        if (continuum())
+        {
+          basis_at(trx_bottom, t, vl, dvl);
+          for (unsigned int k = 0; k < nd; ++k)
+            q[nd + k] = -v_d * vl[k], dq[nd + k] = -v_d * dvl[k] / ps.dx;
+        }
+      };
+      auto dot = [&](const std::vector<double> &row) {
+        double s = 0;
+        for (unsigned int k = 0; k < n; ++k)
+          s += row[k] * solution(ps.l[k]);
+        return s;
+      };
+      // upstream end of the stick integral: the next node, or the entry point C inside the
+      // segment (root of the compression) when the contact starts there (sub-node accuracy)
+      double t_e   = node.t_up;
+      bool   entry = false;
+      if (poly(ps.cc, node.t_up) <= 0)
+        for (double t : roots_in_unit_interval(ps.cc))
+          if (t > node.t + 1e-12 && t < node.t_up)
+          {
+            t_e = t, entry = true;
+            break;
+          }
+      std::vector<double> qj, dqj, qe, dqe;
+      q_rows(node.t, qj, dqj);
+      q_rows(t_e, qe, dqe);
+      // v_d (g_up - g_j) = int_{x_j}^{x_e} v_rel dx in stick: K = Q(x_e) - Q(x_j) - v_r (x_e - x_j)
+      const double x_e = ps.x0 + t_e * ps.dx, Delta = x_e - node.x;
+      double       K = dot(qe) - dot(qj) - v_r * Delta;
+      std::vector<double> dK(n);
+      for (unsigned int k = 0; k < n; ++k)
+        dK[k] = qe[k] - qj[k];
+      if (entry) // dx_e/dU = -dx (dc/dU) / c'(t_e), and dK/dx_e = v_rel of stick at x_e
+      {
+        compression_rows(ps, t_e, phi, dphi);
+        const double slope = dpoly(ps.cc, t_e), vrel_e = dot(dqe) - v_r;
+        for (unsigned int k = 0; k < n; ++k)
+          dK[k] += vrel_e * (-ps.dx * phi[k] / slope);
+      }
+      const double g_up = entry ? 0.0 : solution(i_g0 + up);
+      const double vrel0 = dot(dqj) - v_r; // v_rel with the layer tip at rest relative to the rotor
+      const double g_tr  = g_up - K / v_d;
+      const double F_tr  = k_t * g_tr + d_t * vrel0;
+      st.margin = mu * F_N - std::abs(F_tr);
+      if (st.margin >= 0)
+      { // stick: v_rel = 0, eq. (48)
+        st.state  = 1;
+        r(ig)     = w_g * (g_j - g_up + K / v_d);
+        A(ig, ig) = w_g;
+        if (!entry)
+          A(ig, iu) = -w_g;
+        for (unsigned int k = 0; k < n; ++k)
+          A(ig, k) = w_g * dK[k] / v_d;
+        st.F_T = k_t * g_j + d_t * vrel0;
+      }
+      else
+      { // slip, F_T = sign mu F_N (eq. 50); g from k_t g + d_t v_d g' = F_T along the material
+        // path s = x_e - x: dg/ds = (F/k_t - g)/ell, ell = |v_d| d_t / k_t (the relaxation length
+        // of eq. 53), integrated exactly with F linear between x_e and x_j
+        const int    s = F_tr > 0 ? 1 : -1;
+        st.state       = s > 0 ? 2 : 3;
+        // slip force at the upstream end (F_N of this element there; at the entry point C the
+        // damped layer starts with F_N = d_z dc/dt > 0, eq. 41)
+        compression_rows(ps, t_e, phi, dphi);
+        const double F0 = std::max(0.0, poly(ps.ff, t_e));
+        const double ell = std::abs(v_d) * d_t / k_t, E = ell > 0 ? std::exp(-Delta / ell) : 0.0;
+        const double beta = ell > 0 ? ell / Delta * (1 - E) : 0.0; // weight of the force slope
+        const double f1 = s * mu * F_N / k_t, f0 = s * mu * F0 / k_t;
+        // g_j = f1 - (f1 - f0) beta + (g_up - f0) E
+        r(ig)     = w_g * (g_j - (f1 - (f1 - f0) * beta + (g_up - f0) * E));
+        A(ig, ig) = w_g;
+        if (!entry)
+          A(ig, iu) = -w_g * E;
+        for (unsigned int k = 0; k < n; ++k)
+        {
+          const double df1 = s * mu * dFN[k] / k_t, df0 = F0 > 0 ? s * mu * force_row(ps, k, phi, dphi) / k_t : 0.0;
+          A(ig, k) = -w_g * (df1 * (1 - beta) + df0 * (beta - E));
+        }
+        st.F_T = s * mu * F_N;
+      }
+      // v_rel on the segment, mean value: zero in stick by construction
+      st.v_rel = (K - v_d * (g_up - g_j)) / Delta;
+      st.sign  = st.state == 2 ? 1 : st.state == 3 ? -1 : 0;
+    }
+    if (with_jacobian)
+      constraints.distribute_local_to_global(A, r, l, jacobian_matrix, residual);
+    else
+      constraints.distribute_local_to_global(r, l, residual);
+  }
+
+  // F_T(x) on each segment [x_j, x_up], integrated exactly on the sub-segments where F_N > 0 (the
+  // zone boundaries inside an element, as for F_N): in stick the layer tip follows the stator,
+  // g(x) = g_ref + (Q(x) - Q(x_ref) - v_r (x - x_ref)) / v_d; in slip F_T = sign mu F_N(x). The
+  // state is the downstream node's, or the upstream node's where the zone ends inside the segment.
+  // The stator top receives -F_T e_x, the layer bottom +F_T e_x (eq. 23).
+  const QGauss<1> seg_quad(degree + 2);
+  tangential_integral = 0;
+  std::vector<double> ux_s, dux_s, ux_l, dux_l, qv, dqv, qr, dqr;
+  for (std::size_t j = 0; tangential_on && j < nn; ++j)
+  {
+    const InterfaceNode &node = nodes[j];
+    const std::size_t    up   = (j + 1) % nn;
+    const int ref_node = node_states[j].state != 0 ? int(j) : node_states[up].state != 0 ? int(up) : -1;
+    if (ref_node < 0)
+      continue;
+    const NodeState   &rs = node_states[ref_node];
+    const PairState    ps = pair_state(node.pair);
+    const unsigned int n = ps.l.size(), ig = n, iu = n + 1, i_ref = ref_node == int(j) ? ig : iu;
+    const double       t_ref = ref_node == int(j) ? node.t : node.t_up;
+    std::vector<types::global_dof_index> l = ps.l;
+    l.push_back(i_g0 + j);
+    l.push_back(i_g0 + up);
+    FullMatrix<double> A(n + 2, n + 2);
+    Vector<double>     r(n + 2);
+    auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) {
+      q.assign(n, 0.0), dq.assign(n, 0.0);
+      basis_at(trx_top, t, ux_s, dux_s);
+      for (unsigned int k = 0; k < nd; ++k)
+        q[k] = -v_w * ux_s[k], dq[k] = -v_w * dux_s[k] / ps.dx;
+      if (continuum())
+      {
+        basis_at(trx_bottom, t, ux_l, dux_l);
+        for (unsigned int k = 0; k < nd; ++k)
+          q[nd + k] = -v_d * ux_l[k], dq[nd + k] = -v_d * dux_l[k] / ps.dx;
+      }
+    };
+    auto dot = [&](const std::vector<double> &row) {
+      double s = 0;
+      for (unsigned int k = 0; k < n; ++k)
+        s += row[k] * solution(ps.l[k]);
+      return s;
+    };
+    if (rs.state == 1)
+      q_rows(t_ref, qr, dqr);
+    const double g_ref = solution(i_g0 + ref_node), x_ref = ps.x0 + t_ref * ps.dx;
+    std::vector<double> cuts = {node.t, node.t_up};
+    for (double t : roots_in_unit_interval(ps.cc))
+      if (t > node.t && t < node.t_up)
+        cuts.push_back(t);
+    if (!continuum())
+      for (double t : roots_in_unit_interval(ps.ff))
+        if (t > node.t && t < node.t_up)
+          cuts.push_back(t);
+    std::sort(cuts.begin(), cuts.end());
+    std::vector<double> dFT(n + 2);
+    for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
+    {
+      const double ta = cuts[s], tb = cuts[s + 1];
+      if (tb - ta < 1e-14 || !(poly(ps.cc, 0.5 * (ta + tb)) > 0 && poly(ps.ff, 0.5 * (ta + tb)) > 0))
+        continue;
+      for (unsigned int q = 0; q < seg_quad.size(); ++q)
+      {
+        const double t = ta + (tb - ta) * seg_quad.point(q)[0], w = (tb - ta) * seg_quad.weight(q) * ps.dx;
+        const double x = ps.x0 + t * ps.dx;
+        double       F_T;
+        std::fill(dFT.begin(), dFT.end(), 0.0);
+        if (rs.state == 1)
+        {
+          q_rows(t, qv, dqv);
+          F_T = k_t * (g_ref + (dot(qv) - dot(qr) - v_r * (x - x_ref)) / v_d) + d_t * (dot(dqv) - v_r);
+          dFT[i_ref] = k_t;
+          for (unsigned int k = 0; k < n; ++k)
+            dFT[k] = k_t * (qv[k] - qr[k]) / v_d + d_t * dqv[k];
+        }
+        else
+        {
+          double F_N;
+          normal_force_at(ps, t, F_N, dFN);
+          F_T = rs.sign * mu * F_N;
+          for (unsigned int k = 0; k < n; ++k)
+            dFT[k] = rs.sign * mu * dFN[k];
+        }
+        tangential_integral += F_T * w;
+        if (coupling_scale == 0)
+          continue;
+        basis_at(trx_top, t, ux_s, dux_s);
+        if (continuum())
+          basis_at(trx_bottom, t, ux_l, dux_l);
+        const double c = coupling_scale * w;
+        for (unsigned int i = 0; i < nd; ++i)
+        {
+          r(i) += c * F_T * ux_s[i];
+          if (continuum())
+            r(nd + i) -= c * F_T * ux_l[i];
+          if (with_jacobian)
+            for (unsigned int k = 0; k < n + 2; ++k)
+            {
+              A(i, k) += c * ux_s[i] * dFT[k];
+              if (continuum())
+                A(nd + i, k) -= c * ux_l[i] * dFT[k];
+            }
+        }
+      }
+    }
+    if (coupling_scale == 0)
+      continue;
+    if (with_jacobian)
+      constraints.distribute_local_to_global(A, r, l, jacobian_matrix, residual);
+    else
+      constraints.distribute_local_to_global(r, l, residual);
   }
 }
 
@@ -424,6 +883,16 @@ void PlanarModel::setup_system()
   tr_top    = make_trace(1.0);
   tr_bottom = make_trace(0.0);
   tr_mid    = make_trace(eta_mid);
+  trx_top    = make_trace(1.0, 0);
+  trx_bottom = make_trace(0.0, 0);
+  if (opts.tangential)
+  {
+    make_interface_nodes();
+    i_g0 = n_total;
+    n_total += nodes.size();
+    // slip rows in force units: k_t g times the node spacing compares with p lambda
+    w_g = k_t * scene.motor.wavelength_m / nodes.size();
+  }
 
   DynamicSparsityPattern dsp(n_total);
   const unsigned int nd = fe.n_dofs_per_cell();
@@ -447,6 +916,22 @@ void PlanarModel::setup_system()
     }
     else
       l.push_back(i_wr);
+    constraints.add_entries_local_to_global(l, dsp, false);
+  }
+  for (std::size_t j = 0; j < nodes.size(); ++j)
+  {
+    const auto &[s, u] = contact_pairs[nodes[j].pair];
+    s->get_dof_indices(idx);
+    auto l = idx;
+    if (continuum())
+    {
+      u->get_dof_indices(idx);
+      l.insert(l.end(), idx.begin(), idx.end());
+    }
+    else
+      l.push_back(i_wr);
+    l.push_back(i_g0 + j);
+    l.push_back(i_g0 + (j + 1) % nodes.size());
     constraints.add_entries_local_to_global(l, dsp, false);
   }
   for (auto i : {i_wr, i_lx, i_M})
@@ -512,7 +997,7 @@ void PlanarModel::make_viscous_operator(DynamicSparsityPattern &dsp)
   for (types::global_dof_index i = 0; i < n_total; ++i)
     for (auto it = P.begin(i); it != P.end(i); ++it)
       it->value() = (i < n_dofs && !stator_dof[i] && !constraints.is_constrained(i) && lumped(i) > 0)
-                      ? d.v_d * it->value() / lumped(i) : 0.0;
+                      ? it->value() / lumped(i) : 0.0; // times v_d at assembly (v_r changes)
   viscous_sparsity.copy_from(dl);
   viscous_matrix.reinit(viscous_sparsity); // mmult rebuilds this pattern to that of K P
   K.mmult(viscous_matrix, P, Vector<double>(), true);
@@ -542,7 +1027,7 @@ void PlanarModel::assemble(const bool with_jacobian)
                              m.stator.density_kg_m3, d.v_w, plane_stress);
   // massless layer by default (T_c = 0, Sec. 2.2.1); optional convected inertia with v_d
   const Elastic el = elastic(m.layer.youngs_modulus_pa, m.layer.poisson_ratio, m.contact_width_m,
-                             scene.fem->layer_inertia ? m.layer.density_kg_m3 : 0.0, d.v_d, plane_stress);
+                             scene.fem->layer_inertia ? m.layer.density_kg_m3 : 0.0, v_d_now, plane_stress);
   const double hs = m.stator.height_m;
 
   std::vector<types::global_dof_index> idx(nd);
@@ -611,11 +1096,12 @@ void PlanarModel::assemble(const bool with_jacobian)
   {
     Vector<double> r(n_total);
     viscous_matrix.vmult(r, solution);
-    residual.add(damping_scale, r);
+    const double scale = damping_scale * v_d_now;
+    residual.add(scale, r);
     if (with_jacobian)
       for (types::global_dof_index i = 0; i < n_total; ++i)
         for (auto it = viscous_matrix.begin(i); it != viscous_matrix.end(i); ++it)
-          jacobian_matrix.add(i, it->column(), damping_scale * it->value());
+          jacobian_matrix.add(i, it->column(), scale * it->value());
   }
 
   // contact: integrate exactly on the sub-segments between the roots of the compression c(x)
@@ -623,53 +1109,17 @@ void PlanarModel::assemble(const bool with_jacobian)
   if (contact_on)
   {
     const QGauss<1> seg_quad(degree + 2);
-    const double    dz_coef = damping_scale * d_z_eff;
-    std::vector<double> vs, dvs, vu, dvu;
-    for (const auto &[sc, uc] : contact_pairs)
+    std::vector<double> phi, dphi;
+    for (std::size_t p = 0; p < contact_pairs.size(); ++p)
     {
-      const double x0 = sc->vertex(0)[0], dx = sc->vertex(1)[0] - x0;
-      sc->get_dof_indices(idx);
-      std::vector<types::global_dof_index> l = idx;
-      for (unsigned int j = 0; j < nd; ++j)
-        u_cell[j] = solution(idx[j]);
-      const auto cs = coefficients(tr_top, u_cell);
-      std::vector<double> cu(degree + 1, 0.0);
-      if (continuum())
-      {
-        uc->get_dof_indices(idx);
-        l.insert(l.end(), idx.begin(), idx.end());
-        for (unsigned int j = 0; j < nd; ++j)
-          u_cell[j] = solution(idx[j]);
-        cu = coefficients(tr_bottom, u_cell);
-      }
-      else
-      {
-        l.push_back(i_wr);
-        cu[0] = solution(i_wr);
-      }
-      const unsigned int n = l.size();
-      // compression c = u_z(stator top) - u_z(upper) and force polynomial f
-      std::vector<double> cc(degree + 1), ff(degree + 1);
-      for (int k = 0; k <= degree; ++k)
-        cc[k] = cs[k] - cu[k];
-      for (int k = 0; k <= degree; ++k)
-      {
-        if (continuum())
-          ff[k] = penalty * cc[k];
-        else
-        {
-          // layer material derivative of the compression, eqs. (15), (47): -v_w w_s' - v_d w_u'
-          const double ds = k < degree ? (k + 1) * cs[k + 1] / dx : 0.0;
-          const double du = k < degree ? (k + 1) * cu[k + 1] / dx : 0.0;
-          ff[k] = k_z_eff * cc[k] + dz_coef * (-d.v_w * ds - d.v_d * du);
-        }
-      }
+      const PairState ps = pair_state(p);
+      const unsigned int n = ps.l.size();
       std::vector<double> cuts = {0.0, 1.0};
       std::vector<char>   c_root = {0, 0};
-      for (double t : roots_in_unit_interval(cc))
+      for (double t : roots_in_unit_interval(ps.cc))
         cuts.push_back(t), c_root.push_back(1);
       if (!continuum())
-        for (double t : roots_in_unit_interval(ff))
+        for (double t : roots_in_unit_interval(ps.ff))
           cuts.push_back(t), c_root.push_back(0);
       std::vector<std::size_t> order(cuts.size());
       for (std::size_t i = 0; i < order.size(); ++i)
@@ -678,48 +1128,26 @@ void PlanarModel::assemble(const bool with_jacobian)
 
       FullMatrix<double> A(n, n);
       Vector<double>     r(n);
-      // d c / d U_j and d f / d U_j at t
-      auto basis = [&](double t, std::vector<double> &phi, std::vector<double> &dphi) {
-        basis_at(tr_top, t, vs, dvs);
-        phi.assign(n, 0.0), dphi.assign(n, 0.0);
-        for (unsigned int j = 0; j < nd; ++j)
-          phi[j] = vs[j], dphi[j] = dvs[j] / dx;
-        if (continuum())
-        {
-          basis_at(tr_bottom, t, vu, dvu);
-          for (unsigned int j = 0; j < nd; ++j)
-            phi[nd + j] = -vu[j], dphi[nd + j] = -dvu[j] / dx;
-        }
-        else
-          phi[nd] = -1.0, dphi[nd] = 0.0;
-      };
-      std::vector<double> phi, dphi;
       for (std::size_t s = 0; s + 1 < order.size(); ++s)
       {
         const double ta = cuts[order[s]], tb = cuts[order[s + 1]];
         if (tb - ta < 1e-14)
           continue;
         const double tm = 0.5 * (ta + tb);
-        if (!(poly(cc, tm) > 0 && poly(ff, tm) > 0))
+        if (!(poly(ps.cc, tm) > 0 && poly(ps.ff, tm) > 0))
           continue;
         for (unsigned int q = 0; q < seg_quad.size(); ++q)
         {
           const double t = ta + (tb - ta) * seg_quad.point(q)[0];
-          const double w = (tb - ta) * seg_quad.weight(q) * dx;
-          basis(t, phi, dphi);
-          const double F = poly(ff, t);
+          const double w = (tb - ta) * seg_quad.weight(q) * ps.dx;
+          compression_rows(ps, t, phi, dphi);
+          const double F = poly(ps.ff, t);
           for (unsigned int i = 0; i < n; ++i)
           {
             r(i) += F * phi[i] * w;
             if (with_jacobian)
               for (unsigned int j = 0; j < n; ++j)
-              {
-                // for the foundation, the upper trace's derivative enters through -v_d w_u'
-                const double dF = continuum() ? penalty * phi[j]
-                                              : k_z_eff * phi[j] +
-                                                  dz_coef * (j < nd ? -d.v_w * dphi[j] : -d.v_d * dphi[j]);
-                A(i, j) += phi[i] * dF * w;
-              }
+                A(i, j) += phi[i] * force_row(ps, j, phi, dphi) * w;
           }
         }
         // Leibniz terms: an end of the active segment at a root of c moves with U, and F jumps
@@ -730,20 +1158,20 @@ void PlanarModel::assemble(const bool with_jacobian)
             const std::size_t ci = order[s + side];
             if (!c_root[ci])
               continue;
-            const double t = cuts[ci], F = poly(ff, t), slope = dpoly(cc, t);
+            const double t = cuts[ci], F = poly(ps.ff, t), slope = dpoly(ps.cc, t);
             if (F == 0 || slope == 0)
               continue;
-            basis(t, phi, dphi);
+            compression_rows(ps, t, phi, dphi);
             const double sign = side == 1 ? 1.0 : -1.0; // d/dt_b int^{t_b} = +f, d/dt_a = -f
             for (unsigned int i = 0; i < n; ++i)
               for (unsigned int j = 0; j < n; ++j)
-                A(i, j) += sign * dx * F * phi[i] * (-phi[j] / slope);
+                A(i, j) += sign * ps.dx * F * phi[i] * (-phi[j] / slope);
           }
       }
       if (with_jacobian)
-        constraints.distribute_local_to_global(A, r, l, jacobian_matrix, residual);
+        constraints.distribute_local_to_global(A, r, ps.l, jacobian_matrix, residual);
       else
-        constraints.distribute_local_to_global(r, l, residual);
+        constraints.distribute_local_to_global(r, ps.l, residual);
     }
     residual(i_wr) += preload_total; // eq. (26): the preload p over one wavelength
     if (with_jacobian && !continuum())
@@ -762,6 +1190,9 @@ void PlanarModel::assemble(const bool with_jacobian)
     if (with_jacobian)
       jacobian_matrix.add(i_wr, i_wr, kappa_A);
   }
+
+  if (!nodes.empty()) // without contact the rows hold g = 0
+    assemble_tangential(with_jacobian);
 
   // amplitude row: first harmonic of the mid-plane u_z (formulation §2)
   {
@@ -830,7 +1261,7 @@ bool PlanarModel::newton(const std::string &stage)
     double r2[2] = {0, 0}, u_max[2] = {0, 0};
     for (types::global_dof_index i = 0; i < n_total; ++i)
     {
-      const int b = i < n_dofs ? (stator_dof[i] ? 0 : 1) : (i == i_wr ? 1 : 0);
+      const int b = i < n_dofs ? (stator_dof[i] ? 0 : 1) : (i == i_wr || (!nodes.empty() && i >= i_g0) ? 1 : 0);
       r2[b] += residual(i) * residual(i);
       if (i < n_dofs)
         u_max[b] = std::max(u_max[b], std::abs(solution(i)));
@@ -958,32 +1389,11 @@ void PlanarModel::postprocess()
   {
     std::vector<ContactZone> segs;
     double total = 0, force_integral = 0;
-    for (const auto &[sc, uc] : contact_pairs)
+    for (std::size_t p = 0; p < contact_pairs.size(); ++p)
     {
-      const double x0 = sc->vertex(0)[0], dx = sc->vertex(1)[0] - x0;
-      sc->get_dof_indices(idx);
-      for (unsigned int j = 0; j < nd; ++j)
-        u_cell[j] = solution(idx[j]);
-      const auto cs = coefficients(tr_top, u_cell);
-      std::vector<double> cu(degree + 1, 0.0);
-      if (continuum())
-      {
-        uc->get_dof_indices(idx);
-        for (unsigned int j = 0; j < nd; ++j)
-          u_cell[j] = solution(idx[j]);
-        cu = coefficients(tr_bottom, u_cell);
-      }
-      else
-        cu[0] = solution(i_wr);
-      std::vector<double> cc(degree + 1), ff(degree + 1);
-      for (int k = 0; k <= degree; ++k)
-      {
-        cc[k] = cs[k] - cu[k];
-        const double ds = k < degree ? (k + 1) * cs[k + 1] / dx : 0.0;
-        const double du = k < degree ? (k + 1) * cu[k + 1] / dx : 0.0;
-        ff[k] = continuum() ? penalty * cc[k]
-                            : k_z_eff * cc[k] + damping_scale * d_z_eff * (-d.v_w * ds - d.v_d * du);
-      }
+      const PairState ps = pair_state(p);
+      const double x0 = ps.x0, dx = ps.dx;
+      const auto &cc = ps.cc, &ff = ps.ff, &cs = ps.cs;
       std::vector<double> cuts = {0.0, 1.0};
       for (double t : roots_in_unit_interval(cc))
         cuts.push_back(t);
@@ -1050,6 +1460,69 @@ void PlanarModel::postprocess()
   result.n_cells = triangulation.n_active_cells();
 }
 
+void PlanarModel::postprocess_tangential()
+{
+  assemble(false); // node states at the converged solution
+  const auto  &m = scene.motor;
+  const double L = m.wavelength_m;
+  TangentialResult &t = result.tangential;
+  t.solved          = true;
+  t.rotor_speed_m_s = v_r_now;
+  double integral = 0, power = 0;
+  for (std::size_t j = 0; j < nodes.size(); ++j)
+  {
+    const NodeState &s = node_states[j];
+    integral += nodes[j].weight * s.F_T;
+    power += nodes[j].weight * s.F_T * s.v_rel;
+    const double state = s.state == 0 ? NAN : s.state == 1 ? 0.0 : s.state == 2 ? 1.0 : -1.0;
+    t.samples.push_back({{nodes[j].x, s.F_N, s.F_T, solution(i_g0 + j), s.v_rel, state}});
+  }
+  t.tangential_force_integral_n = tangential_integral;
+  t.nodal_force_integral_n      = integral;
+  t.motor_force_n               = -m.n_waves * tangential_integral; // eq. (45), driving force positive
+  t.friction_power_w            = m.n_waves * power;
+  // the mount's x-force on the stator through the mean-u_x multiplier (= int F_T when coupled)
+  t.stator_reaction_n = -kappa_x * solution(i_lx) * m.stator.height_m * L;
+
+  // subzones of the main zone [-b~, c~] in material order (decreasing x~), transitions located
+  // between nodes of different state by linear interpolation of the stick margin mu F_N - |F_T|
+  if (result.zones.empty())
+    return;
+  const double c = result.c_m, b = result.b_m;
+  std::vector<std::size_t> order;
+  for (std::size_t j = 0; j < nodes.size(); ++j)
+  {
+    double x = nodes[j].x;
+    if (x > c)
+      x -= L;
+    if (x >= -b && node_states[j].state != 0)
+      order.push_back(j);
+  }
+  auto xs = [&](std::size_t j) { return nodes[j].x > c ? nodes[j].x - L : nodes[j].x; };
+  std::sort(order.begin(), order.end(), [&](auto a, auto b2) { return xs(a) > xs(b2); });
+  if (order.empty())
+    return;
+  auto state_of = [&](std::size_t j) { return node_states[j].state == 1 ? 0 : node_states[j].state == 2 ? 1 : -1; };
+  t.transition_points_m.push_back(c);
+  Subzone z{c, -b, state_of(order[0])};
+  for (std::size_t k = 1; k < order.size(); ++k)
+  {
+    const std::size_t a = order[k - 1], bb = order[k];
+    if (state_of(a) == state_of(bb))
+      continue;
+    const double ma = node_states[a].margin, mb = node_states[bb].margin;
+    const bool   across_stick = (ma >= 0) != (mb >= 0);
+    const double w = across_stick ? ma / (ma - mb) : 0.5;
+    const double x = xs(a) + (xs(bb) - xs(a)) * w;
+    z.x_downstream = x;
+    t.subzones.push_back(z);
+    t.transition_points_m.push_back(x);
+    z = Subzone{x, -b, state_of(bb)};
+  }
+  t.subzones.push_back(z);
+  t.transition_points_m.push_back(-b);
+}
+
 void PlanarModel::output_results() const
 {
   if (opts.vtu_file.empty())
@@ -1078,7 +1551,7 @@ void PlanarModel::output_results() const
 
 NormalContactResult PlanarModel::run()
 {
-  const auto t0 = std::chrono::steady_clock::now();
+  t_start = std::chrono::steady_clock::now();
   make_grid();
   setup_system();
   if (opts.verbose)
@@ -1149,6 +1622,68 @@ NormalContactResult PlanarModel::run()
       }
     }
   }
+  if (ok && opts.tangential && want_contact)
+  {
+    // 4. stick/slip on the converged normal state: first decoupled (the recurrences alone),
+    //    then with F_T acting on the bodies, by continuation in that coupling if needed
+    tangential_on = true;
+    const double target = coupling_scale;
+    coupling_scale = 0.0;
+    ok = newton("stick/slip, decoupled");
+    if (ok && target > 0)
+      ok = continue_coupling(target);
+  }
+  finish(ok);
+  return result;
+}
+
+bool PlanarModel::continue_coupling(const double target)
+{
+  double done_s = coupling_scale, ds = target - coupling_scale;
+  Vector<double> last = solution;
+  bool ok = true;
+  while (ok && done_s < target)
+  {
+    coupling_scale = std::min(target, done_s + ds);
+    if (newton(fmt::format("stick/slip, F_T on the bodies x {:.3g}", coupling_scale)))
+      done_s = coupling_scale, last = solution, ds = std::min(target, 2 * ds);
+    else if (ds > target / 64)
+      solution = last, ds *= 0.5;
+    else
+      ok = false;
+  }
+  return ok;
+}
+
+bool PlanarModel::solve_at_speed(const double v_r)
+{
+  t_start = std::chrono::steady_clock::now();
+  result  = NormalContactResult{};
+  t_assemble = t_solve = 0;
+  // continuation in v_r: on failure, halve the step from the last converged speed
+  const Vector<double> start = solution;
+  double v_done = v_r_now, step = v_r - v_r_now;
+  Vector<double> last = solution;
+  bool ok = true;
+  while (ok && v_done != v_r)
+  {
+    const double v = std::abs(v_r - v_done) <= std::abs(step) ? v_r : v_done + step;
+    v_r_now = v, v_d_now = v - d.v_w;
+    if (newton(fmt::format("v_r = {:.5g} m/s", v)))
+      v_done = v, last = solution;
+    else if (std::abs(step) > 1e-3 * std::abs(v_r - v_done) + 1e-9)
+      solution = last, step *= 0.25;
+    else
+      ok = false;
+  }
+  if (!ok)
+    solution = start, v_r_now = v_done, v_d_now = v_done - d.v_w;
+  finish(ok);
+  return ok;
+}
+
+void PlanarModel::finish(const bool ok)
+{
   result.converged = ok;
   if (!ok)
   {
@@ -1163,16 +1698,125 @@ NormalContactResult PlanarModel::run()
   else
   {
     postprocess();
+    if (tangential_on)
+      postprocess_tangential();
     output_results();
   }
   result.n_dofs          = n_total;
   result.n_cells         = triangulation.n_active_cells();
   result.assemble_time_s = t_assemble;
   result.solve_time_s    = t_solve;
-  result.wall_time_s     = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result;
+  result.wall_time_s     = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 }
 } // namespace
+
+SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, const double beyond,
+                                   const SolveOptions &options)
+{
+  if (!scene_in.fem)
+    throw std::runtime_error(scene_in.source_file + ": the scene has no models.fem section");
+  const auto t0 = std::chrono::steady_clock::now();
+  SpeedForceResult out;
+  Scene scene = scene_in;
+  scene.operating_point.rotor_speed_m_s = 0.0; // stall
+  SolveOptions o = options;
+  o.tangential   = true;
+  o.vtu_file.clear();
+  try
+  {
+    PlanarModel model(scene, o);
+    auto fail = [&](const std::string &what) {
+      out.converged = false;
+      out.failure   = what + ": " + model.last_result().failure;
+      out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return out;
+    };
+    const NormalContactResult stall = model.run();
+    ++out.solves;
+    if (!stall.converged)
+      return fail("stall (v_r = 0)");
+    const auto stall_state = model.checkpoint();
+    out.stall_force_n      = stall.tangential.motor_force_n;
+    out.drives_at_stall    = out.stall_force_n > 0;
+    double v_nl            = NAN;
+    if (out.drives_at_stall)
+    {
+      // coarse march towards negative v_r (the rotor runs against the wave, Sec. 2) until the
+      // motor force changes sign; then Illinois regula falsi on the bracket
+      const double step = -0.1 * std::max(model.surface_speed_estimate(), 1e-6);
+      double va = 0, fa = out.stall_force_n, vb = NAN, fb = NAN;
+      auto   ca = stall_state;
+      decltype(ca) cb;
+      for (int i = 1; i <= 60 && std::isnan(vb); ++i)
+      {
+        const double v = i * step;
+        if (!model.solve_at_speed(v))
+          return fail(fmt::format("v_r = {:.4g} m/s", v));
+        ++out.solves;
+        const double f = model.last_result().tangential.motor_force_n;
+        if (f > 0)
+          va = v, fa = f, ca = model.checkpoint();
+        else
+          vb = v, fb = f, cb = model.checkpoint();
+        if (options.verbose)
+          progress(fmt::format("fem speed-force: bracketing the no-load speed, v_r = {:.4f} m/s, F = {:.3f} N", v, f));
+      }
+      if (std::isnan(vb))
+        return fail("no sign change of F_motor down to 6x the stator surface speed");
+      int side = 0;
+      for (int it = 0; it < 60; ++it)
+      {
+        const double v = vb - fb * (vb - va) / (fb - fa);
+        model.restore(std::abs(v - va) < std::abs(v - vb) ? ca : cb);
+        if (!model.solve_at_speed(v))
+          return fail(fmt::format("no-load search, v_r = {:.6g} m/s", v));
+        ++out.solves;
+        const double f = model.last_result().tangential.motor_force_n;
+        v_nl           = v;
+        out.no_load    = model.last_result();
+        if (std::abs(f) < 1e-9 * scene.motor.axial_force_n || std::abs(vb - va) < 1e-9 * std::abs(v))
+          break;
+        if (f > 0)
+        {
+          va = v, fa = f, ca = model.checkpoint();
+          if (side == 1)
+            fb *= 0.5;
+          side = 1;
+        }
+        else
+        {
+          vb = v, fb = f, cb = model.checkpoint();
+          if (side == -1)
+            fa *= 0.5;
+          side = -1;
+        }
+      }
+    }
+    out.no_load_speed_m_s = v_nl;
+    // the curve: from stall to `beyond` times the no-load speed (or the surface speed estimate)
+    const double v_end = beyond * (std::isnan(v_nl) ? -model.surface_speed_estimate() : v_nl);
+    model.restore(stall_state);
+    out.points.push_back(stall);
+    for (int i = 1; i < points; ++i)
+    {
+      const double v = v_end * i / (points - 1);
+      if (!model.solve_at_speed(v))
+        return fail(fmt::format("speed-force point v_r = {:.4g} m/s", v));
+      ++out.solves;
+      out.points.push_back(model.last_result());
+      if (options.verbose)
+        progress(fmt::format("fem speed-force: point {}/{}: v_r = {:.4f} m/s, F_motor = {:.3f} N", i + 1, points, v,
+                             model.last_result().tangential.motor_force_n));
+    }
+    out.converged = true;
+  }
+  catch (const dealii::ExceptionBase &e)
+  {
+    throw std::runtime_error(e.what());
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
 
 NormalContactResult solve_normal_contact(const Scene &scene, const SolveOptions &options)
 {

@@ -30,6 +30,52 @@ double winkler_contact_half_length(const Scene &scene, double w)
   }
   return 0.5 * (a + b) / d.k;
 }
+
+/// The failure of a study: a summary that only says so (nothing that looks converged), then throw.
+[[noreturn]] void fail_and_throw(const std::string &out_dir, const Scene &scene, const std::string &what,
+                                 const std::string &failure, int iterations, const std::vector<double> &history)
+{
+  nlohmann::json fail;
+  fail["scene"]            = scene.name;
+  fail["model"]            = "fem";
+  fail["converged"]        = false;
+  fail["failure"]          = what + ": " + failure;
+  fail["iterations"]       = iterations;
+  fail["residual_history"] = history;
+  write_json(out_dir + "/summary.json", fail);
+  throw std::runtime_error("fem planar " + what + ": " + failure);
+}
+
+nlohmann::json tangential_json(const NormalContactResult &r)
+{
+  const TangentialResult &t = r.tangential;
+  nlohmann::json zones = nlohmann::json::array();
+  for (const auto &z : t.subzones)
+    zones.push_back({{"x_upstream_m", z.x_upstream}, {"x_downstream_m", z.x_downstream},
+                     {"state", z.state == 0 ? "stick" : z.state > 0 ? "slip+" : "slip-"}});
+  return {{"rotor_speed_m_s", t.rotor_speed_m_s},
+          {"motor_force_n", t.motor_force_n},
+          {"tangential_force_integral_n", t.tangential_force_integral_n},
+          {"stator_reaction_n", t.stator_reaction_n},
+          {"friction_power_w", t.friction_power_w},
+          {"transition_points_m", t.transition_points_m},
+          {"subzones", zones},
+          {"b_m", r.b_m},
+          {"c_m", r.c_m},
+          {"alpha", r.alpha},
+          {"stator_amplitude_m", r.stator_amplitude_m},
+          {"iterations", r.iterations},
+          {"wall_time_s", r.wall_time_s}};
+}
+
+Table tangential_table(const NormalContactResult &r)
+{
+  Table t({"x_m", "normal_force_n_m", "tangential_force_n_m", "layer_tip_displacement_m", "relative_velocity_m_s",
+           "state"});
+  for (const auto &s : r.tangential.samples)
+    t.add({s[0], s[1], s[2], s[3], s[4], s[5]});
+  return t;
+}
 } // namespace
 
 nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir)
@@ -120,7 +166,53 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     }
   }
   if (scene.studies.speed_force)
-    not_run.push_back("speed_force: tangential contact (stage 3) is not implemented in the FE model");
+  {
+    // stick/slip at the scene's operating speed: distributions F_N, F_T, u_c, v_rel and subzones
+    progress(fmt::format("fem planar: stick/slip contact at v_r = {} m/s", scene.operating_point.rotor_speed_m_s));
+    SolveOptions opts;
+    opts.tangential = true;
+    opts.vtu_file   = out_dir + "/tangential_contact.vtu";
+    const NormalContactResult r = solve_normal_contact(scene, opts);
+    if (!r.converged)
+      fail_and_throw(out_dir, scene, "tangential contact", r.failure, r.iterations, r.residual_history);
+    summary["tangential_contact"] = tangential_json(r);
+    write_csv(out_dir + "/tangential_contact.csv", tangential_table(r));
+
+    const int    points = scene.fem->speed_force_points;
+    const double beyond = scene.studies.speed_force->beyond_no_load;
+    progress(fmt::format("fem planar: speed-force curve, {} points, stall to {} x no-load", points, beyond));
+    const SpeedForceResult sf = solve_speed_force(scene, points, beyond);
+    if (!sf.converged)
+      fail_and_throw(out_dir, scene, "speed-force", sf.failure, 0, {});
+    json pts = json::array();
+    Table t({"rotor_speed_m_s", "motor_force_n", "subzones", "alpha", "b_m", "c_m", "friction_power_w"});
+    for (const auto &p : sf.points)
+    {
+      pts.push_back({{"rotor_speed_m_s", p.tangential.rotor_speed_m_s}, {"motor_force_n", p.tangential.motor_force_n},
+                     {"subzones", p.tangential.subzones.size()}});
+      t.add({p.tangential.rotor_speed_m_s, p.tangential.motor_force_n, double(p.tangential.subzones.size()), p.alpha,
+             p.b_m, p.c_m, p.tangential.friction_power_w});
+    }
+    write_csv(out_dir + "/speed_force.csv", t);
+    json s;
+    s["stall_force_n"]     = sf.stall_force_n;
+    s["no_load_speed_m_s"] = sf.drives_at_stall ? json(sf.no_load_speed_m_s) : json(nullptr);
+    s["drives_at_stall"]   = sf.drives_at_stall;
+    s["stall_over_mu_f_axial"] = sf.stall_force_n / (scene.motor.friction_coefficient * scene.motor.axial_force_n);
+    s["points"]            = pts;
+    s["solves"]            = sf.solves;
+    s["wall_time_s"]       = sf.wall_time_s;
+    s["tangential_coupling"] = scene.fem->tangential_coupling;
+    if (sf.drives_at_stall)
+    {
+      s["no_load_state"] = tangential_json(sf.no_load);
+      write_csv(out_dir + "/tangential_no_load.csv", tangential_table(sf.no_load));
+    }
+    summary["speed_force"] = s;
+    write_plot(out_dir + "/speed_force.png",
+               {"FE speed-force curve", "rotor speed v_r [m/s]", "motor force [N]",
+                {{&t, "rotor_speed_m_s", "motor_force_n", "FE (planar, stick/slip)", 1.0, 1.0, "linespoints"}}, ""});
+  }
   if (scene.studies.resonance)
     not_run.push_back("resonance: not implemented in the FE model");
   if (!not_run.empty())

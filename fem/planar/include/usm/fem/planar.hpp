@@ -20,7 +20,30 @@ struct ContactZone
   double x_begin, x_end;
 };
 
-/// Result of one steady normal-contact solve (Sec. 3.3 counterpart).
+/// A stick or slip subzone of the contact zone, in material order (from C towards B).
+struct Subzone
+{
+  double x_upstream, x_downstream; ///< where the layer material enters / leaves the subzone
+  int    state;                    ///< 0 stick, +1 slip with F_T > 0, -1 slip with F_T < 0
+};
+
+/// Tangential contact (Sec. 3.4 counterpart) on the interface nodes.
+struct TangentialResult
+{
+  bool   solved = false;
+  double rotor_speed_m_s = 0;
+  double tangential_force_integral_n = 0; ///< int F_T dx over one wavelength, exact on sub-segments [N]
+  double nodal_force_integral_n = 0;      ///< the same by Gauss-Lobatto quadrature of the nodal F_T
+  double motor_force_n = 0;               ///< driving force on the rotor, -n_w int F_T dx (eq. 45)
+  double stator_reaction_n = 0;           ///< x-reaction of the stator's mean-u_x constraint
+  double friction_power_w = 0;            ///< n_w int F_T v_rel dx (slip and layer-tip work) [W]
+  std::vector<Subzone> subzones;
+  std::vector<double>  transition_points_m; ///< p_1 = c~ ... p_{Nc+1} = -b~ (eq. 57), sub-node
+  /// per interface node: x, F_N [N/m], F_T [N/m], g (u_c for the point layer) [m], v_rel [m/s], state
+  std::vector<std::array<double, 6>> samples;
+};
+
+/// Result of one steady contact solve (Sec. 3.3 counterpart; with tangential contact, Sec. 3.4).
 struct NormalContactResult
 {
   bool                converged = false;
@@ -42,6 +65,8 @@ struct NormalContactResult
   /// F_N(x~) samples: x, F_N [N/m], layer compression [m], stator top u_z [m]
   std::vector<std::array<double, 4>> samples;
 
+  TangentialResult tangential;           ///< solved only with SolveOptions::tangential
+
   unsigned int n_dofs = 0, n_cells = 0;
   double       wall_time_s = 0;
   double       assemble_time_s = 0, solve_time_s = 0;
@@ -52,7 +77,24 @@ struct SolveOptions
   std::string vtu_file;      ///< empty: no VTU
   bool        verbose = true; ///< progress and Newton history on stderr
   bool        contact = true; ///< false: free stator (no rotor, no preload), linear solve
+  bool        tangential = false; ///< stick/slip contact at the scene's rotor speed (stage 3)
 };
+
+/// F_motor(v_r) by continuation in v_r from stall (v_r = 0): a coarse march to the sign change,
+/// the no-load speed by a bracketed root search, then `points` speeds from 0 to `beyond` times
+/// the no-load speed, each solve started from the nearest converged state.
+struct SpeedForceResult
+{
+  bool        converged = false;
+  std::string failure;
+  double      stall_force_n = 0, no_load_speed_m_s = 0;
+  bool        drives_at_stall = true;
+  std::vector<NormalContactResult> points; ///< in the order of increasing |v_r|
+  NormalContactResult              no_load; ///< the state at the no-load speed
+  int          solves = 0;
+  double       wall_time_s = 0;
+};
+SpeedForceResult solve_speed_force(const Scene &scene, int points, double beyond, const SolveOptions &options = {});
 
 /// Solves the scene's normal contact problem (rigid rotor; layer as point Kelvin-Voigt
 /// foundation or as an elastic continuum with penalty contact).
