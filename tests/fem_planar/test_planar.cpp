@@ -4,6 +4,7 @@
 #define BOOST_TEST_MODULE fem_planar
 #include <usm/derived.hpp>
 #include <usm/fem/planar.hpp>
+#include <usm/reduced/studies.hpp>
 
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
@@ -329,4 +330,146 @@ BOOST_AUTO_TEST_CASE(layer_inertia_refused_above_shear_wave_speed)
   BOOST_REQUIRE(without.converged);
   BOOST_TEST(with.rotor_mean_m != without.rotor_mean_m);
   BOOST_TEST(std::abs(with.alpha - without.alpha) < 0.05 * without.alpha);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stage 3: stick and slip.
+
+namespace
+{
+json slender_tangential(int div, int cells, double rotor_speed, bool coupled)
+{
+  json j = slender_stiff(div, cells);
+  j["operating_point"]["rotor_speed_m_s"]     = rotor_speed;
+  j["models"]["fem"]["tangential_coupling"]   = coupled;
+  j["models"]["reduced"]                      = {{"harmonics", 32}};
+  return j;
+}
+
+usm::fem::SolveOptions quiet_tangential()
+{
+  usm::fem::SolveOptions o = quiet();
+  o.tangential             = true;
+  return o;
+}
+} // namespace
+
+// A slender, effectively rigid stator with the paper's decoupling (F_T not fed back): the FE
+// stick/slip state against the reduced model's (Sec. 3.4, an independent implementation:
+// closed-form zone profiles, bracketed transition points). The FE converges in h to a value
+// within the slenderness error O((h_s / lambda)^2) = 6e-4 of the reduced model's.
+BOOST_AUTO_TEST_CASE(stick_slip_vs_reduced_slender)
+{
+  for (double loss : {0.0, 0.1})
+  {
+    std::vector<double> force;
+    double red_force = 0;
+    for (int cells : {64, 128, 256})
+    {
+      json j = slender_tangential(40, cells, -0.022, false);
+      j["motor"]["layer"]["loss_tangent"] = loss;
+      const usm::Scene s = scene_from(j);
+      const auto fe = usm::fem::solve_normal_contact(s, quiet_tangential());
+      BOOST_REQUIRE(fe.converged);
+      const auto red = usm::reduced::solve_operating_point(s, 32, s.operating_point.rotor_speed_m_s);
+      red_force      = red.tangential.motor_force;
+      force.push_back(fe.tangential.motor_force_n);
+      std::ostringstream tp;
+      for (double x : fe.tangential.transition_points_m)
+        tp << " " << x;
+      tp << " | reduced";
+      for (double x : red.tangential.transition_points)
+        tp << " " << x;
+      BOOST_TEST_MESSAGE("tan delta " << loss << ", " << cells << " cells: F_motor FE " << fe.tangential.motor_force_n
+                                      << " reduced " << red_force << "; transitions" << tp.str());
+      // the same sequence of subzones, each transition within 2 um, once the nodes (spacing
+      // 91 um at 128 cells) resolve the 20 um entry slip zone of the damped layer
+      if (cells >= 128)
+      {
+        BOOST_REQUIRE(fe.tangential.transition_points_m.size() == red.tangential.transition_points.size());
+        for (std::size_t i = 0; i < red.tangential.transition_points.size(); ++i)
+          BOOST_TEST(std::abs(fe.tangential.transition_points_m[i] - red.tangential.transition_points[i]) < 2e-6);
+      }
+      // the decoupled stick/slip state leaves the normal state as it is
+      const auto normal = usm::fem::solve_normal_contact(s, quiet());
+      BOOST_TEST(std::abs(normal.c_m - fe.c_m) < 1e-8 * fe.c_m);
+      BOOST_TEST(std::abs(normal.b_m - fe.b_m) < 1e-8 * fe.b_m);
+    }
+    BOOST_TEST(std::abs(force[2] - red_force) < 1e-3 * red_force);
+  }
+}
+
+// At stall (v_r = 0) on the reference scene every contact node slips backwards: the motor force
+// is mu times the preload exactly (eq. 26 with the sub-segment integration), and the stator's
+// mount reaction balances int F_T (x-equilibrium of the stator with F_T fed back).
+BOOST_AUTO_TEST_CASE(stall_is_full_slip_and_equilibrium)
+{
+  json j = reference_json();
+  j["operating_point"]["rotor_speed_m_s"] = 0.0;
+  const usm::Scene s = scene_from(j);
+  const auto r = usm::fem::solve_normal_contact(s, quiet_tangential());
+  BOOST_REQUIRE(r.converged);
+  const double mu_f = s.motor.friction_coefficient * s.motor.axial_force_n;
+  BOOST_TEST_MESSAGE("stall: F_motor " << r.tangential.motor_force_n << " N, mu F_axial " << mu_f << ", subzones "
+                                       << r.tangential.subzones.size() << ", reaction " << r.tangential.stator_reaction_n
+                                       << ", int F_T " << r.tangential.tangential_force_integral_n);
+  BOOST_REQUIRE(r.tangential.subzones.size() == 1);
+  BOOST_TEST(r.tangential.subzones[0].state == -1);
+  BOOST_TEST(std::abs(r.tangential.motor_force_n - mu_f) < 1e-9 * mu_f);
+  BOOST_TEST(std::abs(r.tangential.stator_reaction_n - r.tangential.tangential_force_integral_n) <
+             1e-7 * std::abs(r.tangential.tangential_force_integral_n));
+  // F_T fed back changes the normal state (the paper's decoupling is an approximation)
+  const auto normal = usm::fem::solve_normal_contact(s, quiet());
+  BOOST_TEST(std::abs(normal.c_m - r.c_m) > 1e-9);
+}
+
+// Speed-force curve by continuation in v_r: stall at mu F_axial, F_motor decreasing in |v_r|,
+// and at the no-load speed int F_T = 0 with stick between slip zones of both signs.
+BOOST_AUTO_TEST_CASE(speed_force_curve_continuation)
+{
+  json j = reference_json();
+  const usm::Scene s = scene_from(j);
+  const auto sf = usm::fem::solve_speed_force(s, 6, 1.2, quiet());
+  BOOST_REQUIRE(sf.converged);
+  BOOST_TEST(sf.drives_at_stall);
+  BOOST_TEST(std::abs(sf.stall_force_n - 90.0) < 1e-7);
+  BOOST_TEST(sf.no_load_speed_m_s < 0);
+  BOOST_TEST(std::abs(sf.no_load.tangential.motor_force_n) < 1e-6);
+  for (std::size_t i = 1; i < sf.points.size(); ++i)
+    BOOST_TEST(sf.points[i].tangential.motor_force_n < sf.points[i - 1].tangential.motor_force_n);
+  BOOST_TEST(sf.points.back().tangential.motor_force_n < 0); // beyond the no-load speed: brakes
+  int states = 0;
+  for (const auto &z : sf.no_load.tangential.subzones)
+    states |= z.state == 0 ? 1 : z.state > 0 ? 2 : 4;
+  BOOST_TEST(states == 7);
+  BOOST_TEST_MESSAGE("no-load speed " << sf.no_load_speed_m_s << " m/s, " << sf.solves << " solves, "
+                                      << sf.wall_time_s << " s");
+}
+
+// Continuum layer with a tangential penalty at stall: the layer bottom and the stator top carry
+// F_T, the stator stays in x-equilibrium with its support, and Coulomb's bound holds node by node
+// and for the motor force (|F_motor| <= mu F_axial). (Newton on the coupled continuum stick/slip problem needs
+// many iterations from eps_T ~ 100 on; see README, known limitations.)
+BOOST_AUTO_TEST_CASE(continuum_layer_stick_slip_at_stall)
+{
+  json j = reference_json();
+  j["operating_point"]["rotor_speed_m_s"]         = 0.0;
+  j["motor"]["layer"]["loss_tangent"]             = 0.0;
+  j["models"]["fem"]["cells_per_wavelength"]      = 64;
+  j["models"]["fem"]["layer_model"]               = "continuum";
+  j["models"]["fem"]["normal_penalty_factor"]     = 100.0;
+  j["models"]["fem"]["tangential_penalty_factor"] = 10.0;
+  j["models"]["fem"]["max_iterations"]            = 80;
+  const usm::Scene s = scene_from(j);
+  const auto r = usm::fem::solve_normal_contact(s, quiet_tangential());
+  BOOST_REQUIRE(r.converged);
+  const double mu_f = s.motor.friction_coefficient * s.motor.axial_force_n;
+  BOOST_TEST_MESSAGE("continuum stall: F_motor " << r.tangential.motor_force_n << " N, subzones "
+                                                 << r.tangential.subzones.size() << ", Newton " << r.iterations);
+  BOOST_TEST(r.tangential.motor_force_n > 0.5 * mu_f); // drives at stall
+  BOOST_TEST(r.tangential.motor_force_n <= mu_f * (1 + 1e-9));
+  for (const auto &n : r.tangential.samples)
+    BOOST_TEST(std::abs(n[2]) <= s.motor.friction_coefficient * n[1] * (1 + 1e-9) + 1e-9);
+  BOOST_TEST(std::abs(r.tangential.stator_reaction_n - r.tangential.tangential_force_integral_n) <
+             1e-7 * std::abs(r.tangential.tangential_force_integral_n));
 }
