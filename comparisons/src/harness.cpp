@@ -245,9 +245,55 @@ private:
                               {"w_s_at_c_star_m", num(r.converged ? r.w_s_at_c_m : NAN)}};
 #endif
     }
-    for (const char *s : {"speed_force", "resonance"})
-      if ((std::string(s) == "speed_force" && scene_.studies.speed_force) || (std::string(s) == "resonance" && scene_.studies.resonance))
-        f[s] = {{"run", false}, {"reason", "not implemented in the FE model yet (issue 3, stages 3-4)"}};
+    if (scene_.studies.speed_force)
+    {
+#ifdef USM_HAVE_FEM_PLANAR
+      // stick/slip on the interface nodes, F_T fed back to the stator; continuation in v_r
+      const int    points = scene_.fem->speed_force_points;
+      const double beyond = scene_.studies.speed_force->beyond_no_load;
+      say(fmt::format("FE planar model: speed-force curve ({} points, stick/slip)", points));
+      fem::SolveOptions o;
+      o.verbose = false;
+      const auto sf = fem::solve_speed_force(scene_, points, beyond, o);
+      json s{{"converged", sf.converged}, {"solves", sf.solves}, {"wall_time_s", sf.wall_time_s},
+             {"tangential_coupling", scene_.fem->tangential_coupling}};
+      if (sf.converged)
+      {
+        s["stall_force_n"]     = sf.stall_force_n;
+        s["no_load_speed_m_s"] = num(sf.drives_at_stall ? sf.no_load_speed_m_s : NAN);
+        s["drives_at_stall"]   = sf.drives_at_stall;
+        json pts               = json::array();
+        for (const auto &p : sf.points)
+        {
+          pts.push_back({{"rotor_speed_m_s", p.tangential.rotor_speed_m_s}, {"motor_force_n", p.tangential.motor_force_n}});
+          fem_speed_force_.add({p.tangential.rotor_speed_m_s, p.tangential.motor_force_n, double(p.tangential.subzones.size())});
+        }
+        s["points"] = pts;
+        if (sf.drives_at_stall)
+          s["no_load_subzones"] = sf.no_load.tangential.subzones.size();
+        s["stator_surface_speed_peak_m_s"] = sf.points.front().tangential.stator_surface_speed_peak_m_s;
+        s["beam_surface_speed_peak_m_s"]   = sf.points.front().tangential.beam_surface_speed_peak_m_s;
+        write_csv(o_.out_dir + "/fem/speed_force.csv", fem_speed_force_);
+        // the paper's decoupling (F_T not fed back to the stator), measured by the FE itself
+        if (scene_.studies.coupling)
+        {
+          Scene dec = scene_;
+          dec.fem->tangential_coupling = false;
+          const auto d = fem::solve_speed_force(dec, 2, 1.0, o);
+          s["decoupled"] = {{"converged", d.converged}, {"stall_force_n", num(d.converged ? d.stall_force_n : NAN)},
+                            {"no_load_speed_m_s", num(d.converged && d.drives_at_stall ? d.no_load_speed_m_s : NAN)}};
+        }
+      }
+      else
+      {
+        s["error"]     = sf.failure;
+        f["converged"] = false;
+      }
+      f["speed_force"] = s;
+#endif
+    }
+    if (scene_.studies.resonance)
+      f["resonance"] = {{"run", false}, {"reason", "not implemented in the FE model yet (issue 3, stage 4)"}};
     return f;
   }
 
@@ -285,10 +331,16 @@ private:
                        "higher harmonics of the stator shape (contact-force harmonics near a dispersion branch)"));
     rows.push_back(row("moment amplitude for the target amplitude", "N m", NAN, get(r, "/normal_contact/moment_amplitude_n"),
                        get(f, "/normal_contact/moment_amplitude_n"), "distance from the stator resonance"));
-    rows.push_back(row("stall force (operating point)", "N", 0.1 * scene_.motor.axial_force_n, get(r, "/speed_force/stall_force_n"), NAN,
-                       "FE: tangential contact not implemented yet"));
-    rows.push_back(row("no-load speed (operating point)", "m/s", -0.47, get(r, "/speed_force/no_load_speed_m_s"), NAN,
-                       "paper: v_r/[v_r] ~ -1 at no load"));
+    rows.push_back(row("stall force (operating point)", "N", 0.1 * scene_.motor.axial_force_n, get(r, "/speed_force/stall_force_n"),
+                       get(f, "/speed_force/stall_force_n"), "FE: stick/slip with F_T fed back to the stator"));
+    rows.push_back(row("no-load speed (operating point)", "m/s", -0.47, get(r, "/speed_force/no_load_speed_m_s"),
+                       get(f, "/speed_force/no_load_speed_m_s"),
+                       "paper: v_r/[v_r] ~ -1 at no load; FE: 2D stator surface speed"));
+    rows.push_back(row("peak stator surface speed", "m/s", NAN, get(f, "/speed_force/beam_surface_speed_peak_m_s"),
+                       get(f, "/speed_force/stator_surface_speed_peak_m_s"),
+                       "reduced column: beam (h_s/2) v_w k^2 w^ at the FE's amplitude; FE: -v_w du_x/dx on the 2D stator top"));
+    rows.push_back(row("no-load speed, F_T not fed back (paper's decoupling)", "m/s", NAN, NAN,
+                       get(f, "/speed_force/decoupled/no_load_speed_m_s"), "FE with tangential_coupling = false"));
     rows.push_back(row("sweep-down jump frequency", "kHz", 42.0, 1e-3 * get(r, "/resonance/sweep_down_jump_hz"), NAN,
                        r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_down_end", std::string()) : ""));
     rows.push_back(row("sweep-up jump frequency", "kHz", NAN, 1e-3 * get(r, "/resonance/sweep_up_jump_hz"), NAN,
@@ -314,6 +366,17 @@ private:
                  {"Normal contact force: reduced vs FE", "x / lambda", "F_N / [p]",
                   {{&t, "x_m", "normal_force_n_m", "reduced (beam + point layer)", 1 / lambda, 1 / ps},
                    {&fem_samples_, "x_m", "normal_force_n_m", "FE (2D stator)", 1 / lambda, 1 / ps}},
+                  ""});
+    }
+    if (scene_.reduced && !fem_speed_force_.rows.empty())
+    {
+      const reduced::SpeedForceCurve c = reduced::speed_force_curve(scene_, scene_.reduced->harmonics, 60,
+                                                                    scene_.studies.speed_force->beyond_no_load);
+      write_plot(o_.out_dir + "/speed_force_overlay.png",
+                 {"Speed-force curve: reduced vs FE", "rotor speed v_r [m/s]", "motor force [N]",
+                  {{&c.points, "rotor_speed_m_s", "motor_force_n", "reduced (beam, decoupled)"},
+                   {&fem_speed_force_, "rotor_speed_m_s", "motor_force_n", "FE (2D stator, F_T fed back)", 1.0, 1.0,
+                    "linespoints"}},
                   ""});
     }
     return kept;
@@ -623,6 +686,7 @@ private:
   json    reduced_;
   json    fem_;
   Table   fem_samples_{{"x_m", "normal_force_n_m", "compression_m", "stator_top_m"}};
+  Table   fem_speed_force_{{"rotor_speed_m_s", "motor_force_n", "subzones"}};
 };
 } // namespace
 

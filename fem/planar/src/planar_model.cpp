@@ -1477,6 +1477,21 @@ void PlanarModel::postprocess_tangential()
     const double state = s.state == 0 ? NAN : s.state == 1 ? 0.0 : s.state == 2 ? 1.0 : -1.0;
     t.samples.push_back({{nodes[j].x, s.F_N, s.F_T, solution(i_g0 + j), s.v_rel, state}});
   }
+  // stator top surface speed -v_w du_x/dx at the nodes, against the beam's (h_s/2) v_w w'' (eq. 12)
+  {
+    std::vector<double> v, dv;
+    const unsigned int nd = fe.n_dofs_per_cell();
+    for (const auto &node : nodes)
+    {
+      const PairState ps = pair_state(node.pair);
+      basis_at(trx_top, node.t, v, dv);
+      double s = 0;
+      for (unsigned int k = 0; k < nd; ++k)
+        s += -d.v_w * dv[k] / ps.dx * solution(ps.l[k]);
+      t.stator_surface_speed_peak_m_s = std::max(t.stator_surface_speed_peak_m_s, s);
+    }
+    t.beam_surface_speed_peak_m_s = surface_speed_estimate();
+  }
   t.tangential_force_integral_n = tangential_integral;
   t.nodal_force_integral_n      = integral;
   t.motor_force_n               = -m.n_waves * tangential_integral; // eq. (45), driving force positive

@@ -58,6 +58,8 @@ nlohmann::json tangential_json(const NormalContactResult &r)
           {"tangential_force_integral_n", t.tangential_force_integral_n},
           {"stator_reaction_n", t.stator_reaction_n},
           {"friction_power_w", t.friction_power_w},
+          {"stator_surface_speed_peak_m_s", t.stator_surface_speed_peak_m_s},
+          {"beam_surface_speed_peak_m_s", t.beam_surface_speed_peak_m_s},
           {"transition_points_m", t.transition_points_m},
           {"subzones", zones},
           {"b_m", r.b_m},

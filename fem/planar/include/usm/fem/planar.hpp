@@ -37,6 +37,8 @@ struct TangentialResult
   double motor_force_n = 0;               ///< driving force on the rotor, -n_w int F_T dx (eq. 45)
   double stator_reaction_n = 0;           ///< x-reaction of the stator's mean-u_x constraint
   double friction_power_w = 0;            ///< n_w int F_T v_rel dx (slip and layer-tip work) [W]
+  double stator_surface_speed_peak_m_s = 0; ///< max of -v_w du_x/dx on the stator top (2D continuum)
+  double beam_surface_speed_peak_m_s = 0;   ///< (h_s/2) v_w k^2 w^ of the beam with the same amplitude
   std::vector<Subzone> subzones;
   std::vector<double>  transition_points_m; ///< p_1 = c~ ... p_{Nc+1} = -b~ (eq. 57), sub-node
   /// per interface node: x, F_N [N/m], F_T [N/m], g (u_c for the point layer) [m], v_rel [m/s], state
