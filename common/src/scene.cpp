@@ -359,6 +359,12 @@ Scene build(Reader &r, const std::string &file)
     q.layer_inertia               = r.boolean(p + "layer_inertia", false);
     q.tangential_coupling         = r.boolean(p + "tangential_coupling", true);
     q.speed_force_points          = r.integer(p + "speed_force_points", 2, 10000, 30);
+    if (r.has(p + "resonance_frequency_min_hz"))
+      q.resonance_frequency_min_hz = r.number(p + "resonance_frequency_min_hz", 1.0, 1e8);
+    if (r.has(p + "resonance_frequency_max_hz"))
+      q.resonance_frequency_max_hz = r.number(p + "resonance_frequency_max_hz", 1.0, 1e8);
+    if (r.has(p + "resonance_cells_per_wavelength"))
+      q.resonance_cells_per_wavelength = r.integer(p + "resonance_cells_per_wavelength", 4, 1 << 16);
     sc.fem = q;
   }
   if (!sc.reduced && !sc.fem)

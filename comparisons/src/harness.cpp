@@ -293,7 +293,49 @@ private:
 #endif
     }
     if (scene_.studies.resonance)
-      f["resonance"] = {{"run", false}, {"reason", "not implemented in the FE model yet (issue 3, stage 4)"}};
+    {
+#ifdef USM_HAVE_FEM_PLANAR
+      const auto  &q = *scene_.studies.resonance;
+      Scene        rs = scene_;
+      rs.fem->cells_per_wavelength = scene_.fem->resonance_cells_per_wavelength.value_or(scene_.fem->cells_per_wavelength);
+      const double f_min = scene_.fem->resonance_frequency_min_hz.value_or(q.frequency_min_hz);
+      const double f_max = scene_.fem->resonance_frequency_max_hz.value_or(q.frequency_max_hz);
+      say(fmt::format("FE planar model: resonance at fixed M^ by pseudo-arclength, {:.0f}..{:.0f} Hz, {} cells/lambda", f_min,
+                      f_max, rs.fem->cells_per_wavelength));
+      fem::SolveOptions o;
+      o.verbose = false;
+      const auto rr = fem::solve_resonance(rs, f_min, f_max, q.max_steps, q.step, o);
+      json s{{"converged", rr.converged}, {"steps", rr.steps}, {"wall_time_s", rr.wall_time_s},
+             {"cells_per_wavelength", rs.fem->cells_per_wavelength}};
+      if (rr.converged)
+      {
+        s["sweep_up_jump_hz"]   = num(rr.sweep_up_jump_hz);
+        s["sweep_down_jump_hz"] = num(rr.sweep_down_jump_hz);
+        s["moment_amplitude_n"] = rr.moment_amplitude_n;
+        json folds = json::array(), traces = json::array();
+        for (const auto &x : rr.folds)
+          folds.push_back({{"frequency_hz", x[0]}, {"stator_amplitude_m", x[1]}});
+        s["folds"] = folds;
+        for (const auto &t : rr.traces)
+        {
+          traces.push_back({{"name", t.name}, {"ended", t.end}, {"points", t.points.size()}});
+          fem_resonance_.emplace_back(Table({"frequency_hz", "stator_amplitude_m", "alpha"}));
+          for (const auto &p : t.points)
+            fem_resonance_.back().add({p[0], p[1], p[2]});
+        }
+        s["traces"] = traces;
+        std::size_t i = 0;
+        for (const auto &t : fem_resonance_)
+          write_csv(o_.out_dir + fmt::format("/fem/resonance_trace{}.csv", i++), t);
+      }
+      else
+      {
+        s["error"]     = rr.failure;
+        f["converged"] = false;
+      }
+      f["resonance"] = s;
+#endif
+    }
     return f;
   }
 
@@ -341,9 +383,11 @@ private:
                        "reduced column: beam (h_s/2) v_w k^2 w^ at the FE's amplitude; FE: -v_w du_x/dx on the 2D stator top"));
     rows.push_back(row("no-load speed, F_T not fed back (paper's decoupling)", "m/s", NAN, NAN,
                        get(f, "/speed_force/decoupled/no_load_speed_m_s"), "FE with tangential_coupling = false"));
-    rows.push_back(row("sweep-down jump frequency", "kHz", 42.0, 1e-3 * get(r, "/resonance/sweep_down_jump_hz"), NAN,
+    rows.push_back(row("sweep-down jump frequency", "kHz", 42.0, 1e-3 * get(r, "/resonance/sweep_down_jump_hz"),
+                       1e-3 * get(f, "/resonance/sweep_down_jump_hz"),
                        r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_down_end", std::string()) : ""));
-    rows.push_back(row("sweep-up jump frequency", "kHz", NAN, 1e-3 * get(r, "/resonance/sweep_up_jump_hz"), NAN,
+    rows.push_back(row("sweep-up jump frequency", "kHz", NAN, 1e-3 * get(r, "/resonance/sweep_up_jump_hz"),
+                       1e-3 * get(f, "/resonance/sweep_up_jump_hz"),
                        r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_up_end", std::string()) : ""));
     // drop rows that no model filled
     json kept = json::array();
@@ -367,6 +411,22 @@ private:
                   {{&t, "x_m", "normal_force_n_m", "reduced (beam + point layer)", 1 / lambda, 1 / ps},
                    {&fem_samples_, "x_m", "normal_force_n_m", "FE (2D stator)", 1 / lambda, 1 / ps}},
                   ""});
+    }
+    if (!fem_resonance_.empty())
+    {
+      Table red({"frequency_hz", "stator_amplitude_m"});
+      if (r.contains("resonance") && r["resonance"].contains("points"))
+        for (const auto &p : r["resonance"]["points"])
+          red.add({p["frequency_hz"].get<double>(), p["stator_amplitude_m"].get<double>()});
+      Plot pl{"Resonance at fixed M^: reduced vs FE", "f [kHz]", "first-harmonic stator amplitude [um]", {},
+              fmt::format("set yrange [0:{:g}]", 5e6 * scene_.operating_point.stator_amplitude_m.value_or(2e-6))};
+      if (!red.rows.empty())
+        pl.curves.push_back({&red, "frequency_hz", "stator_amplitude_m", "reduced (all traces)", 1e-3, 1e6, "points"});
+      const char *names[] = {"FE, from the operating point (down)", "FE, from the operating point (up)",
+                             "FE, sweep up from f_min", "FE, sweep down from f_max"};
+      for (std::size_t i = 0; i < fem_resonance_.size() && i < 4; ++i)
+        pl.curves.push_back({&fem_resonance_[i], "frequency_hz", "stator_amplitude_m", names[i], 1e-3, 1e6});
+      write_plot(o_.out_dir + "/resonance_overlay.png", pl);
     }
     if (scene_.reduced && !fem_speed_force_.rows.empty())
     {
@@ -687,6 +747,7 @@ private:
   json    fem_;
   Table   fem_samples_{{"x_m", "normal_force_n_m", "compression_m", "stator_top_m"}};
   Table   fem_speed_force_{{"rotor_speed_m_s", "motor_force_n", "subzones"}};
+  std::vector<Table> fem_resonance_;
 };
 } // namespace
 

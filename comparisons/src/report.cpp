@@ -56,6 +56,7 @@ std::string scene_section(const json &r, const std::string &top)
   const std::string red = name + "/reduced/";
   md += image(top, name + "/normal_force_overlay.png", "F_N overlay");
   md += image(top, name + "/speed_force_overlay.png", "speed-force overlay (reduced vs FE)");
+  md += image(top, name + "/resonance_overlay.png", "resonance overlay (reduced vs FE)");
   for (const auto &[f, c] : std::vector<std::pair<std::string, std::string>>{
          {"resonance.png", "Resonance (Fig. 5)"}, {"resonance_alpha.png", "alpha along the resonance curve"},
          {"alpha_vs_amplitude.png", "Fig. 6"}, {"rotor_deformation.png", "Fig. 7"}, {"distribution_v-0.8_forces.png", "Fig. 8"},

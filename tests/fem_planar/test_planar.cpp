@@ -473,3 +473,44 @@ BOOST_AUTO_TEST_CASE(continuum_layer_stick_slip_at_stall)
   BOOST_TEST(std::abs(r.tangential.stator_reaction_n - r.tangential.tangential_force_integral_n) <
              1e-7 * std::abs(r.tangential.tangential_force_integral_n));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Stage 4: resonance at fixed M^ by pseudo-arclength continuation through the turning points.
+
+// A slender strip with the beam's EI and rho A (a 2D stand-in for the paper's beam): the trace
+// at fixed M^ turns back at folds. Each fold is checked independently of the continuation: at
+// the fold frequency, the amplitude-controlled solve (M^ unknown) needs M^(A) = the held M^ at
+// the fold amplitude, and M^(A) is extremal there (both neighbours on the same side).
+BOOST_AUTO_TEST_CASE(resonance_folds_are_level_set_extrema)
+{
+  json j = reference_json();
+  const double h = 0.0234 / 20, hs = 0.00654;
+  j["motor"]["stator"]["height_m"]          = h;
+  j["motor"]["stator"]["youngs_modulus_pa"] = 1.1e11 * std::pow(hs / h, 3);
+  j["motor"]["stator"]["density_kg_m3"]     = 8800 * hs / h;
+  j["operating_point"]["frequency_hz"]      = 41500.0;
+  const usm::Scene s  = scene_from(j);
+  const auto       rr = usm::fem::solve_resonance(s, 40000, 46000, 400, 0.02, quiet());
+  BOOST_REQUIRE(rr.converged);
+  BOOST_TEST_MESSAGE("resonance: M^ " << rr.moment_amplitude_n << " N m, " << rr.folds.size() << " folds, sweep-up jump "
+                                      << rr.sweep_up_jump_hz << " Hz, " << rr.steps << " steps, " << rr.wall_time_s << " s");
+  BOOST_REQUIRE(!rr.folds.empty());
+  BOOST_TEST(!std::isnan(rr.sweep_up_jump_hz));
+  for (const auto &fold : rr.folds)
+  {
+    auto moment_for = [&](double amplitude) {
+      json q = j;
+      q["operating_point"]["frequency_hz"]       = fold[0];
+      q["operating_point"]["stator_amplitude_m"] = amplitude;
+      const auto r = usm::fem::solve_normal_contact(scene_from(q), quiet());
+      BOOST_REQUIRE(r.converged);
+      return r.moment_amplitude_n;
+    };
+    const double m0 = moment_for(fold[1]), m_lo = moment_for(0.97 * fold[1]), m_hi = moment_for(1.03 * fold[1]);
+    const double M  = rr.moment_amplitude_n;
+    BOOST_TEST_MESSAGE("fold " << fold[0] << " Hz, amplitude " << fold[1] << ": M^(A) " << m0 << ", at 0.97 A " << m_lo
+                               << ", at 1.03 A " << m_hi << " (held " << M << ")");
+    BOOST_TEST(std::abs(std::abs(m0) - std::abs(M)) < 1e-3 * std::abs(M));
+    BOOST_TEST((std::abs(m_lo) - std::abs(M)) * (std::abs(m_hi) - std::abs(M)) > 0);
+  }
+}

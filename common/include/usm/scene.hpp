@@ -110,6 +110,10 @@ struct FemModelSettings
   bool        layer_inertia = false; ///< convected layer inertia (refused above the shear wave speed)
   bool        tangential_coupling = true; ///< F_T acts on the stator (false: the paper's decoupling)
   int         speed_force_points = 30;    ///< FE speed-force curve: points from stall to beyond no-load
+  /// FE resonance trace range (the 2D stator resonates well below the beam: its own range);
+  /// unset: the resonance study's range
+  std::optional<double> resonance_frequency_min_hz, resonance_frequency_max_hz;
+  std::optional<int>    resonance_cells_per_wavelength; ///< FE resonance trace mesh (unset: cells_per_wavelength)
 };
 
 /// Parameters of the studies; a study is run only if the scene names it.

@@ -38,6 +38,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 namespace usm::fem
@@ -140,6 +141,7 @@ private:
   /// Residual R(U) and, if jacobian, J = dR/dU (semi-smooth where the contact set changes).
   void assemble(bool jacobian);
   bool newton(const std::string &stage);
+  double residual_measure(); ///< relative residual of the last assembly (per body, see newton)
   void postprocess();
   void output_results() const;
 
@@ -216,7 +218,8 @@ private:
   bool   tangential_on = false;  ///< false: g = 0 (the normal problem alone)
   double coupling_scale = 1.0;   ///< F_T on the bodies (0: the paper's decoupling, eq. 36 without F_T')
   double k_t = 0, d_t = 0, mu = 0, w_g = 0;
-  double v_r_now = 0, v_d_now = 0;
+  double v_r_now = 0, v_d_now = 0, v_w_now = 0; ///< current rotor, layer and wave speeds (continuation)
+  std::optional<double> fixed_moment;            ///< resonance: M^ held fixed, the frequency varies
   struct NodeState
   {
     int    state = 0; ///< 0 out of contact, 1 stick, 2 slip with F_T > 0, 3 slip with F_T < 0
@@ -236,16 +239,29 @@ public:
   struct Checkpoint
   {
     Vector<double> solution;
-    double         rotor_speed;
+    double         rotor_speed, wave_speed;
   };
-  Checkpoint checkpoint() const { return {solution, v_r_now}; }
+  Checkpoint checkpoint() const { return {solution, v_r_now, v_w_now}; }
   void       restore(const Checkpoint &c)
   {
-    solution = c.solution, v_r_now = c.rotor_speed, v_d_now = c.rotor_speed - d.v_w;
+    solution = c.solution, v_r_now = c.rotor_speed, v_w_now = c.wave_speed, v_d_now = v_r_now - v_w_now;
+  }
+  /// One direction of the pseudo-arclength trace of R(U, f) = 0 at fixed M^ (secant predictor,
+  /// Keller's bordered corrector). Appends {f, amplitude, alpha, peak} per step.
+  void trace_frequency(int direction, double f_min, double f_max, int max_steps, double step,
+                       std::vector<std::array<double, 4>> &points, std::string &end, int &steps);
+  void hold_moment() { fixed_moment = solution(i_M); }
+  double frequency_hz() const { return v_w_now * d.k / (2 * M_PI); }
+  std::array<double, 4> branch_point()
+  {
+    result.samples.clear();
+    result.zones.clear();
+    postprocess();
+    return {frequency_hz(), std::hypot(A1, B1), result.alpha, result.stator_peak_m};
   }
   double surface_speed_estimate() const
   { // peak stator surface speed (h_s/2) v_w k^2 w^ of a sinusoidal stator, eq. (12)
-    return 0.5 * scene.motor.stator.height_m * d.v_w * d.k * d.k * std::hypot(A1, B1);
+    return 0.5 * scene.motor.stator.height_m * v_w_now * d.k * d.k * std::hypot(A1, B1);
   }
 private:
 
@@ -313,6 +329,7 @@ PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
   contact_on = opts.contact;
   v_r_now    = d.v_r;
   v_d_now    = d.v_d;
+  v_w_now    = d.v_w;
   mu         = m.friction_coefficient;
   coupling_scale = scene.fem->tangential_coupling ? 1.0 : 0.0;
   if (continuum())
@@ -477,7 +494,7 @@ PlanarModel::PairState PlanarModel::pair_state(const std::size_t p) const
     // layer material derivative of the compression, eqs. (15), (47): -v_w w_s' - v_d w_u'
     const double ds = k < degree ? (k + 1) * ps.cs[k + 1] / ps.dx : 0.0;
     const double du = k < degree ? (k + 1) * ps.cu[k + 1] / ps.dx : 0.0;
-    ps.ff[k] = continuum() ? penalty * ps.cc[k] : k_z_eff * ps.cc[k] + dz_coef * (-d.v_w * ds - v_d_now * du);
+    ps.ff[k] = continuum() ? penalty * ps.cc[k] : k_z_eff * ps.cc[k] + dz_coef * (-v_w_now * ds - v_d_now * du);
   }
   return ps;
 }
@@ -508,7 +525,7 @@ double PlanarModel::force_row(const PairState &, const unsigned int j, const std
     return penalty * phi[j];
   // eq. (40): k_z c + d_z (-v_w w_s' - v_d w_u'); the upper trace's derivative enters with v_d
   const double dz_coef = damping_scale * d_z_eff;
-  return k_z_eff * phi[j] + dz_coef * (j < fe.n_dofs_per_cell() ? -d.v_w * dphi[j] : -v_d_now * dphi[j]);
+  return k_z_eff * phi[j] + dz_coef * (j < fe.n_dofs_per_cell() ? -v_w_now * dphi[j] : -v_d_now * dphi[j]);
 }
 
 bool PlanarModel::normal_force_at(const PairState &ps, const double t, double &F, std::vector<double> &dF) const
@@ -571,7 +588,7 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
 {
   const unsigned int nd = fe.n_dofs_per_cell();
   const std::size_t  nn = nodes.size();
-  const double       v_w = d.v_w, v_r = v_r_now, v_d = v_d_now;
+  const double       v_w = v_w_now, v_r = v_r_now, v_d = v_d_now;
   std::vector<double> vs, dvs, vl, dvl, dFN, phi, dphi;
   for (std::size_t j = 0; j < nn; ++j)
   {
@@ -1024,7 +1041,7 @@ void PlanarModel::assemble(const bool with_jacobian)
   const FEValuesExtractors::Vector disp(0);
 
   const Elastic es = elastic(m.stator.effective_modulus_pa(), m.stator.poisson_ratio, m.stator.width_m,
-                             m.stator.density_kg_m3, d.v_w, plane_stress);
+                             m.stator.density_kg_m3, v_w_now, plane_stress);
   // massless layer by default (T_c = 0, Sec. 2.2.1); optional convected inertia with v_d
   const Elastic el = elastic(m.layer.youngs_modulus_pa, m.layer.poisson_ratio, m.contact_width_m,
                              scene.fem->layer_inertia ? m.layer.density_kg_m3 : 0.0, v_d_now, plane_stress);
@@ -1220,7 +1237,7 @@ void PlanarModel::assemble(const bool with_jacobian)
         A1 += ca[c][j] * solution(idx[j]), B1 += sa[c][j] * solution(idx[j]);
     }
     const auto &op = scene.operating_point;
-    if (op.stator_amplitude_m)
+    if (op.stator_amplitude_m && !fixed_moment)
     {
       const double amp = std::hypot(A1, B1);
       const bool   lin = amplitude_linear || amp == 0;
@@ -1239,7 +1256,7 @@ void PlanarModel::assemble(const bool with_jacobian)
     }
     else
     {
-      residual(i_M) += kappa_A * (solution(i_M) - *op.moment_amplitude_n);
+      residual(i_M) += kappa_A * (solution(i_M) - (fixed_moment ? *fixed_moment : *op.moment_amplitude_n));
       if (with_jacobian)
         jacobian_matrix.add(i_M, i_M, kappa_A);
     }
@@ -1247,32 +1264,35 @@ void PlanarModel::assemble(const bool with_jacobian)
   t_assemble += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Convergence measure: the residual of each body relative to its own force scale, the preload
+// over a wavelength plus a round-off floor 1e-3 (E b) |u|_max of that body (so the tolerance
+// asks for ~1e-13 of its internal forces; this matters for very stiff stators). The rotor's
+// equilibrium, eq. (26), is checked on its own against p lambda.
+double PlanarModel::residual_measure()
+{
+  double r2[2] = {0, 0}, u_max[2] = {0, 0};
+  for (types::global_dof_index i = 0; i < n_total; ++i)
+  {
+    const int b = i < n_dofs ? (stator_dof[i] ? 0 : 1) : (i == i_wr || (!nodes.empty() && i >= i_g0) ? 1 : 0);
+    r2[b] += residual(i) * residual(i);
+    if (i < n_dofs)
+      u_max[b] = std::max(u_max[b], std::abs(solution(i)));
+  }
+  const double es = kappa_A, el = scene.motor.layer.youngs_modulus_pa * scene.motor.contact_width_m;
+  residual_scale = preload_total + 1e-3 * es * u_max[0];
+  double rel = std::max(std::sqrt(r2[0]) / residual_scale, std::sqrt(r2[1]) / (preload_total + 1e-3 * el * u_max[1]));
+  if (contact_on)
+    rel = std::max(rel, std::abs(residual(i_wr)) / preload_total);
+  return rel;
+}
 bool PlanarModel::newton(const std::string &stage)
 {
   const int    max_it = scene.fem->max_iterations;
   const double tol    = scene.fem->tolerance;
   assemble(true);
   double r0 = residual.l2_norm();
-  // Convergence measure: the residual of each body relative to its own force scale, the preload
-  // over a wavelength plus a round-off floor 1e-3 (E b) |u|_max of that body (so the tolerance
-  // asks for ~1e-13 of its internal forces; this matters for very stiff stators). The rotor's
-  // equilibrium, eq. (26), is checked on its own against p lambda.
-  auto measure = [&]() {
-    double r2[2] = {0, 0}, u_max[2] = {0, 0};
-    for (types::global_dof_index i = 0; i < n_total; ++i)
-    {
-      const int b = i < n_dofs ? (stator_dof[i] ? 0 : 1) : (i == i_wr || (!nodes.empty() && i >= i_g0) ? 1 : 0);
-      r2[b] += residual(i) * residual(i);
-      if (i < n_dofs)
-        u_max[b] = std::max(u_max[b], std::abs(solution(i)));
-    }
-    const double es = kappa_A, el = scene.motor.layer.youngs_modulus_pa * scene.motor.contact_width_m;
-    residual_scale = preload_total + 1e-3 * es * u_max[0];
-    double rel = std::max(std::sqrt(r2[0]) / residual_scale, std::sqrt(r2[1]) / (preload_total + 1e-3 * el * u_max[1]));
-    if (contact_on)
-      rel = std::max(rel, std::abs(residual(i_wr)) / preload_total);
-    return rel;
-  };
+  auto measure = [&]() { return residual_measure(); };
+
   for (int it = 0; it < max_it; ++it)
   {
     const double rel = measure();
@@ -1487,7 +1507,7 @@ void PlanarModel::postprocess_tangential()
       basis_at(trx_top, node.t, v, dv);
       double s = 0;
       for (unsigned int k = 0; k < nd; ++k)
-        s += -d.v_w * dv[k] / ps.dx * solution(ps.l[k]);
+        s += -v_w_now * dv[k] / ps.dx * solution(ps.l[k]);
       t.stator_surface_speed_peak_m_s = std::max(t.stator_surface_speed_peak_m_s, s);
     }
     t.beam_surface_speed_peak_m_s = surface_speed_estimate();
@@ -1683,7 +1703,7 @@ bool PlanarModel::solve_at_speed(const double v_r)
   while (ok && v_done != v_r)
   {
     const double v = std::abs(v_r - v_done) <= std::abs(step) ? v_r : v_done + step;
-    v_r_now = v, v_d_now = v - d.v_w;
+    v_r_now = v, v_d_now = v - v_w_now;
     if (newton(fmt::format("v_r = {:.5g} m/s", v)))
       v_done = v, last = solution;
     else if (std::abs(step) > 1e-3 * std::abs(v_r - v_done) + 1e-9)
@@ -1692,9 +1712,159 @@ bool PlanarModel::solve_at_speed(const double v_r)
       ok = false;
   }
   if (!ok)
-    solution = start, v_r_now = v_done, v_d_now = v_done - d.v_w;
+    solution = start, v_r_now = v_done, v_d_now = v_done - v_w_now;
   finish(ok);
   return ok;
+}
+
+void PlanarModel::trace_frequency(const int direction, const double f_min, const double f_max, const int max_steps,
+                                  const double step, std::vector<std::array<double, 4>> &points, std::string &end,
+                                  int &steps)
+{
+  // weighted norm: the unknowns relative to the start's stator amplitude (the mean shift -p/k_s
+  // does not move with f; M^ is held), the frequency relative to the start frequency
+  const double f0     = frequency_hz();
+  const double u_ref2 = double(n_dofs) * std::max(1e-30, A1 * A1 + B1 * B1);
+  const double w_f = 1.0 / (f0 * f0);
+  auto set_frequency = [&](double f) {
+    v_w_now = 2 * M_PI * f / d.k;
+    v_d_now = v_r_now - v_w_now;
+  };
+  auto dot_w = [&](const Vector<double> &a, double af, const Vector<double> &b, double bf) {
+    double s = 0;
+    for (types::global_dof_index i = 0; i < n_total; ++i)
+      if (i != i_M)
+        s += a(i) * b(i);
+    return s / u_ref2 + af * bf * w_f;
+  };
+  // dR/df by central differences (R is linear in v_w^2 and v_w: exact up to round-off)
+  auto residual_f = [&](double f, Vector<double> &Rf) {
+    const double h = 1e-6 * f;
+    set_frequency(f + h);
+    assemble(false);
+    Rf = residual;
+    set_frequency(f - h);
+    assemble(false);
+    Rf -= residual;
+    Rf /= 2 * h;
+    set_frequency(f);
+  };
+  const double tol = std::max(scene.fem->tolerance, 1e-9);
+  // first tangent from J dU/df = -dR/df at the start
+  Vector<double> tU(n_total), Rf(n_total);
+  double         tf = 1.0;
+  {
+    residual_f(f0, Rf);
+    assemble(true);
+    SparseDirectUMFPACK lu;
+    lu.initialize(jacobian_matrix);
+    tU = Rf;
+    tU *= -1.0;
+    lu.solve(tU);
+    constraints.distribute(tU);
+    const double nrm = std::sqrt(dot_w(tU, tf, tU, tf));
+    tU *= direction / nrm;
+    tf = direction / nrm;
+  }
+  double         ds = step, f = f0;
+  Vector<double> U = solution, z1(n_total), z2(n_total);
+  const double   amp0 = std::hypot(A1, B1);
+  end = "maximum number of steps";
+  for (int k = 0; k < max_steps; ++k)
+  {
+    // predictor
+    Vector<double> Xp = U;
+    Xp.add(ds, tU);
+    const double fp = f + ds * tf;
+    solution        = Xp;
+    set_frequency(fp);
+    bool   ok = false;
+    double fc = fp;
+    for (int it = 0; it < 15; ++it)
+    {
+      residual_f(fc, Rf);
+      assemble(true);
+      const double rel = residual_measure();
+      Vector<double> dX = solution;
+      dX -= Xp;
+      const double N = dot_w(tU, tf, dX, fc - fp);
+      if (rel < tol && std::abs(N) < 1e-10)
+      {
+        ok = true;
+        break;
+      }
+      SparseDirectUMFPACK lu;
+      lu.initialize(jacobian_matrix);
+      z1 = residual;
+      z1 *= -1.0;
+      lu.solve(z1);
+      constraints.distribute(z1);
+      z2 = Rf;
+      z2 *= -1.0;
+      lu.solve(z2);
+      constraints.distribute(z2);
+      const double df = (-N - dot_w(tU, 0.0, z1, 0.0)) / (dot_w(tU, 0.0, z2, 0.0) + tf * w_f);
+      solution.add(1.0, z1);
+      solution.add(df, z2);
+      fc += df;
+      set_frequency(fc);
+    }
+    if (!ok)
+    {
+      solution = U;
+      set_frequency(f);
+      ds *= 0.5;
+      if (ds < 1e-6 * step)
+      {
+        end = "step size underflow (corrector did not converge)";
+        break;
+      }
+      --k;
+      continue;
+    }
+    // secant tangent, orientation kept
+    Vector<double> dU = solution;
+    dU -= U;
+    const double dfs = fc - f, nrm = std::sqrt(dot_w(dU, dfs, dU, dfs));
+    // a turning point inside the step (f reverses): retake it with smaller steps, so that the
+    // points are dense around every fold and its refinement is accurate
+    const double amp_new = std::hypot(A1, B1), amp_old = points.empty() ? amp0 : points.back()[1];
+    if ((dfs * tf < 0 || std::abs(amp_new - amp_old) > 0.25 * amp_old) && ds > step / 256)
+    {
+      solution = U;
+      set_frequency(f);
+      ds *= 0.25;
+      --k;
+      continue;
+    }
+    tU = dU;
+    tU /= nrm;
+    tf = dfs / nrm;
+    U  = solution;
+    f  = fc;
+    ++steps;
+    const auto pt = branch_point();
+    points.push_back(pt);
+    if (opts.verbose && steps % 10 == 0)
+      std::cerr << fmt::format("  [resonance] step {}: f = {:.1f} Hz, amplitude {:.4g} um, alpha {:.4f}\n", steps, f,
+                               1e6 * pt[1], pt[2]);
+    if (f < f_min || f > f_max)
+    {
+      end = "frequency range";
+      break;
+    }
+    if (pt[2] < 0.02)
+    {
+      end = "contact shrinks to a line (alpha < 2 %)";
+      break;
+    }
+    if (pt[1] > 10 * amp0)
+    {
+      end = "amplitude diverges (contact damping vanishes as alpha -> 0; undamped stator)";
+      break;
+    }
+    ds = std::min(4 * step, 1.3 * ds);
+  }
 }
 
 void PlanarModel::finish(const bool ok)
@@ -1724,6 +1894,103 @@ void PlanarModel::finish(const bool ok)
   result.wall_time_s     = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 }
 } // namespace
+
+ResonanceResult solve_resonance(const Scene &scene, const double f_min, const double f_max, const int max_steps,
+                                const double step, const SolveOptions &options)
+{
+  if (!scene.fem)
+    throw std::runtime_error(scene.source_file + ": the scene has no models.fem section");
+  const auto      t0 = std::chrono::steady_clock::now();
+  ResonanceResult out;
+  SolveOptions    o = options;
+  o.tangential      = false;
+  o.vtu_file.clear();
+  try
+  {
+    std::vector<std::array<double, 4>> down, up;
+    {
+      PlanarModel model(scene, o);
+      const NormalContactResult start = model.run();
+      if (!start.converged)
+      {
+        out.failure = "operating point: " + start.failure;
+        return out;
+      }
+      out.moment_amplitude_n = start.moment_amplitude_n;
+      model.hold_moment();
+      const auto cp = model.checkpoint();
+      const auto p0 = model.branch_point();
+      model.trace_frequency(-1, f_min, f_max, max_steps, step, down, out.low_end, out.steps);
+      model.restore(cp);
+      model.hold_moment();
+      model.trace_frequency(+1, f_min, f_max, max_steps, step, up, out.high_end, out.steps);
+      out.points.assign(down.rbegin(), down.rend());
+      out.points.push_back(p0);
+      out.points.insert(out.points.end(), up.begin(), up.end());
+    }
+    out.traces.push_back({"from operating point, down", out.low_end, down});
+    out.traces.push_back({"from operating point, up", out.high_end, up});
+    // the jump frequencies: sweeps at fixed M^ from the ends of the range (the branch through
+    // the operating point need not be the one a sweep follows)
+    for (const int dir : {+1, -1})
+    {
+      Scene s = scene;
+      s.operating_point.frequency_hz       = dir > 0 ? f_min : f_max;
+      s.operating_point.stator_amplitude_m = std::nullopt;
+      s.operating_point.moment_amplitude_n = out.moment_amplitude_n;
+      PlanarModel model(s, o);
+      ResonanceResult::Trace t{dir > 0 ? "sweep up from f_min" : "sweep down from f_max", "", {}};
+      const NormalContactResult start = model.run();
+      if (!start.converged)
+        t.end = "no converged start: " + start.failure;
+      else
+      {
+        model.hold_moment();
+        t.points.push_back(model.branch_point());
+        model.trace_frequency(dir, f_min * (1 - 1e-9), f_max * (1 + 1e-9), max_steps, step, t.points, t.end, out.steps);
+      }
+      out.traces.push_back(t);
+    }
+    // turning points: local extrema of f along each trace, refined by a parabola in arclength
+    for (std::size_t ti = 0; ti < out.traces.size(); ++ti)
+    {
+      const auto &P = ti == 0 ? out.points : out.traces[ti].points; // trace 0: the whole branch
+      if (ti == 1)
+        continue;
+      for (std::size_t i = 1; i + 1 < P.size(); ++i)
+      {
+        const double a = P[i][0] - P[i - 1][0], b = P[i + 1][0] - P[i][0];
+        if (a * b >= 0)
+          continue;
+        auto dist = [&](std::size_t u, std::size_t v) {
+          return std::hypot((P[v][0] - P[u][0]) / P[i][0], (P[v][1] - P[u][1]) / P[i][1]);
+        };
+        const double s0 = -dist(i - 1, i), s2 = dist(i, i + 1);
+        const double f0 = P[i - 1][0], f1 = P[i][0], f2 = P[i + 1][0];
+        const double A0 = P[i - 1][1], A1v = P[i][1], A2 = P[i + 1][1];
+        // f(s) = f1 + c1 s + c2 s^2 through (s0, f0), (0, f1), (s2, f2)
+        const double c2 = ((f2 - f1) / s2 - (f0 - f1) / s0) / (s2 - s0);
+        const double c1 = (f2 - f1) / s2 - c2 * s2;
+        const double s_star = c2 != 0 ? -c1 / (2 * c2) : 0.0;
+        const double f_star = f1 + c1 * s_star + c2 * s_star * s_star;
+        const double d2     = ((A2 - A1v) / s2 - (A0 - A1v) / s0) / (s2 - s0);
+        const double d1     = (A2 - A1v) / s2 - d2 * s2;
+        out.folds.push_back({f_star, A1v + d1 * s_star + d2 * s_star * s_star});
+        if (ti == 2 && a > 0 && std::isnan(out.sweep_up_jump_hz))
+          out.sweep_up_jump_hz = f_star;
+        if (ti == 3 && a < 0 && std::isnan(out.sweep_down_jump_hz))
+          out.sweep_down_jump_hz = f_star;
+      }
+    }
+    out.converged = true;
+  }
+  catch (const dealii::ExceptionBase &e)
+  {
+    throw std::runtime_error(e.what());
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
 
 SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, const double beyond,
                                    const SolveOptions &options)

@@ -216,7 +216,52 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
                 {{&t, "rotor_speed_m_s", "motor_force_n", "FE (planar, stick/slip)", 1.0, 1.0, "linespoints"}}, ""});
   }
   if (scene.studies.resonance)
-    not_run.push_back("resonance: not implemented in the FE model");
+  {
+    const auto  &q     = *scene.studies.resonance;
+    const double f_min = scene.fem->resonance_frequency_min_hz.value_or(q.frequency_min_hz);
+    const double f_max = scene.fem->resonance_frequency_max_hz.value_or(q.frequency_max_hz);
+    progress(fmt::format("fem planar: resonance curve at fixed M^, {:.0f}..{:.0f} Hz", f_min, f_max));
+    Scene rs = scene;
+    rs.fem->cells_per_wavelength = scene.fem->resonance_cells_per_wavelength.value_or(scene.fem->cells_per_wavelength);
+    const ResonanceResult rr = solve_resonance(rs, f_min, f_max, q.max_steps, q.step);
+    if (!rr.converged)
+      fail_and_throw(out_dir, scene, "resonance", rr.failure, 0, {});
+    Table t({"frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});
+    json  pts = json::array();
+    for (const auto &p : rr.points)
+    {
+      t.add({p[0], p[1], p[2], p[3]});
+      pts.push_back({{"frequency_hz", p[0]}, {"stator_amplitude_m", p[1]}, {"alpha", p[2]}});
+    }
+    write_csv(out_dir + "/resonance.csv", t);
+    json  traces = json::array();
+    Table sweeps({"trace", "frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});
+    for (std::size_t i = 0; i < rr.traces.size(); ++i)
+    {
+      traces.push_back({{"name", rr.traces[i].name}, {"ended", rr.traces[i].end}, {"points", rr.traces[i].points.size()}});
+      for (const auto &p : rr.traces[i].points)
+        sweeps.add({double(i), p[0], p[1], p[2], p[3]});
+    }
+    write_csv(out_dir + "/resonance_traces.csv", sweeps);
+    json folds = json::array();
+    for (const auto &f : rr.folds)
+      folds.push_back({{"frequency_hz", f[0]}, {"stator_amplitude_m", f[1]}});
+    auto num = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
+    summary["resonance"] = {{"sweep_down_jump_hz", num(rr.sweep_down_jump_hz)},
+                            {"sweep_up_jump_hz", num(rr.sweep_up_jump_hz)},
+                            {"moment_amplitude_n", rr.moment_amplitude_n},
+                            {"folds", folds},
+                            {"low_end", rr.low_end},
+                            {"high_end", rr.high_end},
+                            {"steps", rr.steps},
+                            {"cells_per_wavelength", rs.fem->cells_per_wavelength},
+                            {"traces", traces},
+                            {"wall_time_s", rr.wall_time_s},
+                            {"points", pts}};
+    write_plot(out_dir + "/resonance.png",
+               {"FE resonance curve at fixed M^ (pseudo-arclength)", "f [kHz]", "first-harmonic amplitude [um]",
+                {{&t, "frequency_hz", "stator_amplitude_m", "FE (planar)", 1e-3, 1e6}}, ""});
+  }
   if (!not_run.empty())
     summary["not_run"] = not_run;
   summary["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -96,6 +96,33 @@ struct SpeedForceResult
   int          solves = 0;
   double       wall_time_s = 0;
 };
+/// Resonance curve in the excitation frequency at fixed M^ (the M^ that gives the scene's target
+/// amplitude at its frequency), by pseudo-arclength continuation through the turning points, in
+/// both directions from the operating point (normal contact, as the paper's Fig. 5).
+struct ResonanceResult
+{
+  bool        converged = false;
+  std::string failure;
+  double      moment_amplitude_n = 0;
+  /// along the branch from its low-frequency end to its high-frequency end:
+  /// frequency [Hz], first-harmonic stator amplitude [m], alpha, peak stator deflection [m]
+  std::vector<std::array<double, 4>> points;
+  std::vector<std::array<double, 2>> folds; ///< turning points: frequency [Hz], amplitude [m]
+  double      sweep_up_jump_hz = NAN;       ///< first fold (local maximum of f) of the sweep up from f_min
+  double      sweep_down_jump_hz = NAN;     ///< first fold (local minimum of f) of the sweep down from f_max
+  std::string low_end, high_end;            ///< why each end of the trace from the operating point stopped
+  struct Trace
+  {
+    std::string                        name, end;
+    std::vector<std::array<double, 4>> points;
+  };
+  std::vector<Trace> traces; ///< from the operating point (down, up), sweep up from f_min, sweep down from f_max
+  int         steps = 0;
+  double      wall_time_s = 0;
+};
+ResonanceResult solve_resonance(const Scene &scene, double frequency_min_hz, double frequency_max_hz, int max_steps,
+                                double step, const SolveOptions &options = {});
+
 SpeedForceResult solve_speed_force(const Scene &scene, int points, double beyond, const SolveOptions &options = {});
 
 /// Solves the scene's normal contact problem (rigid rotor; layer as point Kelvin-Voigt
