@@ -198,6 +198,9 @@ private:
   /// dF_N/dU_j from the compression rows (penalty, or eq. (40) for the point layer).
   double force_row(const PairState &ps, unsigned int j, const std::vector<double> &phi,
                    const std::vector<double> &dphi) const;
+  /// Rows of Q = -v_w u_x(stator top) - v_d u_x(layer bottom) and of dQ/dx over ps.l at t.
+  void kinematic_rows(const PairState &ps, double t, std::vector<double> &q, std::vector<double> &dq) const;
+  double pair_dot(const PairState &ps, const std::vector<double> &row) const; ///< row . U over ps.l
   /// F_N at t and dF_N/dU over ps.l; false (F = 0) out of contact.
   bool normal_force_at(const PairState &ps, double t, double &F, std::vector<double> &dF) const;
 
@@ -545,6 +548,33 @@ bool PlanarModel::normal_force_at(const PairState &ps, const double t, double &F
   return true;
 }
 
+void PlanarModel::kinematic_rows(const PairState &ps, const double t, std::vector<double> &q,
+                                 std::vector<double> &dq) const
+{
+  // Q = -v_w u_x(stator top) - v_d u_x(layer bottom): int (dQ/dx - v_r) dx is the relative
+  // tangential travel of stator surface and layer surface (formulation §2)
+  const unsigned int nd = fe.n_dofs_per_cell(), n = ps.l.size();
+  std::vector<double> v, dv;
+  q.assign(n, 0.0), dq.assign(n, 0.0);
+  basis_at(trx_top, t, v, dv);
+  for (unsigned int k = 0; k < nd; ++k)
+    q[k] = -v_w_now * v[k], dq[k] = -v_w_now * dv[k] / ps.dx;
+  if (continuum())
+  {
+    basis_at(trx_bottom, t, v, dv);
+    for (unsigned int k = 0; k < nd; ++k)
+      q[nd + k] = -v_d_now * v[k], dq[nd + k] = -v_d_now * dv[k] / ps.dx;
+  }
+}
+
+double PlanarModel::pair_dot(const PairState &ps, const std::vector<double> &row) const
+{
+  double s = 0;
+  for (unsigned int k = 0; k < ps.l.size(); ++k)
+    s += row[k] * solution(ps.l[k]);
+  return s;
+}
+
 void PlanarModel::make_interface_nodes()
 {
   // Gauss-Lobatto points are FE_Q's support points for every degree (equidistant for p <= 2)
@@ -588,8 +618,8 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
 {
   const unsigned int nd = fe.n_dofs_per_cell();
   const std::size_t  nn = nodes.size();
-  const double       v_w = v_w_now, v_r = v_r_now, v_d = v_d_now;
-  std::vector<double> vs, dvs, vl, dvl, dFN, phi, dphi;
+  const double       v_r = v_r_now, v_d = v_d_now;
+  std::vector<double> dFN, phi, dphi;
   for (std::size_t j = 0; j < nn; ++j)
   {
     const InterfaceNode &node = nodes[j];
@@ -614,25 +644,8 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
     }
     else
     {
-      // kinematic rows Q = -v_w u_x(stator top) - v_d u_x(layer bottom) and dQ/dx at t
-      auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) {
-        q.assign(n, 0.0), dq.assign(n, 0.0);
-        basis_at(trx_top, t, vs, dvs);
-        for (unsigned int k = 0; k < nd; ++k)
-          q[k] = -v_w * vs[k], dq[k] = -v_w * dvs[k] / ps.dx;
-        if (continuum())
-        {
-          basis_at(trx_bottom, t, vl, dvl);
-          for (unsigned int k = 0; k < nd; ++k)
-            q[nd + k] = -v_d * vl[k], dq[nd + k] = -v_d * dvl[k] / ps.dx;
-        }
-      };
-      auto dot = [&](const std::vector<double> &row) {
-        double s = 0;
-        for (unsigned int k = 0; k < n; ++k)
-          s += row[k] * solution(ps.l[k]);
-        return s;
-      };
+      auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) { kinematic_rows(ps, t, q, dq); };
+      auto dot    = [&](const std::vector<double> &row) { return pair_dot(ps, row); };
       // upstream end of the stick integral: the next node, or the entry point C inside the
       // segment (root of the compression) when the contact starts there (sub-node accuracy)
       double t_e   = node.t_up;
@@ -735,24 +748,8 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
     l.push_back(i_g0 + up);
     FullMatrix<double> A(n + 2, n + 2);
     Vector<double>     r(n + 2);
-    auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) {
-      q.assign(n, 0.0), dq.assign(n, 0.0);
-      basis_at(trx_top, t, ux_s, dux_s);
-      for (unsigned int k = 0; k < nd; ++k)
-        q[k] = -v_w * ux_s[k], dq[k] = -v_w * dux_s[k] / ps.dx;
-      if (continuum())
-      {
-        basis_at(trx_bottom, t, ux_l, dux_l);
-        for (unsigned int k = 0; k < nd; ++k)
-          q[nd + k] = -v_d * ux_l[k], dq[nd + k] = -v_d * dux_l[k] / ps.dx;
-      }
-    };
-    auto dot = [&](const std::vector<double> &row) {
-      double s = 0;
-      for (unsigned int k = 0; k < n; ++k)
-        s += row[k] * solution(ps.l[k]);
-      return s;
-    };
+    auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) { kinematic_rows(ps, t, q, dq); };
+    auto dot    = [&](const std::vector<double> &row) { return pair_dot(ps, row); };
     if (rs.state == 1)
       q_rows(t_ref, qr, dqr);
     const double g_ref = solution(i_g0 + ref_node), x_ref = ps.x0 + t_ref * ps.dx;
