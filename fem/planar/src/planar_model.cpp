@@ -260,7 +260,7 @@ public:
     result.samples.clear();
     result.zones.clear();
     postprocess();
-    return {frequency_hz(), std::hypot(A1, B1), result.alpha, result.stator_peak_m};
+    return {{frequency_hz(), std::hypot(A1, B1), result.alpha, result.stator_peak_m}};
   }
   double surface_speed_estimate() const
   { // peak stator surface speed (h_s/2) v_w k^2 w^ of a sinusoidal stator, eq. (12)
@@ -1972,7 +1972,7 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
         const double f_star = f1 + c1 * s_star + c2 * s_star * s_star;
         const double d2     = ((A2 - A1v) / s2 - (A0 - A1v) / s0) / (s2 - s0);
         const double d1     = (A2 - A1v) / s2 - d2 * s2;
-        out.folds.push_back({f_star, A1v + d1 * s_star + d2 * s_star * s_star});
+        out.folds.push_back({{f_star, A1v + d1 * s_star + d2 * s_star * s_star}});
         if (ti == 2 && a > 0 && std::isnan(out.sweep_up_jump_hz))
           out.sweep_up_jump_hz = f_star;
         if (ti == 3 && a < 0 && std::isnan(out.sweep_down_jump_hz))
