@@ -14,8 +14,17 @@ namespace usm
 {
 namespace fs = std::filesystem;
 
+namespace
+{
+bool writer = true;
+}
+void set_writer(const bool is) { writer = is; }
+bool is_writer() { return writer; }
+
 void write_atomically(const std::string &path, const std::string &content)
 {
+  if (!writer)
+    return;
   const fs::path target(path);
   if (target.has_parent_path())
     fs::create_directories(target.parent_path());
@@ -73,6 +82,8 @@ void write_json(const std::string &path, const nlohmann::json &value)
 
 bool write_plot(const std::string &png_path, const Plot &plot)
 {
+  if (!writer)
+    return false;
   static const bool have_gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
   if (!have_gnuplot)
   {
@@ -113,5 +124,9 @@ bool write_plot(const std::string &png_path, const Plot &plot)
   return true;
 }
 
-void progress(const std::string &message) { std::cerr << "[usm] " << message << std::endl; }
+void progress(const std::string &message)
+{
+  if (writer)
+    std::cerr << "[usm] " << message << std::endl;
+}
 } // namespace usm

@@ -4,8 +4,8 @@
 // Sample: usm-fem comparisons/scenes/reference.json --set models.fem.degree=2
 //           --set models.fem.cells_per_wavelength=256 --set models.fem.plane_condition=strain
 //           --set models.fem.layer_model=foundation --study normal_contact --out out/fem-ref
-// Under mpirun -np N the planar model runs on rank 0 (its solver is serial UMFPACK); the other
-// ranks wait and return the same exit status.
+// Under mpirun -np N every rank runs the planar studies and the sparse direct solves are
+// distributed (PETSc, MUMPS); rank 0 writes the results.
 #include <usm/cli.hpp>
 #include <usm/fem/planar.hpp>
 #include <usm/results.hpp>
@@ -24,51 +24,54 @@ int main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-  int                status = 0;
-  if (rank == 0)
+  // every rank runs the planar studies (their direct solves are distributed by PETSc/MUMPS);
+  // rank 0 alone writes files and progress, and runs the modal analyses (serial SLEPc)
+  usm::set_writer(rank == 0);
+  int status = 0;
+  try
   {
-    try
+    usm::CommandLine cl;
+    int              exit_code = 0;
+    if (!usm::parse_command_line(argc, argv, "usm-fem",
+                                 "Planar FE model of the stator-rotor contact of traveling-wave "
+                                 "ultrasonic motors (steady state in the wave frame)",
+                                 false, cl, exit_code))
+      status = exit_code;
+    else
     {
-      usm::CommandLine cl;
-      int              exit_code = 0;
-      if (!usm::parse_command_line(argc, argv, "usm-fem",
-                                   "Planar FE model of the stator-rotor contact of traveling-wave "
-                                   "ultrasonic motors (steady state in the wave frame)",
-                                   false, cl, exit_code))
-        status = exit_code;
-      else
+      const auto t0 = std::chrono::steady_clock::now();
+      usm::Scene scene = usm::load_scene(cl, cl.scene_files[0]);
+      if (!scene.fem)
+        throw usm::SceneError(scene.source_file + ": the scene has no models.fem section");
+      const std::string out = usm::output_directory(cl, scene);
+      if (!cl.quiet)
+        usm::progress(fmt::format("usm-fem: scene '{}' -> {}; studies: {}; {} MPI process(es)", scene.name, out,
+                                  fmt::join(scene.studies.names(), ", "),
+                                  dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)));
+      nlohmann::json summary = usm::fem::run_planar_studies(scene, out);
+      if (rank == 0)
       {
-        const auto t0 = std::chrono::steady_clock::now();
-        usm::Scene scene = usm::load_scene(cl, cl.scene_files[0]);
-        if (!scene.fem)
-          throw usm::SceneError(scene.source_file + ": the scene has no models.fem section");
-        const std::string out = usm::output_directory(cl, scene);
-        if (!cl.quiet)
-          usm::progress(fmt::format("usm-fem: scene '{}' -> {}; studies: {}", scene.name, out,
-                                    fmt::join(scene.studies.names(), ", ")));
-        nlohmann::json summary = usm::fem::run_planar_studies(scene, out);
 #ifdef USM_HAVE_FEM_MODAL
         if (scene.studies.modal)
-        {
           summary["modal"] = usm::fem::run_modal_study(scene, out);
-        }
 #else
         if (scene.studies.modal)
           summary["not_run"].push_back("modal: usm-fem was built without fem/modal");
 #endif
-        summary["wall_time_s"] =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        summary["mpi_processes"] = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+        summary["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         usm::write_json(out + "/summary.json", summary);
         if (!cl.quiet)
           usm::progress("usm-fem: wrote " + out + "/summary.json");
       }
     }
-    catch (const std::exception &e)
-    {
-      std::cerr << "usm-fem: " << e.what() << "\n";
-      status = 1;
-    }
   }
-  status = dealii::Utilities::MPI::broadcast(MPI_COMM_WORLD, status, 0);
+  catch (const std::exception &e)
+  {
+    if (rank == 0)
+      std::cerr << "usm-fem: " << e.what() << "\n";
+    status = 1;
+  }
+  status = dealii::Utilities::MPI::max(status, MPI_COMM_WORLD);
   return status;
 }

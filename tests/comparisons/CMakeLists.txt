@@ -33,6 +33,18 @@ if(TARGET usm-fem)
      $<TARGET_FILE:usm-regress> ${out}/regression_fem/summary.json ${baselines}/regression_fem.json")
   set_tests_properties(regression_fem_mpirun=2 PROPERTIES LABELS "regression;fem" TIMEOUT 600
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # mpirun -np 2 (rows distributed to PETSc, MUMPS) against one process (UMFPACK): the same
+  # contact zone, stick/slip state and speed-force curve to solver tolerance (1e-8 relative)
+  set(fem_small "--study speed_force --set models.fem.speed_force_points=3 --quiet")
+  add_test(NAME fem_mpirun_np2_matches_np1 COMMAND bash -c
+    "$<TARGET_FILE:usm-fem> ${regression} ${fem_small} --out ${out}/mpi_np1 && \
+     ${MPIEXEC_PROGRAM} -np 2 $<TARGET_FILE:usm-fem> ${regression} ${fem_small} --out ${out}/mpi_np2 && \
+     grep -q '\"mpi_processes\": 2' ${out}/mpi_np2/summary.json && \
+     cp ${CMAKE_CURRENT_SOURCE_DIR}/mpi_consistency.json ${out}/mpi_np1/consistency.json && \
+     $<TARGET_FILE:usm-regress> ${out}/mpi_np1/summary.json ${out}/mpi_np1/consistency.json --update && \
+     $<TARGET_FILE:usm-regress> ${out}/mpi_np2/summary.json ${out}/mpi_np1/consistency.json")
+  set_tests_properties(fem_mpirun_np2_matches_np1 PROPERTIES LABELS "regression;fem" TIMEOUT 600
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()
 
 # The main job (the README's first quick-start command) on the reference scene.

@@ -12,6 +12,11 @@ namespace usm
 /// never leaves a half-written file. Creates missing parent directories.
 void write_atomically(const std::string &path, const std::string &content);
 
+/// Under mpirun every rank runs the same computation; only the writer (rank 0) writes files,
+/// plots and progress. Default: writer.
+void set_writer(bool is_writer);
+bool is_writer();
+
 /// A table with named columns, written as CSV with a header line.
 struct Table
 {

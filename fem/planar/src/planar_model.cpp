@@ -26,6 +26,11 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/lac/petsc_solver.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
+#include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/vector.h>
@@ -38,6 +43,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -129,6 +135,72 @@ double dpoly(const std::vector<double> &c, double t)
   return v;
 }
 
+/// Sparse direct solve of the Jacobian, which every process assembles in full (a wavelength strip
+/// has ~1e4 unknowns): UMFPACK in one process; under mpirun the rows go in contiguous blocks to a
+/// PETSc MPI matrix and MUMPS solves in parallel (the Jacobian is nonsymmetric: K - v^2 M_x).
+class DirectSolver
+{
+public:
+  DirectSolver() // a library user that never initialised MPI solves in one process
+    : n_proc(Utilities::MPI::job_supports_mpi() ? Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) : 1)
+    , rank(Utilities::MPI::job_supports_mpi() ? Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) : 0)
+  {}
+  void factorize(const SparseMatrix<double> &J)
+  {
+    if (n_proc == 1)
+    {
+      umfpack.initialize(J);
+      return;
+    }
+    const types::global_dof_index n = J.m();
+    if (!A || owned.size() != n)
+    {
+      owned = IndexSet(n);
+      owned.add_range(n * rank / n_proc, n * (rank + 1) / n_proc);
+      A = std::make_unique<PETScWrappers::MPI::SparseMatrix>(); // PETSc objects only under MPI
+      A->reinit(owned, owned, J.get_sparsity_pattern(), MPI_COMM_WORLD);
+    }
+    std::vector<PETScWrappers::MatrixBase::size_type> cols;
+    std::vector<PetscScalar>                         vals;
+    for (const auto i : owned)
+    {
+      cols.clear(), vals.clear();
+      for (auto it = J.begin(i); it != J.end(i); ++it)
+        cols.push_back(it->column()), vals.push_back(it->value());
+      A->set(i, cols, vals);
+    }
+    A->compress(VectorOperation::insert);
+  }
+  void solve(Vector<double> &x) // in place: right-hand side in, solution out
+  {
+    if (n_proc == 1)
+    {
+      umfpack.solve(x);
+      return;
+    }
+    PETScWrappers::MPI::Vector b(owned, MPI_COMM_WORLD), y(owned, MPI_COMM_WORLD);
+    for (const auto i : owned)
+      b(i) = x(i);
+    b.compress(VectorOperation::insert);
+    SolverControl                     control(1, 0);
+    PETScWrappers::SparseDirectMUMPS mumps(control, MPI_COMM_WORLD);
+    mumps.solve(*A, y, b);
+    x = Vector<double>(y); // gathered on every process
+  }
+
+private:
+  const unsigned int               n_proc, rank;
+  SparseDirectUMFPACK              umfpack;
+  IndexSet                         owned;
+  std::unique_ptr<PETScWrappers::MPI::SparseMatrix> A;
+};
+
+SolveOptions quiet_unless_writer(SolveOptions o)
+{
+  o.verbose = o.verbose && is_writer();
+  return o;
+}
+
 class PlanarModel
 {
 public:
@@ -170,6 +242,7 @@ private:
   AffineConstraints<double> constraints;
   SparsityPattern           sparsity;
   SparseMatrix<double>      jacobian_matrix;
+  DirectSolver              linear_solver;
   Vector<double>            solution, residual;
 
   types::global_dof_index n_dofs = 0, i_wr = 0, i_lx = 0, i_M = 0, n_total = 0;
@@ -293,7 +366,7 @@ private:
 
 PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
   : scene(scene_)
-  , opts(options)
+  , opts(quiet_unless_writer(options))
   , d(derive(scene_))
   , degree(scene_.fem->degree)
   , plane_stress(scene_.fem->plane_condition == "stress")
@@ -1302,9 +1375,8 @@ bool PlanarModel::newton(const std::string &stage)
     Vector<double> delta(residual);
     delta *= -1.0;
     const auto t0 = std::chrono::steady_clock::now();
-    SparseDirectUMFPACK lu;
-    lu.initialize(jacobian_matrix);
-    lu.solve(delta);
+    linear_solver.factorize(jacobian_matrix);
+    linear_solver.solve(delta);
     t_solve += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     constraints.distribute(delta);
     // a step at round-off level with a small residual: the floor of double precision
@@ -1557,7 +1629,7 @@ void PlanarModel::postprocess_tangential()
 
 void PlanarModel::output_results() const
 {
-  if (opts.vtu_file.empty())
+  if (opts.vtu_file.empty() || !is_writer())
     return;
   Vector<double> u(n_dofs);
   for (types::global_dof_index i = 0; i < n_dofs; ++i)
@@ -1753,11 +1825,10 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
   {
     residual_f(f0, Rf);
     assemble(true);
-    SparseDirectUMFPACK lu;
-    lu.initialize(jacobian_matrix);
+    linear_solver.factorize(jacobian_matrix);
     tU = Rf;
     tU *= -1.0;
-    lu.solve(tU);
+    linear_solver.solve(tU);
     constraints.distribute(tU);
     const double nrm = std::sqrt(dot_w(tU, tf, tU, tf));
     tU *= direction / nrm;
@@ -1790,15 +1861,14 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
         ok = true;
         break;
       }
-      SparseDirectUMFPACK lu;
-      lu.initialize(jacobian_matrix);
+      linear_solver.factorize(jacobian_matrix);
       z1 = residual;
       z1 *= -1.0;
-      lu.solve(z1);
+      linear_solver.solve(z1);
       constraints.distribute(z1);
       z2 = Rf;
       z2 *= -1.0;
-      lu.solve(z2);
+      linear_solver.solve(z2);
       constraints.distribute(z2);
       const double df = (-N - dot_w(tU, 0.0, z1, 0.0)) / (dot_w(tU, 0.0, z2, 0.0) + tf * w_f);
       solution.add(1.0, z1);
@@ -1872,10 +1942,13 @@ void PlanarModel::finish(const bool ok)
     result.failure = fmt::format("Newton did not converge in {} iterations per stage (relative residual "
                                  "history on stderr, tolerance {})",
                                  scene.fem->max_iterations, scene.fem->tolerance);
-    std::cerr << "usm-fem planar: NOT CONVERGED; residual history:";
-    for (double r : result.residual_history)
-      std::cerr << fmt::format(" {:.2e}", r);
-    std::cerr << "\n";
+    if (is_writer())
+    {
+      std::cerr << "usm-fem planar: NOT CONVERGED; residual history:";
+      for (double r : result.residual_history)
+        std::cerr << fmt::format(" {:.2e}", r);
+      std::cerr << "\n";
+    }
   }
   else
   {
