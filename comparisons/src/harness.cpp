@@ -339,6 +339,14 @@ private:
     return f;
   }
 
+  static std::string trace_ends(const json &traces)
+  {
+    std::string s;
+    for (const auto &t : traces)
+      s += (s.empty() ? "" : "; ") + t.value("name", std::string()) + ": " + t.value("ended", std::string());
+    return s;
+  }
+
   json comparison_rows()
   {
     json rows = json::array();
@@ -385,7 +393,10 @@ private:
                        get(f, "/speed_force/decoupled/no_load_speed_m_s"), "FE with tangential_coupling = false"));
     rows.push_back(row("sweep-down jump frequency", "kHz", 42.0, 1e-3 * get(r, "/resonance/sweep_down_jump_hz"),
                        1e-3 * get(f, "/resonance/sweep_down_jump_hz"),
-                       r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_down_end", std::string()) : ""));
+                       (r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_down_end", std::string()) : std::string()) +
+                         (f.contains("resonance") && f["resonance"].contains("traces")
+                            ? "; FE traces end: " + trace_ends(f["resonance"]["traces"]) + " (FE range from models.fem)"
+                            : std::string())));
     rows.push_back(row("sweep-up jump frequency", "kHz", NAN, 1e-3 * get(r, "/resonance/sweep_up_jump_hz"),
                        1e-3 * get(f, "/resonance/sweep_up_jump_hz"),
                        r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_up_end", std::string()) : ""));
