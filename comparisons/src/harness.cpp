@@ -439,13 +439,14 @@ private:
         pl.curves.push_back({&fem_resonance_[i], "frequency_hz", "stator_amplitude_m", names[i], 1e-3, 1e6});
       write_plot(o_.out_dir + "/resonance_overlay.png", pl);
     }
-    if (scene_.reduced && !fem_speed_force_.rows.empty())
+    if (!fem_speed_force_.rows.empty() && r.contains("speed_force") && r["speed_force"].contains("points"))
     {
-      const reduced::SpeedForceCurve c = reduced::speed_force_curve(scene_, scene_.reduced->harmonics, 60,
-                                                                    scene_.studies.speed_force->beyond_no_load);
+      Table red({"rotor_speed_m_s", "motor_force_n"}); // the reduced model's curve of this run
+      for (const auto &p : r["speed_force"]["points"])
+        red.add({p["rotor_speed_m_s"].get<double>(), p["motor_force_n"].get<double>()});
       write_plot(o_.out_dir + "/speed_force_overlay.png",
                  {"Speed-force curve: reduced vs FE", "rotor speed v_r [m/s]", "motor force [N]",
-                  {{&c.points, "rotor_speed_m_s", "motor_force_n", "reduced (beam, decoupled)"},
+                  {{&red, "rotor_speed_m_s", "motor_force_n", "reduced (beam, decoupled)"},
                    {&fem_speed_force_, "rotor_speed_m_s", "motor_force_n", "FE (2D stator, F_T fed back)", 1.0, 1.0,
                     "linespoints"}},
                   ""});

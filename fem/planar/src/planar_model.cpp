@@ -265,6 +265,7 @@ private:
     std::vector<double>                  cs, cu, cc, ff;
     double                               x0, dx;
   };
+  std::vector<types::global_dof_index> pair_dofs(std::size_t p) const; ///< stator cell, then layer cell or w_r0
   PairState pair_state(std::size_t p) const;
   /// Rows dc/dU (phi) and d(dc/dx)/dU (dphi) over ps.l at t.
   void compression_rows(const PairState &ps, double t, std::vector<double> &phi, std::vector<double> &dphi) const;
@@ -532,35 +533,43 @@ void PlanarModel::basis_at(const Trace &tr, const double t, std::vector<double> 
   }
 }
 
-PlanarModel::PairState PlanarModel::pair_state(const std::size_t p) const
+std::vector<types::global_dof_index> PlanarModel::pair_dofs(const std::size_t p) const
 {
   const auto &[sc, uc] = contact_pairs[p];
+  std::vector<types::global_dof_index> l(fe.n_dofs_per_cell()), idx(fe.n_dofs_per_cell());
+  sc->get_dof_indices(l);
+  if (continuum())
+  {
+    uc->get_dof_indices(idx);
+    l.insert(l.end(), idx.begin(), idx.end());
+  }
+  else
+    l.push_back(i_wr);
+  return l;
+}
+
+PlanarModel::PairState PlanarModel::pair_state(const std::size_t p) const
+{
+  const auto &sc = contact_pairs[p].first;
   const unsigned int nd = fe.n_dofs_per_cell();
   PairState ps;
   ps.pair = p;
   ps.x0   = sc->vertex(0)[0];
   ps.dx   = sc->vertex(1)[0] - ps.x0;
-  std::vector<types::global_dof_index> idx(nd);
-  Vector<double>                       u_cell(nd);
-  sc->get_dof_indices(idx);
-  ps.l = idx;
+  ps.l = pair_dofs(p);
+  Vector<double> u_cell(nd);
   for (unsigned int j = 0; j < nd; ++j)
-    u_cell[j] = solution(idx[j]);
+    u_cell[j] = solution(ps.l[j]);
   ps.cs = coefficients(tr_top, u_cell);
   ps.cu.assign(degree + 1, 0.0);
   if (continuum())
   {
-    uc->get_dof_indices(idx);
-    ps.l.insert(ps.l.end(), idx.begin(), idx.end());
     for (unsigned int j = 0; j < nd; ++j)
-      u_cell[j] = solution(idx[j]);
+      u_cell[j] = solution(ps.l[nd + j]);
     ps.cu = coefficients(tr_bottom, u_cell);
   }
   else
-  {
-    ps.l.push_back(i_wr);
     ps.cu[0] = solution(i_wr);
-  }
   ps.cc.resize(degree + 1);
   ps.ff.resize(degree + 1);
   const double dz_coef = damping_scale * d_z_eff;
@@ -992,31 +1001,11 @@ void PlanarModel::setup_system()
       l.insert(l.end(), {i_lx, i_M});
     constraints.add_entries_local_to_global(l, dsp, false);
   }
-  for (const auto &[s, u] : contact_pairs)
-  {
-    s->get_dof_indices(idx);
-    auto l = idx;
-    if (continuum())
-    {
-      u->get_dof_indices(idx);
-      l.insert(l.end(), idx.begin(), idx.end());
-    }
-    else
-      l.push_back(i_wr);
-    constraints.add_entries_local_to_global(l, dsp, false);
-  }
+  for (std::size_t p = 0; p < contact_pairs.size(); ++p)
+    constraints.add_entries_local_to_global(pair_dofs(p), dsp, false);
   for (std::size_t j = 0; j < nodes.size(); ++j)
   {
-    const auto &[s, u] = contact_pairs[nodes[j].pair];
-    s->get_dof_indices(idx);
-    auto l = idx;
-    if (continuum())
-    {
-      u->get_dof_indices(idx);
-      l.insert(l.end(), idx.begin(), idx.end());
-    }
-    else
-      l.push_back(i_wr);
+    auto l = pair_dofs(nodes[j].pair);
     l.push_back(i_g0 + j);
     l.push_back(i_g0 + (j + 1) % nodes.size());
     constraints.add_entries_local_to_global(l, dsp, false);

@@ -33,9 +33,11 @@ double winkler_contact_half_length(const Scene &scene, double w)
 
 /// The failure of a study: a summary that only says so (nothing that looks converged), then throw.
 [[noreturn]] void fail_and_throw(const std::string &out_dir, const Scene &scene, const std::string &what,
-                                 const std::string &failure, int iterations, const std::vector<double> &history)
+                                 const std::string &failure, int iterations, const std::vector<double> &history,
+                                 std::chrono::steady_clock::time_point t0)
 {
   nlohmann::json fail;
+  fail["wall_time_s"]      = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fail["scene"]            = scene.name;
   fail["model"]            = "fem";
   fail["converged"]        = false;
@@ -102,19 +104,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     opts.vtu_file = out_dir + "/normal_contact.vtu";
     const NormalContactResult r = solve_normal_contact(scene, opts);
     if (!r.converged)
-    {
-      // nothing that looks converged: only the failure and its residual history
-      json fail;
-      fail["scene"]            = scene.name;
-      fail["model"]            = "fem";
-      fail["converged"]        = false;
-      fail["failure"]          = r.failure;
-      fail["iterations"]       = r.iterations;
-      fail["residual_history"] = r.residual_history;
-      fail["wall_time_s"]      = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      write_json(out_dir + "/summary.json", fail);
-      throw std::runtime_error("fem planar normal contact: " + r.failure);
-    }
+      fail_and_throw(out_dir, scene, "normal contact", r.failure, r.iterations, r.residual_history, t0);
     json nc;
     nc["b_m"]                = r.b_m;
     nc["c_m"]                = r.c_m;
@@ -176,7 +166,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     opts.vtu_file   = out_dir + "/tangential_contact.vtu";
     const NormalContactResult r = solve_normal_contact(scene, opts);
     if (!r.converged)
-      fail_and_throw(out_dir, scene, "tangential contact", r.failure, r.iterations, r.residual_history);
+      fail_and_throw(out_dir, scene, "tangential contact", r.failure, r.iterations, r.residual_history, t0);
     summary["tangential_contact"] = tangential_json(r);
     write_csv(out_dir + "/tangential_contact.csv", tangential_table(r));
 
@@ -185,7 +175,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     progress(fmt::format("fem planar: speed-force curve, {} points, stall to {} x no-load", points, beyond));
     const SpeedForceResult sf = solve_speed_force(scene, points, beyond);
     if (!sf.converged)
-      fail_and_throw(out_dir, scene, "speed-force", sf.failure, 0, {});
+      fail_and_throw(out_dir, scene, "speed-force", sf.failure, 0, {}, t0);
     json pts = json::array();
     Table t({"rotor_speed_m_s", "motor_force_n", "subzones", "alpha", "b_m", "c_m", "friction_power_w"});
     for (const auto &p : sf.points)
@@ -225,7 +215,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     rs.fem->cells_per_wavelength = scene.fem->resonance_cells_per_wavelength.value_or(scene.fem->cells_per_wavelength);
     const ResonanceResult rr = solve_resonance(rs, f_min, f_max, q.max_steps, q.step);
     if (!rr.converged)
-      fail_and_throw(out_dir, scene, "resonance", rr.failure, 0, {});
+      fail_and_throw(out_dir, scene, "resonance", rr.failure, 0, {}, t0);
     Table t({"frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});
     json  pts = json::array();
     for (const auto &p : rr.points)
