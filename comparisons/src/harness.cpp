@@ -283,6 +283,36 @@ private:
           s["decoupled"] = {{"converged", d.converged}, {"stall_force_n", num(d.converged ? d.stall_force_n : NAN)},
                             {"no_load_speed_m_s", num(d.converged && d.drives_at_stall ? d.no_load_speed_m_s : NAN)}};
         }
+        // the rotor model switched (rigid <-> flexible strip), measured by the FE itself (assumption 11)
+        {
+          Scene sw             = scene_;
+          sw.motor.rotor.rigid = !sw.motor.rotor.rigid;
+          say(fmt::format("FE planar model: stall and no-load speed with a {} rotor", sw.motor.rotor.rigid ? "rigid" : "flexible"));
+          json w{{"rigid", sw.motor.rotor.rigid}};
+          try
+          {
+            const auto d    = fem::solve_speed_force(sw, 2, 1.0, o);
+            w["converged"] = d.converged;
+            if (d.converged)
+            {
+              const auto &st           = d.points.front(); // v_r = 0
+              w["stall_force_n"]       = d.stall_force_n;
+              w["no_load_speed_m_s"]   = num(d.drives_at_stall ? d.no_load_speed_m_s : NAN);
+              w["alpha"]               = st.alpha;
+              w["rotor_amplitude_m"]   = st.rotor_amplitude_m;
+              w["base_alpha"]          = sf.points.front().alpha;
+              w["base_rotor_amplitude_m"] = sf.points.front().rotor_amplitude_m;
+            }
+            else
+              w["error"] = d.failure;
+          }
+          catch (const std::exception &e)
+          {
+            w["converged"] = false;
+            w["error"]     = e.what();
+          }
+          s["rotor_switched"] = w;
+        }
       }
       else
       {
@@ -558,6 +588,28 @@ private:
       const auto v = reduced_point(with(scene_, [](Scene &s) { s.motor.rotor.rigid = !s.motor.rotor.rigid; }), true, n);
       effect(std::string("11. ") + (scene_.motor.rotor.rigid ? "rigid rotor (flexible instead)" : "flexible rotor (rigid instead)"),
              "reduced, rotor model switched", v, NAN, v.converged ? "" : v.error);
+      // the same switch in the FE (2D rotor strip), effects relative to the FE's own base state
+      ReducedPoint fv;
+      std::string  note = "FE speed-force with the rotor switched not run";
+      if (f.contains("speed_force") && f["speed_force"].contains("rotor_switched"))
+      {
+        const json &w = f["speed_force"]["rotor_switched"];
+        if (w.value("converged", false))
+        {
+          fv.alpha   = base.alpha * (1 + rel(get(w, "/alpha"), get(w, "/base_alpha")));
+          fv.stall   = base.stall * (1 + rel(get(w, "/stall_force_n"), get(f, "/speed_force/stall_force_n")));
+          fv.no_load = base.no_load * (1 + rel(get(w, "/no_load_speed_m_s"), get(f, "/speed_force/no_load_speed_m_s")));
+          note = fmt::format("FE at stall: alpha {:.4f} -> {:.4f}, rotor first-harmonic amplitude {:.3g} um -> {:.3g} um; "
+                             "no-load speed {:.4f} -> {:.4f} m/s",
+                             get(w, "/base_alpha"), get(w, "/alpha"), 1e6 * get(w, "/base_rotor_amplitude_m"),
+                             1e6 * get(w, "/rotor_amplitude_m"), get(f, "/speed_force/no_load_speed_m_s"),
+                             get(w, "/no_load_speed_m_s"));
+        }
+        else
+          note = "FE with the rotor switched failed: " + w.value("error", std::string());
+      }
+      effect(std::string("11. ") + (scene_.motor.rotor.rigid ? "rigid rotor (flexible instead), FE" : "flexible rotor (rigid instead), FE"),
+             "FE, rotor model switched (2D rotor strip of height h_r, point layer)", fv, NAN, note);
     }
     return json{{"base", point_json(base)}, {"items", items}};
   }

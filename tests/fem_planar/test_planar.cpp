@@ -180,6 +180,86 @@ BOOST_AUTO_TEST_CASE(winkler_limit_convergence)
   BOOST_TEST(err.back() < 1e-3);
 }
 
+namespace
+{
+/// slender_stiff with a flexible rotor strip of height lambda/div whose beam properties E I_r and
+/// rho A_r are the reference rotor's (E and rho scaled with the height).
+json slender_flexible(int div, int cells)
+{
+  json j = slender_stiff(div, cells);
+  const double h = 0.0234 / div, h0 = 0.0035;
+  j["motor"]["rotor"]["rigid"]             = false;
+  j["motor"]["rotor"]["height_m"]          = h;
+  j["motor"]["rotor"]["youngs_modulus_pa"] = 7e10 * std::pow(h0 / h, 3);
+  j["motor"]["rotor"]["density_kg_m3"]     = 2650 * h0 / h;
+  j["models"]["reduced"]                   = {{"harmonics", 32}};
+  return j;
+}
+} // namespace
+
+// Flexible rotor strip (stage 1) with the paper's assumptions holding (slender, effectively rigid
+// stator, slender rotor with the reference rotor's E I_r and rho A_r, elastic point layer): the
+// contact half-length and the rotor's first-harmonic deflection converge to the reduced model's
+// flexible-rotor solution (eq. 37, an independent Fourier-Galerkin implementation) as
+// (h/lambda)^2; the zone is symmetric and the preload goes through the contact.
+BOOST_AUTO_TEST_CASE(flexible_rotor_vs_reduced_slender)
+{
+  std::vector<double> err_c, err_r, c_fe, rot_fe;
+  double              c_red = 0, rot_red = 0;
+  for (int div : {10, 20, 40})
+  {
+    const usm::Scene s = scene_from(slender_flexible(div, 128));
+    const auto fe = usm::fem::solve_normal_contact(s, quiet());
+    BOOST_REQUIRE(fe.converged);
+    const auto red = usm::reduced::solve_operating_point(s, 32, 0.0).normal;
+    c_red = red.c, rot_red = std::hypot(red.C(0), red.D(0));
+    c_fe.push_back(fe.c_m), rot_fe.push_back(fe.rotor_amplitude_m);
+    err_c.push_back(std::abs(fe.c_m - red.c) / red.c);
+    err_r.push_back(std::abs(fe.rotor_amplitude_m - rot_red) / rot_red);
+    BOOST_TEST_MESSAGE("h = lambda/" << div << ": c FE " << fe.c_m << " reduced " << red.c << "; rotor amplitude FE "
+                                     << fe.rotor_amplitude_m << " reduced " << rot_red << "; rel. errors " << err_c.back()
+                                     << ", " << err_r.back() << "; Newton " << fe.iterations);
+    BOOST_TEST(std::abs(fe.b_m - fe.c_m) < 1e-7 * fe.c_m);
+    BOOST_TEST(std::abs(fe.normal_force_integral_n - s.motor.axial_force_n / s.motor.n_waves) <
+               1e-8 * s.motor.axial_force_n / s.motor.n_waves);
+  }
+  for (std::size_t i = 1; i < err_c.size(); ++i)
+  {
+    BOOST_TEST(err_c[i - 1] / err_c[i] > 3.0);
+    BOOST_TEST(err_r[i - 1] / err_r[i] > 3.0);
+  }
+  // the slenderness error is large here (1 % at lambda/40: the rotor works near its wave-frame
+  // resonance), so the limit is checked by Richardson extrapolation of the order-2 sequence
+  auto extrapolated = [](const std::vector<double> &v) { return v[2] + (v[2] - v[1]) / 3; };
+  BOOST_TEST_MESSAGE("extrapolated: c " << extrapolated(c_fe) << ", rotor amplitude " << extrapolated(rot_fe));
+  BOOST_TEST(err_c.back() < 0.02);
+  BOOST_TEST(std::abs(extrapolated(c_fe) / c_red - 1) < 1.5e-3);
+  BOOST_TEST(std::abs(extrapolated(rot_fe) / rot_red - 1) < 1.5e-3);
+}
+
+// A flexible rotor strip of growing stiffness tends to the rigid rotor (same scene, same mesh).
+BOOST_AUTO_TEST_CASE(stiff_flexible_rotor_tends_to_rigid)
+{
+  const auto rigid = usm::fem::solve_normal_contact(scene_from(reference_json()), quiet());
+  BOOST_REQUIRE(rigid.converged);
+  std::vector<double> diff;
+  for (double factor : {1e2, 1e3, 1e4})
+  {
+    json j = reference_json();
+    j["motor"]["rotor"]["rigid"]             = false;
+    j["motor"]["rotor"]["youngs_modulus_pa"] = 7e10 * factor;
+    const auto fe = usm::fem::solve_normal_contact(scene_from(j), quiet());
+    BOOST_REQUIRE(fe.converged);
+    diff.push_back(std::abs(fe.b_m + fe.c_m - rigid.b_m - rigid.c_m) / (rigid.b_m + rigid.c_m));
+    BOOST_TEST_MESSAGE("E_r x " << factor << ": b " << fe.b_m << " c " << fe.c_m << " (rigid " << rigid.b_m << ", "
+                                << rigid.c_m << "), rotor amplitude " << fe.rotor_amplitude_m << ", rel. difference "
+                                << diff.back());
+  }
+  for (std::size_t i = 1; i < diff.size(); ++i)
+    BOOST_TEST(diff[i - 1] / diff[i] > 5.0); // compliance ~ 1/E_r
+  BOOST_TEST(diff.back() < 1e-3);
+}
+
 // Stage 2: the contact length converges in h at fixed geometry; exact sub-segment integration
 // keeps Newton quadratic (few iterations) on every mesh.
 BOOST_AUTO_TEST_CASE(contact_length_mesh_convergence)
@@ -230,7 +310,8 @@ BOOST_AUTO_TEST_CASE(non_convergence_is_reported)
 BOOST_AUTO_TEST_CASE(unsupported_scenes_are_refused)
 {
   json j = reference_json();
-  j["motor"]["rotor"]["rigid"] = false;
+  j["motor"]["rotor"]["rigid"]         = false;
+  j["motor"]["rotor"]["density_kg_m3"] = 2650 * 1e4; // shear wave speed below |v_d|
   BOOST_CHECK_THROW(usm::fem::solve_normal_contact(scene_from(j), quiet()), std::runtime_error);
   j = reference_json();
   j["models"]["fem"]["cells_per_wavelength"] = 66; // square wave needs cells at +-lambda/4
@@ -399,13 +480,58 @@ BOOST_AUTO_TEST_CASE(stick_slip_vs_reduced_slender)
   }
 }
 
+// The flexible rotor's surface moves too: v_rel contains its bottom's -v_d du_x/dx, the reduced
+// model's v_d (h_r/2 + h_c) w_r'' (eq. 47 with the rotor arm). With a thin point layer (h_c -> 0
+// at fixed k_z, k_x, so that the two arms agree) on the slender scene, the FE stick/slip state
+// converges to the reduced model's (decoupled, as the paper).
+BOOST_AUTO_TEST_CASE(flexible_rotor_stick_slip_vs_reduced_slender)
+{
+  // F_motor itself changes with h (the surface speeds scale with the heights): compare per height,
+  // in units of the force scale mu F_axial
+  std::vector<double> diff;
+  for (int div : {80, 160, 320})
+  {
+    json j = slender_flexible(div, 256);
+    j["motor"]["layer"]["height_m"]          = 2e-7;
+    j["motor"]["layer"]["youngs_modulus_pa"] = j["motor"]["layer"]["youngs_modulus_pa"].get<double>() * 1e-3;
+    j["operating_point"]["rotor_speed_m_s"]   = -0.022;
+    j["models"]["fem"]["tangential_coupling"] = false;
+    const usm::Scene s = scene_from(j);
+    const auto fe = usm::fem::solve_normal_contact(s, quiet_tangential());
+    BOOST_REQUIRE(fe.converged);
+    const auto red = usm::reduced::solve_operating_point(s, 32, s.operating_point.rotor_speed_m_s);
+    diff.push_back(std::abs(fe.tangential.motor_force_n - red.tangential.motor_force) /
+                   (s.motor.friction_coefficient * s.motor.axial_force_n));
+    std::ostringstream tp;
+    for (double x : fe.tangential.transition_points_m)
+      tp << " " << x;
+    tp << " | reduced";
+    for (double x : red.tangential.transition_points)
+      tp << " " << x;
+    BOOST_TEST_MESSAGE("h = lambda/" << div << ": F_motor FE " << fe.tangential.motor_force_n << " reduced "
+                                     << red.tangential.motor_force << " (difference / mu F " << diff.back()
+                                     << "); transitions" << tp.str());
+    BOOST_REQUIRE(fe.tangential.transition_points_m.size() == red.tangential.transition_points.size());
+    if (div == 320)
+      for (std::size_t i = 0; i < red.tangential.transition_points.size(); ++i)
+        BOOST_TEST(std::abs(fe.tangential.transition_points_m[i] - red.tangential.transition_points[i]) < 1e-5);
+  }
+  for (std::size_t i = 1; i < diff.size(); ++i)
+    BOOST_TEST(diff[i] < 0.7 * diff[i - 1]);
+  BOOST_TEST(diff.back() < 1e-3);
+}
+
 // At stall (v_r = 0) on the reference scene every contact node slips backwards: the motor force
 // is mu times the preload exactly (eq. 26 with the sub-segment integration), and the stator's
-// mount reaction balances int F_T (x-equilibrium of the stator with F_T fed back).
+// mount reaction balances int F_T (x-equilibrium of the stator with F_T fed back); with a
+// flexible rotor strip, its own mean-u_x reaction balances -int F_T.
 BOOST_AUTO_TEST_CASE(stall_is_full_slip_and_equilibrium)
 {
+  for (const bool rigid : {true, false})
+  {
   json j = reference_json();
   j["operating_point"]["rotor_speed_m_s"] = 0.0;
+  j["motor"]["rotor"]["rigid"]            = rigid;
   const usm::Scene s = scene_from(j);
   const auto r = usm::fem::solve_normal_contact(s, quiet_tangential());
   BOOST_REQUIRE(r.converged);
@@ -418,9 +544,14 @@ BOOST_AUTO_TEST_CASE(stall_is_full_slip_and_equilibrium)
   BOOST_TEST(std::abs(r.tangential.motor_force_n - mu_f) < 1e-9 * mu_f);
   BOOST_TEST(std::abs(r.tangential.stator_reaction_n - r.tangential.tangential_force_integral_n) <
              1e-7 * std::abs(r.tangential.tangential_force_integral_n));
+  // the flexible rotor's mean-u_x reaction is the load it carries: -int F_T (x-equilibrium)
+  if (!rigid)
+    BOOST_TEST(std::abs(r.tangential.rotor_reaction_n + r.tangential.tangential_force_integral_n) <
+               1e-7 * std::abs(r.tangential.tangential_force_integral_n));
   // F_T fed back changes the normal state (the paper's decoupling is an approximation)
   const auto normal = usm::fem::solve_normal_contact(s, quiet());
   BOOST_TEST(std::abs(normal.c_m - r.c_m) > 1e-9);
+  }
 }
 
 // Speed-force curve by continuation in v_r: stall at mu F_axial, F_motor decreasing in |v_r|,

@@ -1,15 +1,19 @@
 // Planar steady contact model in the wave-fixed frame (formulation §5).
 //
-// Bodies: the stator strip z in [-h_s/2, h_s/2] (plane strain/stress, out-of-plane width b_s) and,
-// for layer_model = "continuum", the contact layer z in [h_s/2, h_s/2 + h_c] (width s) bonded on
-// its top to a rigid rotor (u_x = 0, u_z = w_r0). The two bodies share no vertices, so one
-// DoFHandler with FE_Q^2 carries both without continuity across the contact interface (this
-// avoids the hp/FE_Nothing pitfalls of deal.II 9.4); the x-nodes of both sides coincide, so
-// contact is paired face to face. For layer_model = "foundation" there is no layer mesh: the
-// paper's point Kelvin-Voigt layer, eq. (40), acts between the stator top and w_r0.
+// Bodies: the stator strip z in [-h_s/2, h_s/2] (plane strain/stress, out-of-plane width b_s) and
+// the upper body: for layer_model = "continuum", the contact layer z in [h_s/2, h_s/2 + h_c]
+// (width s), bonded on its top to a rigid rotor (u_x = 0, u_z = w_r0) or to a flexible rotor strip
+// z in [h_s/2 + h_c, h_s/2 + h_c + h_r] (width b_r, sharing the layer's top vertices). Stator and
+// upper body share no vertices, so one DoFHandler with FE_Q^2 carries both without continuity
+// across the contact interface (this avoids the hp/FE_Nothing pitfalls of deal.II 9.4); the
+// x-nodes of both sides coincide, so contact is paired face to face. For layer_model =
+// "foundation" there is no layer mesh: the paper's point Kelvin-Voigt layer, eq. (40), acts
+// between the stator top and w_r0 (rigid rotor) or the rotor strip's bottom (flexible rotor).
 //
-// Unknowns beyond the DoFHandler's: w_r0 (rigid rotor), lambda_x (multiplier of the stator's
-// mean-u_x constraint), M^ (moment amplitude; its row is the target amplitude or M^ = given).
+// Unknowns beyond the DoFHandler's: w_r0 (rigid rotor; for a flexible rotor the mean u_z of its
+// top, the reference of its foundation, which acts on the fluctuation only), lambda_x and
+// lambda_xr (multipliers of the stator's and the rotor's mean-u_x constraints; the rotor's is the
+// load), M^ (moment amplitude; its row is the target amplitude or M^ = given).
 #include <usm/derived.hpp>
 #include <usm/fem/planar.hpp>
 #include <usm/results.hpp>
@@ -59,7 +63,7 @@ void require(bool condition, const std::string &message)
     throw std::runtime_error(message);
 }
 
-constexpr types::material_id stator_id = 0, layer_id = 1;
+constexpr types::material_id stator_id = 0, layer_id = 1, rotor_id = 2;
 // boundary ids: stator left/right/bottom/top, layer left/right/bottom/top
 constexpr types::boundary_id s_left = 0, s_right = 1, s_bottom = 2, s_top = 3;
 constexpr types::boundary_id l_left = 10, l_right = 11, l_bottom = 12, l_top = 13;
@@ -219,6 +223,8 @@ private:
 
   // model switches
   bool continuum() const { return scene.fem->layer_model == "continuum"; }
+  bool flexible() const { return !scene.motor.rotor.rigid; } ///< rotor strip meshed
+  bool upper_mesh() const { return continuum() || flexible(); } ///< the contact's upper side is a mesh
   double moment_shape(double x) const; ///< M~(x)/M^
 
   /// Trace polynomials of u_z on the stator top (eta = 1) and the upper cell's bottom (eta = 0).
@@ -245,7 +251,7 @@ private:
   DirectSolver              linear_solver;
   Vector<double>            solution, residual;
 
-  types::global_dof_index n_dofs = 0, i_wr = 0, i_lx = 0, i_M = 0, n_total = 0;
+  types::global_dof_index n_dofs = 0, i_wr = 0, i_lx = 0, i_M = 0, i_rx = 0, n_total = 0;
 
   std::vector<std::pair<DoFHandler<2>::active_cell_iterator, DoFHandler<2>::active_cell_iterator>>
                                                    contact_pairs; ///< stator cell, upper cell (continuum)
@@ -265,7 +271,19 @@ private:
     std::vector<double>                  cs, cu, cc, ff;
     double                               x0, dx;
   };
-  std::vector<types::global_dof_index> pair_dofs(std::size_t p) const; ///< stator cell, then layer cell or w_r0
+  std::vector<types::global_dof_index> pair_dofs(std::size_t p) const; ///< stator cell, then upper cell or w_r0
+  /// A cell's dofs and the extra unknowns its bulk terms couple to: stator (lambda_x, M^), rotor
+  /// (lambda_xr, w_r0), layer none.
+  std::vector<types::global_dof_index> cell_dofs(const DoFHandler<2>::active_cell_iterator &cell,
+                                                 const std::vector<types::global_dof_index> &idx) const
+  {
+    auto l = idx;
+    if (cell->material_id() == stator_id)
+      l.insert(l.end(), {i_lx, i_M});
+    else if (cell->material_id() == rotor_id)
+      l.insert(l.end(), {i_rx, i_wr});
+    return l;
+  }
   PairState pair_state(std::size_t p) const;
   /// Rows dc/dU (phi) and d(dc/dx)/dU (dphi) over ps.l at t.
   void compression_rows(const PairState &ps, double t, std::vector<double> &phi, std::vector<double> &dphi) const;
@@ -350,7 +368,8 @@ private:
   double k_z_eff = 0, d_z_eff = 0, penalty = 0, kappa_x = 0, kappa_A = 0, kappa_amp = 0, preload_total = 0;
   double A1 = 0, B1 = 0;
   double residual_scale = 1;
-  std::vector<bool> stator_dof; ///< dof belongs to the stator (per-body convergence measure)
+  std::vector<unsigned char> body_of_dof; ///< 0 stator, 1 layer, 2 rotor (per-body convergence measure)
+  double kappa_xr = 0, kappa_wr = 0; ///< rotor mean-u_x multiplier weight; rotor mean-u_z row weight
   /// Kelvin-Voigt layer (continuum): V = theta K_l P with the discrete material velocity
   /// u_dot = P u, P = v_d M_L^-1 C_x (formulation §5); linear and constant, so built once
   SparsityPattern      viscous_sparsity;
@@ -374,8 +393,20 @@ PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
   , fe(FE_Q<2>(scene_.fem->degree), 2)
 {
   const auto &m = scene.motor;
-  require(m.rotor.rigid, ("usm-fem: a flexible rotor (motor.rotor.rigid = false) is not "
-                                        "implemented in the planar FE model; set motor.rotor.rigid=true"));
+  if (flexible())
+  { // the rotor material flows with v_d: convected inertia -rho_r v_d^2 (dx u, dx w), eq. (37)'s
+    // (1 - v_r/v_w)^2 factor; elliptic only below the rotor's shear wave speed
+    const double G_r = m.rotor.youngs_modulus_pa / (2 * (1 + m.rotor.poisson_ratio));
+    const double c_r = std::sqrt(G_r / m.rotor.density_kg_m3);
+    require(std::abs(d.v_d) < c_r,
+            fmt::format("usm-fem: flexible rotor refused: |v_d| = {:.1f} m/s exceeds the rotor's shear wave speed "
+                        "{:.1f} m/s (the steady problem is hyperbolic there); set motor.rotor.rigid=true",
+                        std::abs(d.v_d), c_r));
+    require(scene.fem->rotor_cells_through_height > 0,
+            "usm-fem: a flexible rotor needs models.fem.rotor_cells_through_height > 0");
+    kappa_xr = m.rotor.youngs_modulus_pa * m.rotor.width_m / (m.wavelength_m * m.rotor.height_m);
+    kappa_wr = m.rotor.youngs_modulus_pa * m.rotor.width_m / m.wavelength_m;
+  }
   require(m.stator.loss_factor == 0, ("usm-fem: stator loss factor eta_s > 0 (eq. 24) is not implemented; set "
                          "motor.stator.loss_factor=0"));
   if (scene.fem->layer_inertia)
@@ -442,9 +473,11 @@ void PlanarModel::make_grid()
 
   std::vector<Point<2>>    vertices;
   std::vector<CellData<2>> cells;
-  auto add_block = [&](double z0, double z1, int rows, types::material_id mat) {
-    const unsigned int base = vertices.size();
-    for (int j = 0; j <= rows; ++j)
+  // a block of rows x N cells; on_previous: its bottom row of vertices is the previous block's top
+  // (the layer bonded to the flexible rotor), otherwise it has vertices of its own
+  auto add_block = [&](double z0, double z1, int rows, types::material_id mat, bool on_previous) {
+    const unsigned int base = on_previous ? vertices.size() - (N + 1) : vertices.size();
+    for (int j = on_previous ? 1 : 0; j <= rows; ++j)
       for (int i = 0; i <= N; ++i)
         vertices.emplace_back(-0.5 * L + L * i / N, z0 + (z1 - z0) * j / rows);
     for (int j = 0; j < rows; ++j)
@@ -459,9 +492,12 @@ void PlanarModel::make_grid()
         cells.push_back(c);
       }
   };
-  add_block(-0.5 * hs, 0.5 * hs, Ms, stator_id);
+  add_block(-0.5 * hs, 0.5 * hs, Ms, stator_id, false);
   if (Mc > 0) // own vertices: no continuity across the contact interface
-    add_block(0.5 * hs, 0.5 * hs + hc, Mc, layer_id);
+    add_block(0.5 * hs, 0.5 * hs + hc, Mc, layer_id, false);
+  if (flexible()) // the point layer's height is not meshed: the rotor's bottom sits at h_s/2 + h_c
+    add_block(0.5 * hs + hc, 0.5 * hs + hc + m.rotor.height_m, scene.fem->rotor_cells_through_height, rotor_id,
+              Mc > 0);
   triangulation.create_triangulation(vertices, cells, SubCellData());
 
   const double tol = 1e-9 * L;
@@ -538,7 +574,7 @@ std::vector<types::global_dof_index> PlanarModel::pair_dofs(const std::size_t p)
   const auto &[sc, uc] = contact_pairs[p];
   std::vector<types::global_dof_index> l(fe.n_dofs_per_cell()), idx(fe.n_dofs_per_cell());
   sc->get_dof_indices(l);
-  if (continuum())
+  if (upper_mesh())
   {
     uc->get_dof_indices(idx);
     l.insert(l.end(), idx.begin(), idx.end());
@@ -562,7 +598,7 @@ PlanarModel::PairState PlanarModel::pair_state(const std::size_t p) const
     u_cell[j] = solution(ps.l[j]);
   ps.cs = coefficients(tr_top, u_cell);
   ps.cu.assign(degree + 1, 0.0);
-  if (continuum())
+  if (upper_mesh())
   {
     for (unsigned int j = 0; j < nd; ++j)
       u_cell[j] = solution(ps.l[nd + j]);
@@ -593,7 +629,7 @@ void PlanarModel::compression_rows(const PairState &ps, const double t, std::vec
   phi.assign(n, 0.0), dphi.assign(n, 0.0);
   for (unsigned int j = 0; j < nd; ++j)
     phi[j] = v[j], dphi[j] = dv[j] / ps.dx;
-  if (continuum())
+  if (upper_mesh())
   {
     basis_at(tr_bottom, t, v, dv);
     for (unsigned int j = 0; j < nd; ++j)
@@ -641,7 +677,7 @@ void PlanarModel::kinematic_rows(const PairState &ps, const double t, std::vecto
   basis_at(trx_top, t, v, dv);
   for (unsigned int k = 0; k < nd; ++k)
     q[k] = -v_w_now * v[k], dq[k] = -v_w_now * dv[k] / ps.dx;
-  if (continuum())
+  if (upper_mesh())
   {
     basis_at(trx_bottom, t, v, dv);
     for (unsigned int k = 0; k < nd; ++k)
@@ -689,7 +725,7 @@ void PlanarModel::make_interface_nodes()
       node.x         = x0 + node.t * dx;
       node.weight    = tw[q].second * dx + (q == 0 ? tw.back().second * dx_prev : 0.0);
       node.ux_stator = local_ux(node.t, 1.0);
-      node.ux_layer  = continuum() ? local_ux(node.t, 0.0) : 0;
+      node.ux_layer  = upper_mesh() ? local_ux(node.t, 0.0) : 0;
       nodes.push_back(node);
     }
   }
@@ -876,19 +912,19 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
         if (coupling_scale == 0)
           continue;
         basis_at(trx_top, t, ux_s, dux_s);
-        if (continuum())
+        if (upper_mesh())
           basis_at(trx_bottom, t, ux_l, dux_l);
         const double c = coupling_scale * w;
         for (unsigned int i = 0; i < nd; ++i)
         {
           r(i) += c * F_T * ux_s[i];
-          if (continuum())
+          if (upper_mesh())
             r(nd + i) -= c * F_T * ux_l[i];
           if (with_jacobian)
             for (unsigned int k = 0; k < n + 2; ++k)
             {
               A(i, k) += c * ux_s[i] * dFT[k];
-              if (continuum())
+              if (upper_mesh())
                 A(nd + i, k) -= c * ux_l[i] * dFT[k];
             }
         }
@@ -911,28 +947,29 @@ void PlanarModel::setup_system()
   i_wr    = n_dofs;
   i_lx    = n_dofs + 1;
   i_M     = n_dofs + 2;
-  n_total = n_dofs + 3;
+  i_rx    = n_dofs + 3;
+  n_total = n_dofs + 4;
 
-  stator_dof.assign(n_dofs, false);
+  body_of_dof.assign(n_dofs, 1);
   {
     std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
     for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->material_id() == stator_id)
+      if (cell->material_id() != layer_id) // the layer-rotor interface counts as rotor
       {
         cell->get_dof_indices(dofs);
         for (auto i : dofs)
-          stator_dof[i] = true;
+          body_of_dof[i] = cell->material_id() == stator_id ? 0 : 2;
       }
   }
   constraints.clear();
   {
     std::vector<GridTools::PeriodicFacePair<DoFHandler<2>::cell_iterator>> pairs;
     GridTools::collect_periodic_faces(dof_handler, s_left, s_right, 0, pairs);
-    if (continuum())
+    if (upper_mesh())
       GridTools::collect_periodic_faces(dof_handler, l_left, l_right, 0, pairs);
     DoFTools::make_periodicity_constraints<2, 2, double>(pairs, constraints);
   }
-  if (continuum()) // layer bonded to the rigid rotor: u_x = 0, u_z = w_r0
+  if (continuum() && !flexible()) // layer bonded to the rigid rotor: u_x = 0, u_z = w_r0
   {
     std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
     for (const auto &cell : dof_handler.active_cell_iterators())
@@ -974,7 +1011,7 @@ void PlanarModel::setup_system()
       bottom[ix] = cell;
   }
   for (const auto &[ix, cell] : top)
-    contact_pairs.emplace_back(cell, continuum() ? bottom.at(ix) : dof_handler.end());
+    contact_pairs.emplace_back(cell, upper_mesh() ? bottom.at(ix) : dof_handler.end());
 
   tr_top    = make_trace(1.0);
   tr_bottom = make_trace(0.0);
@@ -996,10 +1033,7 @@ void PlanarModel::setup_system()
   for (const auto &cell : dof_handler.active_cell_iterators())
   {
     cell->get_dof_indices(idx);
-    auto l = idx;
-    if (cell->material_id() == stator_id)
-      l.insert(l.end(), {i_lx, i_M});
-    constraints.add_entries_local_to_global(l, dsp, false);
+    constraints.add_entries_local_to_global(cell_dofs(cell, idx), dsp, false);
   }
   for (std::size_t p = 0; p < contact_pairs.size(); ++p)
     constraints.add_entries_local_to_global(pair_dofs(p), dsp, false);
@@ -1010,7 +1044,7 @@ void PlanarModel::setup_system()
     l.push_back(i_g0 + (j + 1) % nodes.size());
     constraints.add_entries_local_to_global(l, dsp, false);
   }
-  for (auto i : {i_wr, i_lx, i_M})
+  for (auto i : {i_wr, i_lx, i_M, i_rx})
     dsp.add(i, i);
   if (continuum() && d.theta_c * scene.motor.layer.normal_damping_factor > 0)
     make_viscous_operator(dsp);
@@ -1072,7 +1106,7 @@ void PlanarModel::make_viscous_operator(DynamicSparsityPattern &dsp)
   // P = v_d M_L^-1 C_x on the free layer dofs; zero rows for constrained dofs and w_r0 (rigid)
   for (types::global_dof_index i = 0; i < n_total; ++i)
     for (auto it = P.begin(i); it != P.end(i); ++it)
-      it->value() = (i < n_dofs && !stator_dof[i] && !constraints.is_constrained(i) && lumped(i) > 0)
+      it->value() = (i < n_dofs && body_of_dof[i] != 0 && !constraints.is_constrained(i) && lumped(i) > 0)
                       ? it->value() / lumped(i) : 0.0; // times v_d at assembly (v_r changes)
   viscous_sparsity.copy_from(dl);
   viscous_matrix.reinit(viscous_sparsity); // mmult rebuilds this pattern to that of K P
@@ -1104,7 +1138,15 @@ void PlanarModel::assemble(const bool with_jacobian)
   // massless layer by default (T_c = 0, Sec. 2.2.1); optional convected inertia with v_d
   const Elastic el = elastic(m.layer.youngs_modulus_pa, m.layer.poisson_ratio, m.contact_width_m,
                              scene.fem->layer_inertia ? m.layer.density_kg_m3 : 0.0, v_d_now, plane_stress);
+  const Elastic er = elastic(m.rotor.youngs_modulus_pa, m.rotor.poisson_ratio, m.rotor.width_m,
+                             m.rotor.density_kg_m3, v_d_now, plane_stress);
   const double hs = m.stator.height_m;
+  // rotor foundation k_r on the fluctuation u_z - w_r0 of the rotor top (Sec. 3.3: all of the
+  // preload goes through the contact); without contact the rotor is held by k_r (or, for k_r = 0,
+  // by a weak spring: it carries no load then) and w_r0 = 0
+  const double k_rotor = contact_on ? m.rotor.foundation_n_m2
+                                    : std::max(m.rotor.foundation_n_m2, 1e-6 * kappa_wr / m.wavelength_m);
+  const double p_line = contact_on ? preload_total / m.wavelength_m : 0.0; // preload per unit length
 
   std::vector<types::global_dof_index> idx(nd);
   Vector<double>                       u_cell(nd);
@@ -1114,16 +1156,14 @@ void PlanarModel::assemble(const bool with_jacobian)
   // bulk: both bodies
   for (const auto &cell : dof_handler.active_cell_iterators())
   {
-    const bool   stator = cell->material_id() == stator_id;
-    const auto  &e      = stator ? es : el;
-    const unsigned int n = stator ? nd + 2 : nd;
-    FullMatrix<double> A(n, n);
-    Vector<double>     r(n);
+    const bool   stator = cell->material_id() == stator_id, rotor = cell->material_id() == rotor_id;
+    const auto  &e      = stator ? es : rotor ? er : el;
     fv.reinit(cell);
     cell->get_dof_indices(idx);
-    auto l = idx;
-    if (stator)
-      l.insert(l.end(), {i_lx, i_M});
+    const auto         l = cell_dofs(cell, idx);
+    const unsigned int n = l.size();
+    FullMatrix<double> A(n, n);
+    Vector<double>     r(n);
     for (unsigned int q = 0; q < quad.size(); ++q)
     {
       const double JxW = fv.JxW(q);
@@ -1147,7 +1187,27 @@ void PlanarModel::assemble(const bool with_jacobian)
           // eigenstress sigma0_xx = M~ z / I_s, zero axial resultant (beam: -int M dw''), eq. (21)
           A(i, nd + 1) += 12.0 * moment_shape(x) * z / (hs * hs * hs) * eps[i][0][0] * JxW;
         }
+        else if (rotor)
+        {
+          A(i, nd) += kappa_xr * fv[disp].value(i, q)[0] * JxW; // rotor mean u_x: its reaction is the load
+          A(nd, i) += kappa_xr * fv[disp].value(i, q)[0] * JxW;
+        }
       }
+    }
+    if (rotor && cell->face(3)->at_boundary() && cell->face(3)->boundary_id() == l_top)
+    { // foundation k_r (u_z - w_r0) and the preload on the rotor top; w_r0's row: lambda w_r0 = int u_z
+      ffv.reinit(cell, 3);
+      for (unsigned int q = 0; q < fquad.size(); ++q)
+        for (unsigned int i = 0; i < nd; ++i)
+        {
+          const double vi = ffv[disp].value(i, q)[1], JxW = ffv.JxW(q);
+          for (unsigned int j = 0; j < nd; ++j)
+            A(i, j) += k_rotor * vi * ffv[disp].value(j, q)[1] * JxW;
+          A(i, nd + 1) -= k_rotor * vi * JxW;
+          if (contact_on)
+            A(nd + 1, i) -= kappa_wr * vi * JxW;
+          r(i) += p_line * vi * JxW; // eq. (26): the preload p as a pressure on the rotor top
+        }
     }
     if (stator && cell->face(2)->at_boundary() && cell->face(2)->boundary_id() == s_bottom)
     { // stator foundation k_s (per unit length, vertical)
@@ -1158,7 +1218,7 @@ void PlanarModel::assemble(const bool with_jacobian)
             A(i, j) += m.stator.foundation_n_m2 * ffv[disp].value(i, q)[1] * ffv[disp].value(j, q)[1] *
                        ffv.JxW(q);
     }
-    // the operator is linear in (u, lambda_x, M^): r = A U
+    // the operator is linear in (u, lambda_x, M^, lambda_xr, w_r0): r = A U (+ preload)
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int j = 0; j < n; ++j)
         r(i) += A(i, j) * solution(l[j]);
@@ -1249,22 +1309,36 @@ void PlanarModel::assemble(const bool with_jacobian)
       else
         constraints.distribute_local_to_global(r, ps.l, residual);
     }
-    residual(i_wr) += preload_total; // eq. (26): the preload p over one wavelength
-    if (with_jacobian && !continuum())
+    if (!flexible())
+      residual(i_wr) += preload_total; // eq. (26): the preload p over one wavelength
+    if (with_jacobian && !upper_mesh())
       jacobian_matrix.add(i_wr, i_wr, 1e-9 * k_z_eff * m.wavelength_m); // guards an empty contact set
   }
-  else if (!continuum())
+  if (flexible())
+  { // w_r0 = mean rotor-top u_z (its coupling to u_z is in the bulk loop); 0 without contact
+    residual(i_wr) += kappa_wr * m.wavelength_m * solution(i_wr);
+    if (with_jacobian)
+      jacobian_matrix.add(i_wr, i_wr, kappa_wr * m.wavelength_m);
+  }
+  else if (!contact_on && !continuum())
   {
     residual(i_wr) += solution(i_wr); // no contact: w_r0 = 0, decoupled
     if (with_jacobian)
       jacobian_matrix.add(i_wr, i_wr, 1.0);
   }
-  else
+  else if (!contact_on)
   {
     // no contact, continuum layer: the layer hangs on the rotor; hold w_r0 = 0
     residual(i_wr) += kappa_A * solution(i_wr);
     if (with_jacobian)
       jacobian_matrix.add(i_wr, i_wr, kappa_A);
+  }
+
+  if (!flexible()) // no rotor mesh: lambda_xr = 0
+  {
+    residual(i_rx) += kappa_A * solution(i_rx);
+    if (with_jacobian)
+      jacobian_matrix.add(i_rx, i_rx, kappa_A);
   }
 
   if (!nodes.empty()) // without contact the rows hold g = 0
@@ -1325,22 +1399,27 @@ void PlanarModel::assemble(const bool with_jacobian)
 
 // Convergence measure: the residual of each body relative to its own force scale, the preload
 // over a wavelength plus a round-off floor 1e-3 (E b) |u|_max of that body (so the tolerance
-// asks for ~1e-13 of its internal forces; this matters for very stiff stators). The rotor's
+// asks for ~1e-13 of its internal forces; this matters for very stiff stators). The rigid rotor's
 // equilibrium, eq. (26), is checked on its own against p lambda.
 double PlanarModel::residual_measure()
 {
-  double r2[2] = {0, 0}, u_max[2] = {0, 0};
+  double r2[3] = {0, 0, 0}, u_max[3] = {0, 0, 0};
   for (types::global_dof_index i = 0; i < n_total; ++i)
   {
-    const int b = i < n_dofs ? (stator_dof[i] ? 0 : 1) : (i == i_wr || (!nodes.empty() && i >= i_g0) ? 1 : 0);
+    const int b = i < n_dofs ? body_of_dof[i]
+                  : (i == i_wr || i == i_rx) ? (flexible() ? 2 : 1)
+                  : (!nodes.empty() && i >= i_g0) ? 1 : 0;
     r2[b] += residual(i) * residual(i);
     if (i < n_dofs)
       u_max[b] = std::max(u_max[b], std::abs(solution(i)));
   }
-  const double es = kappa_A, el = scene.motor.layer.youngs_modulus_pa * scene.motor.contact_width_m;
+  const auto  &m  = scene.motor;
+  const double es = kappa_A, el = m.layer.youngs_modulus_pa * m.contact_width_m,
+               er = m.rotor.youngs_modulus_pa * m.rotor.width_m;
   residual_scale = preload_total + 1e-3 * es * u_max[0];
-  double rel = std::max(std::sqrt(r2[0]) / residual_scale, std::sqrt(r2[1]) / (preload_total + 1e-3 * el * u_max[1]));
-  if (contact_on)
+  double rel = std::max({std::sqrt(r2[0]) / residual_scale, std::sqrt(r2[1]) / (preload_total + 1e-3 * el * u_max[1]),
+                         std::sqrt(r2[2]) / (preload_total + 1e-3 * er * u_max[2])});
+  if (contact_on && !flexible())
     rel = std::max(rel, std::abs(residual(i_wr)) / preload_total);
   return rel;
 }
@@ -1398,7 +1477,7 @@ bool PlanarModel::newton(const std::string &stage)
           if (std::abs(Rp(i)) > std::abs(Rp(imax)))
             imax = i;
         std::cerr << fmt::format("    FD check eps {:.0e}: |dR - J d| / |J d| = {:.3e}, worst row {} of {} ({}), {:.3e} vs Jd {:.3e}\n", e,
-                                 Rp.l2_norm() / Jd.l2_norm(), imax, n_total, imax < n_dofs ? (stator_dof[imax] ? "stator" : "layer") : "extra", Rp(imax), Jd(imax));
+                                 Rp.l2_norm() / Jd.l2_norm(), imax, n_total, imax < n_dofs ? (body_of_dof[imax] == 0 ? "stator" : body_of_dof[imax] == 1 ? "layer" : "rotor") : "extra", Rp(imax), Jd(imax));
       }
       solution = u0;
       assemble(true);
@@ -1461,6 +1540,21 @@ void PlanarModel::postprocess()
   result.stator_amplitude_m = std::hypot(A1, B1);
   result.moment_amplitude_n = solution(i_M);
   result.rotor_mean_m       = solution(i_wr) - mean;
+  if (flexible())
+  { // first harmonic of the rotor bottom's u_z (the upper trace of the contact pairs)
+    double C1 = 0, D1 = 0;
+    const QGauss<1> aq(std::max(8, 2 * degree + 4));
+    for (std::size_t p = 0; p < contact_pairs.size(); ++p)
+    {
+      const PairState ps = pair_state(p);
+      for (unsigned int q = 0; q < aq.size(); ++q)
+      {
+        const double t = aq.point(q)[0], x = ps.x0 + t * ps.dx, w = aq.weight(q) * ps.dx * 2.0 / L;
+        C1 += poly(ps.cu, t) * std::cos(d.k * x) * w, D1 += poly(ps.cu, t) * std::sin(d.k * x) * w;
+      }
+    }
+    result.rotor_amplitude_m = std::hypot(C1, D1);
+  }
 
   // contact zones, F_N samples
   if (contact_on)
@@ -1576,6 +1670,8 @@ void PlanarModel::postprocess_tangential()
   t.friction_power_w            = m.n_waves * power;
   // the mount's x-force on the stator through the mean-u_x multiplier (= int F_T when coupled)
   t.stator_reaction_n = -kappa_x * solution(i_lx) * m.stator.height_m * L;
+  // the load on the flexible rotor through its mean-u_x multiplier (= -int F_T when coupled)
+  t.rotor_reaction_n = flexible() ? -kappa_xr * solution(i_rx) * m.rotor.height_m * L : 0.0;
 
   // subzones of the main zone [-b~, c~] in material order (decreasing x~), transitions located
   // between nodes of different state by linear interpolation of the stick margin mu F_N - |F_T|

@@ -59,6 +59,7 @@ nlohmann::json tangential_json(const NormalContactResult &r)
           {"motor_force_n", t.motor_force_n},
           {"tangential_force_integral_n", t.tangential_force_integral_n},
           {"stator_reaction_n", t.stator_reaction_n},
+          {"rotor_reaction_n", t.rotor_reaction_n},
           {"friction_power_w", t.friction_power_w},
           {"stator_surface_speed_peak_m_s", t.stator_surface_speed_peak_m_s},
           {"beam_surface_speed_peak_m_s", t.beam_surface_speed_peak_m_s},
@@ -111,6 +112,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     nc["alpha"]              = r.alpha;
     nc["stator_amplitude_m"] = r.stator_amplitude_m;
     nc["rotor_mean_m"]       = r.rotor_mean_m;
+    nc["rotor_amplitude_m"]  = r.rotor_amplitude_m;
     nc["stator_peak_m"]      = r.stator_peak_m;
     nc["stator_A1_m"]        = r.stator_A1_m;
     nc["stator_B1_m"]        = r.stator_B1_m;

@@ -36,6 +36,7 @@ struct TangentialResult
   double nodal_force_integral_n = 0;      ///< the same by Gauss-Lobatto quadrature of the nodal F_T
   double motor_force_n = 0;               ///< driving force on the rotor, -n_w int F_T dx (eq. 45)
   double stator_reaction_n = 0;           ///< x-reaction of the stator's mean-u_x constraint
+  double rotor_reaction_n = 0;            ///< x-reaction of the flexible rotor's mean-u_x constraint (the load)
   double friction_power_w = 0;            ///< n_w int F_T v_rel dx (slip and layer-tip work) [W]
   double stator_surface_speed_peak_m_s = 0; ///< max of -v_w du_x/dx on the stator top (2D continuum)
   double beam_surface_speed_peak_m_s = 0;   ///< (h_s/2) v_w k^2 w^ of the beam with the same amplitude
@@ -59,7 +60,8 @@ struct NormalContactResult
   double stator_A1_m = 0, stator_B1_m = 0; ///< cos / sin coefficients of that harmonic
   double stator_peak_m = 0;              ///< max |u_z - mean| on the mid-plane
   double stator_mean_m = 0;              ///< mean mid-plane u_z (moves by -p/k_s)
-  double rotor_mean_m = 0;               ///< rigid rotor w_r0 relative to the stator mean
+  double rotor_mean_m = 0;               ///< rotor w_r0 (flexible: mean top u_z) relative to the stator mean
+  double rotor_amplitude_m = 0;          ///< flexible rotor: |first harmonic| of its bottom surface u_z
   double moment_amplitude_n = 0;         ///< M^ (given or solved for)
   double normal_force_integral_n = 0;    ///< int F_N dx~ over one wavelength (= p lambda)
   double w_s_at_c_m = 0;                 ///< stator top u_z at x~ = c~ relative to the stator mean
@@ -125,7 +127,7 @@ ResonanceResult solve_resonance(const Scene &scene, double frequency_min_hz, dou
 
 SpeedForceResult solve_speed_force(const Scene &scene, int points, double beyond, const SolveOptions &options = {});
 
-/// Solves the scene's normal contact problem (rigid rotor; layer as point Kelvin-Voigt
+/// Solves the scene's normal contact problem (rigid or flexible rotor strip; layer as point Kelvin-Voigt
 /// foundation or as an elastic continuum with penalty contact).
 NormalContactResult solve_normal_contact(const Scene &scene, const SolveOptions &options = {});
 
