@@ -302,6 +302,8 @@ private:
               w["rotor_amplitude_m"]   = st.rotor_amplitude_m;
               w["base_alpha"]          = sf.points.front().alpha;
               w["base_rotor_amplitude_m"] = sf.points.front().rotor_amplitude_m;
+              w["rotor_surface_speed_peak_m_s"]      = st.tangential.rotor_surface_speed_peak_m_s;
+              w["rotor_beam_surface_speed_peak_m_s"] = st.tangential.rotor_beam_surface_speed_peak_m_s;
             }
             else
               w["error"] = d.failure;
@@ -599,10 +601,13 @@ private:
           fv.alpha   = base.alpha * (1 + rel(get(w, "/alpha"), get(w, "/base_alpha")));
           fv.stall   = base.stall * (1 + rel(get(w, "/stall_force_n"), get(f, "/speed_force/stall_force_n")));
           fv.no_load = base.no_load * (1 + rel(get(w, "/no_load_speed_m_s"), get(f, "/speed_force/no_load_speed_m_s")));
-          note = fmt::format("FE at stall: alpha {:.4f} -> {:.4f}, rotor first-harmonic amplitude {:.3g} um -> {:.3g} um; "
+          note = fmt::format("FE at stall: alpha {:.4f} -> {:.4f}, rotor first-harmonic amplitude {:.3g} um -> {:.3g} um, "
+                             "peak rotor-bottom surface speed {:.3f} m/s (beam arm (h_r/2 + h_c) at that amplitude: {:.3f}); "
                              "no-load speed {:.4f} -> {:.4f} m/s",
                              get(w, "/base_alpha"), get(w, "/alpha"), 1e6 * get(w, "/base_rotor_amplitude_m"),
-                             1e6 * get(w, "/rotor_amplitude_m"), get(f, "/speed_force/no_load_speed_m_s"),
+                             1e6 * get(w, "/rotor_amplitude_m"),
+                             get(w, "/rotor_surface_speed_peak_m_s"),
+                             get(w, "/rotor_beam_surface_speed_peak_m_s"), get(f, "/speed_force/no_load_speed_m_s"),
                              get(w, "/no_load_speed_m_s"));
         }
         else

@@ -318,6 +318,35 @@ BOOST_AUTO_TEST_CASE(unsupported_scenes_are_refused)
   BOOST_CHECK_THROW(usm::fem::solve_normal_contact(scene_from(j), quiet()), std::runtime_error);
 }
 
+// Stage 1: the Kelvin-Voigt continuum layer's discrete strain rate (u_dot = v_d M_L^-1 C_x u) on a
+// traveling field in the bonded layer dissipates per material cycle what tan(delta) says,
+// D_cycle / (4 pi <U>) = theta omega, converging with the mesh.
+BOOST_AUTO_TEST_CASE(kelvin_voigt_layer_dissipation_per_cycle)
+{
+  std::vector<double> err;
+  for (int cells : {16, 32, 64, 128})
+  {
+    json j = reference_json();
+    j["models"]["fem"]["layer_model"]          = "continuum";
+    j["models"]["fem"]["cells_per_wavelength"] = cells;
+    j["operating_point"]["frequency_hz"]       = 30000.0; // away from the reference frequency of tan(delta)
+    j["operating_point"]["rotor_speed_m_s"]    = -0.4;
+    const usm::Scene s = scene_from(j);
+    const auto r = usm::fem::layer_dissipation_per_cycle(s);
+    // omega = k |v_d| of the layer material, theta = tan(delta) / omega_ref (eq. 28)
+    const double k = 2 * M_PI / s.motor.wavelength_m, v_d = -0.4 - 2 * M_PI * 30000.0 / k;
+    const double expected = s.motor.layer.loss_tangent * k * std::abs(v_d) / (2 * M_PI * s.motor.reference_frequency_hz);
+    BOOST_TEST(std::abs(r.expected / expected - 1) < 1e-12);
+    err.push_back(std::abs(r.loss_factor / expected - 1));
+    BOOST_TEST_MESSAGE(cells << " cells/lambda: loss factor " << r.loss_factor << ", theta omega " << r.expected
+                             << ", rel. error " << err.back());
+    BOOST_TEST(r.power_w > 0);
+  }
+  for (std::size_t i = 1; i < err.size(); ++i)
+    BOOST_TEST(err[i - 1] / err[i] > 3.0); // order >= 2 in h
+  BOOST_TEST(err.back() < 1e-4);
+}
+
 // Stage 2, continuum layer with penalty contact: the global response (rotor mean position) does
 // not depend on eps_N once it is large (the penalty acts in series with the layer: error ~ 1/eps),
 // and a thin, Poisson-free layer gives the point foundation's value (formulation §7, item 2).

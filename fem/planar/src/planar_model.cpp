@@ -328,6 +328,8 @@ private:
   void postprocess_tangential();
 
 public:
+  /// Dissipation per cycle of the bonded KV layer carrying a prescribed traveling field.
+  LayerDissipation layer_dissipation();
   /// Continuation in v_r from the current converged state (speed-force curves).
   bool solve_at_speed(double v_r);
   const NormalContactResult &last_result() const { return result; }
@@ -372,8 +374,8 @@ private:
   double kappa_xr = 0, kappa_wr = 0; ///< rotor mean-u_x multiplier weight; rotor mean-u_z row weight
   /// Kelvin-Voigt layer (continuum): V = theta K_l P with the discrete material velocity
   /// u_dot = P u, P = v_d M_L^-1 C_x (formulation §5); linear and constant, so built once
-  SparsityPattern      viscous_sparsity;
-  SparseMatrix<double> viscous_matrix;
+  SparsityPattern      viscous_sparsity, layer_sparsity;
+  SparseMatrix<double> viscous_matrix, material_derivative; ///< V = theta K_l P and P (without v_d)
   bool                 have_viscous = false;
   void make_viscous_operator(DynamicSparsityPattern &dsp);
 
@@ -1071,9 +1073,10 @@ void PlanarModel::make_viscous_operator(DynamicSparsityPattern &dsp)
       cell->get_dof_indices(idx);
       constraints.add_entries_local_to_global(idx, dl, false);
     }
-  SparsityPattern sp_l;
-  sp_l.copy_from(dl);
-  SparseMatrix<double> K(sp_l), P(sp_l);
+  layer_sparsity.copy_from(dl);
+  SparseMatrix<double> K(layer_sparsity);
+  SparseMatrix<double> &P = material_derivative;
+  P.reinit(layer_sparsity);
   Vector<double>       lumped(n_total);
   QGauss<2>            quad(degree + 1);
   FEValues<2>          fv(fe, quad, update_values | update_gradients | update_JxW_values);
@@ -1661,8 +1664,19 @@ void PlanarModel::postprocess_tangential()
       for (unsigned int k = 0; k < nd; ++k)
         s += -v_w_now * dv[k] / ps.dx * solution(ps.l[k]);
       t.stator_surface_speed_peak_m_s = std::max(t.stator_surface_speed_peak_m_s, s);
+      if (flexible())
+      {
+        basis_at(trx_bottom, node.t, v, dv);
+        double sr = 0;
+        for (unsigned int k = 0; k < nd; ++k)
+          sr += v_d_now * dv[k] / ps.dx * solution(ps.l[nd + k]);
+        t.rotor_surface_speed_peak_m_s = std::max(t.rotor_surface_speed_peak_m_s, std::abs(sr));
+      }
     }
     t.beam_surface_speed_peak_m_s = surface_speed_estimate();
+    if (flexible())
+      t.rotor_beam_surface_speed_peak_m_s = (0.5 * m.rotor.height_m + m.layer.height_m) * std::abs(v_d_now) * d.k * d.k *
+                                            result.rotor_amplitude_m;
   }
   t.tangential_force_integral_n = tangential_integral;
   t.nodal_force_integral_n      = integral;
@@ -2253,6 +2267,67 @@ SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, cons
   }
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+LayerDissipation PlanarModel::layer_dissipation()
+{
+  require(continuum() && !flexible(), "layer dissipation check: needs layer_model = continuum and a rigid rotor");
+  make_grid();
+  setup_system();
+  require(have_viscous, "layer dissipation check: the layer has no damping (tan delta = 0)");
+  const auto  &m  = scene.motor;
+  const double a  = 1e-6, z_top = 0.5 * m.stator.height_m + m.layer.height_m;
+  // the traveling field at the layer's support points (top: u = 0, the rigid rotor with w_r0 = 0)
+  const unsigned int nd = fe.n_dofs_per_cell();
+  std::vector<types::global_dof_index> idx(nd);
+  solution = 0;
+  for (const auto &cell : dof_handler.active_cell_iterators())
+    if (cell->material_id() == layer_id)
+    {
+      cell->get_dof_indices(idx);
+      for (unsigned int j = 0; j < nd; ++j)
+      {
+        const Point<2> x = cell->vertex(0) + Point<2>(fe.unit_support_point(j)[0] * (cell->vertex(1)[0] - cell->vertex(0)[0]),
+                                                       fe.unit_support_point(j)[1] * (cell->vertex(2)[1] - cell->vertex(0)[1]));
+        const double f = a * (z_top - x[1]) / m.layer.height_m;
+        solution(idx[j]) = fe.system_to_component_index(j).first == 0 ? f * std::cos(d.k * x[0]) : f * std::sin(d.k * x[0]);
+      }
+    }
+  constraints.distribute(solution);
+  // stored energy 1/2 u^T K_l u by quadrature; viscous power v_d^2 (P u)^T V u = v_d^2 theta (Pu)^T K_l (Pu)
+  const Elastic el = elastic(m.layer.youngs_modulus_pa, m.layer.poisson_ratio, m.contact_width_m, 0.0, 0.0, plane_stress);
+  QGauss<2>     quad(degree + 1);
+  FEValues<2>   fv(fe, quad, update_gradients | update_JxW_values);
+  const FEValuesExtractors::Vector disp(0);
+  std::vector<SymmetricTensor<2, 2>> eps(quad.size());
+  double U = 0;
+  for (const auto &cell : dof_handler.active_cell_iterators())
+    if (cell->material_id() == layer_id)
+    {
+      fv.reinit(cell);
+      fv[disp].get_function_symmetric_gradients(solution, eps);
+      for (unsigned int q = 0; q < quad.size(); ++q)
+        U += 0.5 * el.width * (el.lambda * trace(eps[q]) * trace(eps[q]) + 2 * el.mu * (eps[q] * eps[q])) * fv.JxW(q);
+    }
+  Vector<double> Pu(n_total), VU(n_total);
+  material_derivative.vmult(Pu, solution);
+  viscous_matrix.vmult(VU, solution);
+  LayerDissipation r;
+  r.power_w         = v_d_now * v_d_now * (Pu * VU);
+  r.stored_energy_j = U;
+  const double omega = d.k * std::abs(v_d_now), period = m.wavelength_m / std::abs(v_d_now);
+  r.loss_factor = r.power_w * period / (4 * M_PI * U);
+  r.expected    = d.theta_c * m.layer.normal_damping_factor * omega;
+  r.n_dofs      = n_total;
+  return r;
+}
+
+LayerDissipation layer_dissipation_per_cycle(const Scene &scene)
+{
+  SolveOptions o;
+  o.verbose = false;
+  PlanarModel model(scene, o);
+  return model.layer_dissipation();
 }
 
 NormalContactResult solve_normal_contact(const Scene &scene, const SolveOptions &options)

@@ -60,6 +60,8 @@ nlohmann::json tangential_json(const NormalContactResult &r)
           {"tangential_force_integral_n", t.tangential_force_integral_n},
           {"stator_reaction_n", t.stator_reaction_n},
           {"rotor_reaction_n", t.rotor_reaction_n},
+          {"rotor_surface_speed_peak_m_s", t.rotor_surface_speed_peak_m_s},
+          {"rotor_beam_surface_speed_peak_m_s", t.rotor_beam_surface_speed_peak_m_s},
           {"friction_power_w", t.friction_power_w},
           {"stator_surface_speed_peak_m_s", t.stator_surface_speed_peak_m_s},
           {"beam_surface_speed_peak_m_s", t.beam_surface_speed_peak_m_s},

@@ -40,6 +40,9 @@ struct TangentialResult
   double friction_power_w = 0;            ///< n_w int F_T v_rel dx (slip and layer-tip work) [W]
   double stator_surface_speed_peak_m_s = 0; ///< max of -v_w du_x/dx on the stator top (2D continuum)
   double beam_surface_speed_peak_m_s = 0;   ///< (h_s/2) v_w k^2 w^ of the beam with the same amplitude
+  /// flexible rotor: max of |v_d du_x/dx| on its bottom (2D), and the beam's (h_r/2 + h_c) |v_d| k^2 w_r^
+  /// (eq. 47's rotor arm) at the FE's first-harmonic rotor amplitude
+  double rotor_surface_speed_peak_m_s = 0, rotor_beam_surface_speed_peak_m_s = 0;
   std::vector<Subzone> subzones;
   std::vector<double>  transition_points_m; ///< p_1 = c~ ... p_{Nc+1} = -b~ (eq. 57), sub-node
   /// per interface node: x, F_N [N/m], F_T [N/m], g (u_c for the point layer) [m], v_rel [m/s], state
@@ -139,6 +142,20 @@ struct ManufacturedErrors
   unsigned int n_dofs;
 };
 ManufacturedErrors run_manufactured(int degree, int cells_x, int cells_z, bool plane_stress);
+
+/// Dissipation per cycle of the Kelvin-Voigt continuum layer (formulation §5), through the model's
+/// own discrete operators: the layer bonded to the rigid rotor carries the traveling field
+/// u = a (z_top - z)/h_c (cos k x, sin k x) (interpolated); its material flows with v_d, so each
+/// material point goes through one cycle at omega = k |v_d| in lambda / |v_d|. KV gives
+/// D_cycle = 4 pi theta omega <U>, with <U> the wavelength's stored energy; loss_factor is the
+/// discrete D_cycle / (4 pi <U>), to be compared with theta omega = tan(delta) omega / omega_ref.
+struct LayerDissipation
+{
+  double loss_factor = 0, expected = 0;
+  double power_w = 0, stored_energy_j = 0; ///< viscous power and stored energy over one wavelength
+  unsigned int n_dofs = 0;
+};
+LayerDissipation layer_dissipation_per_cycle(const Scene &scene);
 
 /// Runs the scene's FE studies (normal_contact; the others are reported as not run) and writes
 /// summary.json, CSVs and VTU into out_dir. Returns the summary. Throws std::runtime_error when a
