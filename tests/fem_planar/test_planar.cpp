@@ -583,6 +583,52 @@ BOOST_AUTO_TEST_CASE(stall_is_full_slip_and_equilibrium)
   }
 }
 
+// Power balance (lab frame, one wavelength) of an operating point with stick/slip and F_T fed
+// back: the excitation's power leaves the (lossless) stator through the contact, and the point
+// layer turns what it receives into dashpot and friction losses, the elastic energy it carries out
+// of the zone, and the power delivered to the rotor. The discrete model is not exactly
+// translation invariant, so the balances close as the mesh is refined.
+BOOST_AUTO_TEST_CASE(power_balance_of_an_operating_point)
+{
+  for (const std::string excitation : {"square_wave", "first_harmonic"})
+  {
+    std::vector<double> stator_err, layer_err;
+    for (int cells : {64, 128, 256})
+    {
+      json j = reference_json();
+      j["operating_point"]["rotor_speed_m_s"]    = -0.3;
+      j["operating_point"]["excitation"]         = excitation;
+      j["models"]["fem"]["cells_per_wavelength"] = cells;
+      const auto r = usm::fem::solve_normal_contact(scene_from(j), quiet_tangential());
+      BOOST_REQUIRE(r.converged);
+      const auto &p = r.power;
+      const double to_layer = p.stator_to_layer_normal + p.stator_to_layer_tangential;
+      stator_err.push_back(std::abs(p.excitation - to_layer) / p.excitation);
+      const double losses = p.friction + p.tangential_damping + p.tangential_relaxation;
+      layer_err.push_back(std::abs(p.stator_to_layer_tangential - p.output - losses) / p.excitation);
+      BOOST_TEST_MESSAGE(excitation << ", " << cells << " cells: excitation " << p.excitation << " W, to the layer "
+                                    << p.stator_to_layer_normal << " + " << p.stator_to_layer_tangential << " W; normal damping "
+                                    << p.normal_damping << ", relaxation " << p.normal_relaxation << "; output " << p.output
+                                    << ", friction " << p.friction << ", dashpot " << p.tangential_damping
+                                    << ", relaxation " << p.tangential_relaxation << "; rel. imbalances " << stator_err.back()
+                                    << ", " << layer_err.back());
+      BOOST_TEST(p.excitation > 0);
+      if (excitation == "square_wave")
+        BOOST_TEST(p.output > 0); // motor regime: F_motor > 0 at v_r < 0 (the first harmonic brakes here)
+      BOOST_TEST(p.friction > 0);
+      // the normal part closes exactly (polynomials integrated exactly on the sub-segments)
+      BOOST_TEST(std::abs(p.stator_to_layer_normal - p.normal_damping - p.normal_relaxation) <
+                 1e-9 * std::abs(p.stator_to_layer_normal));
+    }
+    for (std::size_t i = 1; i < stator_err.size(); ++i)
+      BOOST_TEST(stator_err[i] < 0.6 * stator_err[i - 1]);
+    BOOST_TEST(stator_err.back() < 1e-3);
+    for (std::size_t i = 1; i < layer_err.size(); ++i)
+      BOOST_TEST(layer_err[i] < 0.7 * layer_err[i - 1]);
+    BOOST_TEST(layer_err.back() < 1e-3);
+  }
+}
+
 // Speed-force curve by continuation in v_r: stall at mu F_axial, F_motor decreasing in |v_r|,
 // and at the no-load speed int F_T = 0 with stick between slip zones of both signs.
 BOOST_AUTO_TEST_CASE(speed_force_curve_continuation)

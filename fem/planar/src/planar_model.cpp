@@ -323,6 +323,8 @@ private:
   };
   mutable std::vector<NodeState> node_states;
   double tangential_integral = 0; ///< int F_T dx over the wavelength, sub-segment exact [N]
+  double tangential_stator_power = 0; ///< int F_T (-v_w du_x/dx)(stator top) dx, sub-segment exact [W]
+  double excitation_power() const;    ///< power of the travelling eigenstress on the stator [W per wavelength]
   void make_interface_nodes();
   void assemble_tangential(bool jacobian);
   void postprocess_tangential();
@@ -850,7 +852,7 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
   // state is the downstream node's, or the upstream node's where the zone ends inside the segment.
   // The stator top receives -F_T e_x, the layer bottom +F_T e_x (eq. 23).
   const QGauss<1> seg_quad(degree + 2);
-  tangential_integral = 0;
+  tangential_integral = tangential_stator_power = 0;
   std::vector<double> ux_s, dux_s, ux_l, dux_l, qv, dqv, qr, dqr;
   for (std::size_t j = 0; tangential_on && j < nn; ++j)
   {
@@ -911,9 +913,15 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
             dFT[k] = rs.sign * mu * dFN[k];
         }
         tangential_integral += F_T * w;
+        basis_at(trx_top, t, ux_s, dux_s);
+        {
+          double v_sx = 0; // stator top's lab-frame x velocity -v_w du_x/dx
+          for (unsigned int i = 0; i < nd; ++i)
+            v_sx += -v_w_now * dux_s[i] / ps.dx * solution(ps.l[i]);
+          tangential_stator_power += F_T * v_sx * w;
+        }
         if (coupling_scale == 0)
           continue;
-        basis_at(trx_top, t, ux_s, dux_s);
         if (upper_mesh())
           basis_at(trx_bottom, t, ux_l, dux_l);
         const double c = coupling_scale * w;
@@ -1563,7 +1571,7 @@ void PlanarModel::postprocess()
   if (contact_on)
   {
     std::vector<ContactZone> segs;
-    double total = 0, force_integral = 0;
+    double total = 0, force_integral = 0, p_normal = 0, p_damp = 0, p_relax = 0;
     for (std::size_t p = 0; p < contact_pairs.size(); ++p)
     {
       const PairState ps = pair_state(p);
@@ -1589,6 +1597,20 @@ void PlanarModel::postprocess()
           total += b - a;
           for (int k = 0; k <= degree; ++k) // exact: F is a polynomial on the sub-segment
             force_integral += ff[k] * (std::pow(cuts[s + 1], k + 1) - std::pow(cuts[s], k + 1)) / (k + 1) * dx;
+          if (!upper_mesh())
+          { // power into the point layer: F_N times the stator top's velocity -v_w dw_s/dx; the
+            // dashpot d_z c_dot^2 and the elastic energy carried across the ends (c_dot = -v_w c')
+            const QGauss<1> pq(degree + 2);
+            const double    dz_coef = damping_scale * d_z_eff;
+            for (unsigned int q = 0; q < pq.size(); ++q)
+            {
+              const double t = cuts[s] + (cuts[s + 1] - cuts[s]) * pq.point(q)[0];
+              const double w = (cuts[s + 1] - cuts[s]) * pq.weight(q) * dx, c_dot = -v_w_now * dpoly(cs, t) / dx;
+              p_normal += poly(ff, t) * c_dot * w;
+              p_damp += dz_coef * c_dot * c_dot * w;
+            }
+            p_relax += 0.5 * v_w_now * k_z_eff * (std::pow(poly(cc, cuts[s]), 2) - std::pow(poly(cc, cuts[s + 1]), 2));
+          }
         }
       }
       for (int k = 0; k <= 8; ++k)
@@ -1630,6 +1652,13 @@ void PlanarModel::postprocess()
       }
     }
     result.normal_force_integral_n = force_integral;
+    if (!upper_mesh())
+    {
+      result.power.excitation             = excitation_power();
+      result.power.stator_to_layer_normal = p_normal;
+      result.power.normal_damping         = p_damp;
+      result.power.normal_relaxation      = p_relax;
+    }
   }
   result.n_dofs  = n_total;
   result.n_cells = triangulation.n_active_cells();
@@ -1679,6 +1708,32 @@ void PlanarModel::postprocess_tangential()
                                             result.rotor_amplitude_m;
   }
   t.tangential_force_integral_n = tangential_integral;
+  if (!upper_mesh() && d_t > 0)
+  { // the layer tip's balance, node by node: v_d g' from the tip's force balance
+    // F_T = k_t g + d_t v_d g' (stick: v_d g' = v_s - v_r), v_rel = v_s - v_r - v_d g'
+    PowerBalance &pb = result.power;
+    pb.stator_to_layer_tangential = tangential_stator_power;
+    pb.output                     = v_r_now * tangential_integral;
+    pb.friction = pb.tangential_damping = pb.tangential_relaxation = 0;
+    std::vector<double> v, dv;
+    const unsigned int  nd = fe.n_dofs_per_cell();
+    for (std::size_t j = 0; j < nodes.size(); ++j)
+    {
+      const NodeState &s = node_states[j];
+      if (s.state == 0)
+        continue;
+      const PairState ps = pair_state(nodes[j].pair);
+      basis_at(trx_top, nodes[j].t, v, dv);
+      double v_s = 0;
+      for (unsigned int k = 0; k < nd; ++k)
+        v_s += -v_w_now * dv[k] / ps.dx * solution(ps.l[k]);
+      const double g = solution(i_g0 + j), vg = (s.F_T - k_t * g) / d_t, v_rel = v_s - v_r_now - vg;
+      pb.friction += nodes[j].weight * s.F_T * v_rel;
+      pb.tangential_damping += nodes[j].weight * d_t * vg * vg;
+      if (node_states[(j + nodes.size() - 1) % nodes.size()].state == 0) // the material leaves the zone here
+        pb.tangential_relaxation += 0.5 * std::abs(v_d_now) * k_t * g * g;
+    }
+  }
   t.nodal_force_integral_n      = integral;
   t.motor_force_n               = -m.n_waves * tangential_integral; // eq. (45), driving force positive
   t.friction_power_w            = m.n_waves * power;
@@ -2267,6 +2322,65 @@ SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, cons
   }
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+double PlanarModel::excitation_power() const
+{
+  // F_ext = -int sigma0 eps(phi) b dA does work on the stator material moving with u_dot = -v_w du/dx:
+  // P = v_w int sigma0 d/dx eps_xx(u) b dA, with b sigma0 = 12 M~(x) z / h^3 (M~ is the section's
+  // moment, eq. 21). By parts in x (periodic): -v_w int d(b sigma0)/dx eps_xx dA, with the square
+  // wave's jumps [S] at x = -+lambda/4 as -v_w sum [S] int 12 M^ z / h^3 eps_xx(x_j, z) dz
+  // (eps_xx averaged over both sides).
+  const auto  &m  = scene.motor;
+  const double hs = m.stator.height_m, M = solution(i_M);
+  double P = 0;
+  if (scene.operating_point.excitation == Excitation::first_harmonic)
+  {
+    QGauss<2>   quad(degree + 2);
+    FEValues<2> fv(fe, quad, update_gradients | update_quadrature_points | update_JxW_values);
+    const FEValuesExtractors::Vector disp(0);
+    std::vector<Tensor<2, 2>> grad(quad.size());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->material_id() == stator_id)
+      {
+        fv.reinit(cell);
+        fv[disp].get_function_gradients(solution, grad);
+        for (unsigned int q = 0; q < quad.size(); ++q)
+        {
+          const double x = fv.quadrature_point(q)[0], z = fv.quadrature_point(q)[1];
+          const double dsigma = 12.0 * M * z / (hs * hs * hs) * (-d.k * std::sin(d.k * x));
+          P += -v_w_now * dsigma * grad[q][0][0] * fv.JxW(q);
+        }
+      }
+    return P;
+  }
+  const double    L = m.wavelength_m;
+  const QGauss<1> zq(degree + 2);
+  for (const auto &cell : dof_handler.active_cell_iterators())
+    if (cell->material_id() == stator_id)
+      for (const double xj : {-0.25 * L, 0.25 * L})
+        for (int side = 0; side < 2; ++side) // side 0: x_j is the cell's right edge, 1: its left edge
+        {
+          const double xe = side == 0 ? cell->vertex(1)[0] : cell->vertex(0)[0];
+          if (std::abs(xe - xj) > 1e-9 * L)
+            continue;
+          const double jump = xj < 0 ? 2.0 : -2.0; // S = -1 -> +1 at -lambda/4, +1 -> -1 at +lambda/4
+          std::vector<Point<2>> pts;
+          for (unsigned int q = 0; q < zq.size(); ++q)
+            pts.emplace_back(side == 0 ? 1.0 : 0.0, zq.point(q)[0]);
+          FEValues<2> fv(fe, Quadrature<2>(pts), update_gradients | update_quadrature_points);
+          fv.reinit(cell);
+          const FEValuesExtractors::Vector disp(0);
+          std::vector<Tensor<2, 2>> grad(pts.size());
+          fv[disp].get_function_gradients(solution, grad);
+          const double dz = cell->vertex(2)[1] - cell->vertex(0)[1];
+          for (unsigned int q = 0; q < pts.size(); ++q)
+          {
+            const double z = fv.quadrature_point(q)[1];
+            P += -v_w_now * jump * 12.0 * M * z / (hs * hs * hs) * 0.5 * grad[q][0][0] * zq.weight(q) * dz;
+          }
+        }
+  return P;
 }
 
 LayerDissipation PlanarModel::layer_dissipation()

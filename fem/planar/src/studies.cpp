@@ -48,6 +48,22 @@ double winkler_contact_half_length(const Scene &scene, double w)
   throw std::runtime_error("fem planar " + what + ": " + failure);
 }
 
+/// Power balance per wavelength (NaN where the model does not compute it: null in JSON).
+nlohmann::json power_json(const PowerBalance &p)
+{
+  auto v = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  return {{"excitation_w", v(p.excitation)},
+          {"stator_to_layer_normal_w", v(p.stator_to_layer_normal)},
+          {"stator_to_layer_tangential_w", v(p.stator_to_layer_tangential)},
+          {"normal_damping_w", v(p.normal_damping)},
+          {"normal_relaxation_w", v(p.normal_relaxation)},
+          {"output_w", v(p.output)},
+          {"friction_w", v(p.friction)},
+          {"tangential_damping_w", v(p.tangential_damping)},
+          {"tangential_relaxation_w", v(p.tangential_relaxation)},
+          {"note", "per wavelength, lab frame; point layer and rigid rotor only"}};
+}
+
 nlohmann::json tangential_json(const NormalContactResult &r)
 {
   const TangentialResult &t = r.tangential;
@@ -71,6 +87,7 @@ nlohmann::json tangential_json(const NormalContactResult &r)
           {"c_m", r.c_m},
           {"alpha", r.alpha},
           {"stator_amplitude_m", r.stator_amplitude_m},
+          {"power_balance", power_json(r.power)},
           {"iterations", r.iterations},
           {"wall_time_s", r.wall_time_s}};
 }
@@ -115,6 +132,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     nc["stator_amplitude_m"] = r.stator_amplitude_m;
     nc["rotor_mean_m"]       = r.rotor_mean_m;
     nc["rotor_amplitude_m"]  = r.rotor_amplitude_m;
+    nc["power_balance"]      = power_json(r.power);
     nc["stator_peak_m"]      = r.stator_peak_m;
     nc["stator_A1_m"]        = r.stator_A1_m;
     nc["stator_B1_m"]        = r.stator_B1_m;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,19 @@ struct TangentialResult
   std::vector<std::array<double, 6>> samples;
 };
 
+/// Power balance over one wavelength [W], lab frame (point layer and rigid rotor; NaN otherwise).
+/// Stator: excitation = stator_to_layer_normal + stator_to_layer_tangential (no stator loss).
+/// Layer (normal): stator_to_layer_normal = normal_damping + normal_relaxation, the elastic energy
+/// k_z c^2 / 2 the layer carries across the zone ends. Layer (tangential): stator_to_layer_tangential
+/// = output + friction + tangential_damping + tangential_relaxation (the reduced model's balance).
+struct PowerBalance
+{
+  double excitation = NAN, stator_to_layer_normal = NAN, stator_to_layer_tangential = NAN;
+  double normal_damping = NAN, normal_relaxation = NAN;
+  double output = NAN;       ///< v_r int F_T: the power the layer delivers to the rotor
+  double friction = NAN, tangential_damping = NAN, tangential_relaxation = NAN; ///< nodal quadrature
+};
+
 /// Result of one steady contact solve (Sec. 3.3 counterpart; with tangential contact, Sec. 3.4).
 struct NormalContactResult
 {
@@ -73,6 +87,7 @@ struct NormalContactResult
   std::vector<std::array<double, 4>> samples;
 
   TangentialResult tangential;           ///< solved only with SolveOptions::tangential
+  PowerBalance     power;
 
   unsigned int n_dofs = 0, n_cells = 0;
   double       wall_time_s = 0;
