@@ -635,7 +635,11 @@ private:
         int    cells, degree;
         double alpha, c, time, dofs;
         bool   ok;
+        double motor_force = NAN, time_tangential = NAN; ///< stick/slip at the probe speed
       };
+      // F_motor is probed at half the FE no-load speed (at stall it is mu F_axial on every mesh)
+      const double nl    = get(fem_, "/speed_force/no_load_speed_m_s");
+      const double probe = std::isfinite(nl) ? 0.5 * nl : -0.2;
       std::vector<Run> runs;
       for (int p : q.degrees)
         for (int cpw : q.cells_per_wavelength)
@@ -646,18 +650,34 @@ private:
           const auto t0 = Clock::now();
           const auto r  = fem_normal(s);
           runs.push_back({cpw, p, r.alpha, r.c_m, seconds_since(t0), double(r.n_dofs), r.converged});
-          say(fmt::format("  FE p = {}, {} cells/wavelength: alpha = {:.6f} ({:.2f} s)", p, cpw, r.alpha, runs.back().time));
+          if (scene_.studies.speed_force)
+          {
+            s.operating_point.rotor_speed_m_s = probe;
+            fem::SolveOptions o;
+            o.verbose    = false;
+            o.tangential = true;
+            const auto t1 = Clock::now();
+            const auto rt = fem::solve_normal_contact(s, o);
+            if (rt.converged)
+              runs.back().motor_force = rt.tangential.motor_force_n, runs.back().time_tangential = seconds_since(t1);
+          }
+          say(fmt::format("  FE p = {}, {} cells/wavelength: alpha = {:.6f} ({:.2f} s), F_motor at {:.3f} m/s = {:.5f} N ({:.2f} s)",
+                          p, cpw, r.alpha, runs.back().time, probe, runs.back().motor_force, runs.back().time_tangential));
         }
       // reference: the finest run of the highest degree
       const Run &ref = runs.back();
-      Table t({"degree", "cells_per_wavelength", "dofs", "wall_time_s", "alpha", "error_alpha", "error_c"});
-      json pts = json::array();
+      Table t({"degree", "cells_per_wavelength", "dofs", "wall_time_s", "alpha", "error_alpha", "error_c",
+               "wall_time_tangential_s", "motor_force_n", "error_motor_force"});
+      json pts = json::array(), fpts = json::array();
+      auto force_error = [&](const Run &r) { return std::abs(r.motor_force - ref.motor_force) / std::abs(ref.motor_force); };
       for (const auto &r : runs)
       {
         const double ea = std::abs(r.alpha - ref.alpha) / ref.alpha, ec = std::abs(r.c - ref.c) / std::abs(ref.c);
-        t.add({double(r.degree), double(r.cells), r.dofs, r.time, r.alpha, ea, ec});
+        t.add({double(r.degree), double(r.cells), r.dofs, r.time, r.alpha, ea, ec, r.time_tangential, r.motor_force, force_error(r)});
         pts.push_back({{"resolution", fmt::format("p{}-h{}", r.degree, r.cells)}, {"degree", r.degree}, {"cells_per_wavelength", r.cells},
                        {"dofs", r.dofs}, {"error", num(&r == &ref ? NAN : ea)}, {"wall_time_s", r.time}, {"converged", r.ok}});
+        fpts.push_back({{"resolution", fmt::format("p{}-h{}", r.degree, r.cells)}, {"motor_force_n", num(r.motor_force)},
+                        {"error", num(&r == &ref ? NAN : force_error(r))}, {"wall_time_s", num(r.time_tangential)}});
       }
       write_csv(o_.out_dir + "/fem_convergence.csv", t);
       // observed orders in h per degree (error of alpha vs cells), excluding the reference
@@ -687,27 +707,32 @@ private:
       };
       out["fem"] = {{"quantity", "alpha"}, {"reference", fmt::format("p{} with {} cells per wavelength", ref.degree, ref.cells)},
                     {"points", pts}, {"observed_order_in_h", orders}, {"cheapest_1_percent", cheapest(0.01)},
-                    {"cheapest_0_1_percent", cheapest(0.001)}};
+                    {"cheapest_0_1_percent", cheapest(0.001)},
+                    {"motor_force", {{"rotor_speed_m_s", probe}, {"points", fpts}}}};
       // work-precision: error against wall time for each degree, and the reduced model in N
       std::vector<Table> by_degree;
       for (int p : q.degrees)
       {
-        Table d({"wall_time_s", "error_alpha", "dofs"});
+        Table d({"wall_time_s", "error_alpha", "dofs", "wall_time_tangential_s", "error_motor_force"});
         for (const auto &r : runs)
           if (r.degree == p && &r != &ref)
-            d.add({r.time, std::max(std::abs(r.alpha - ref.alpha) / ref.alpha, 1e-16), r.dofs});
+            d.add({r.time, std::max(std::abs(r.alpha - ref.alpha) / ref.alpha, 1e-16), r.dofs, r.time_tangential,
+                   std::isfinite(r.motor_force) ? std::max(force_error(r), 1e-16) : NAN});
         by_degree.push_back(d);
       }
       Table red({"wall_time_s", "error"});
       if (out.contains("reduced"))
         for (const auto &e : out["reduced"]["c_m"])
           red.add({e["wall_time_s"].get<double>(), std::max(e["error"].get<double>(), 1e-16)});
-      Plot wp{"Work-precision: relative error of the contact length vs wall time", "wall time [s]", "relative error", {},
-              "set logscale xy"};
+      Plot wp{"Work-precision: relative error of the contact length and of F_motor vs wall time", "wall time [s]",
+              "relative error", {}, "set logscale xy"};
       Plot dp{"FE convergence: relative error of alpha vs unknowns", "unknowns", "relative error", {}, "set logscale xy"};
       for (std::size_t i = 0; i < q.degrees.size(); ++i)
       {
         wp.curves.push_back({&by_degree[i], "wall_time_s", "error_alpha", fmt::format("FE p = {} (alpha)", q.degrees[i]), 1, 1, "linespoints"});
+        if (scene_.studies.speed_force)
+          wp.curves.push_back({&by_degree[i], "wall_time_tangential_s", "error_motor_force",
+                               fmt::format("FE p = {} (F_motor, stick/slip)", q.degrees[i]), 1, 1, "linespoints"});
         dp.curves.push_back({&by_degree[i], "dofs", "error_alpha", fmt::format("FE p = {}", q.degrees[i]), 1, 1, "linespoints"});
       }
       if (!red.rows.empty())

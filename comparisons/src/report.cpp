@@ -95,11 +95,23 @@ std::string scene_section(const json &r, const std::string &top)
     }
     if (c.contains("fem"))
     {
-      md += "FE model, relative error of alpha against " + c["fem"]["reference"].get<std::string>() +
-            ":\n\n| setting | unknowns | error | wall time [s] |\n|---|---|---|---|\n";
-      for (const auto &p : c["fem"]["points"])
-        md += fmt::format("| {} | {} | {} | {} |\n", p["resolution"].get<std::string>(), cell(p["dofs"], "{:.0f}"), cell(p["error"], "{:.2e}"),
-                          cell(p["wall_time_s"], "{:.3f}"));
+      const json  &mf = c["fem"].contains("motor_force") ? c["fem"]["motor_force"] : json::object();
+      const bool   with_force = mf.contains("points");
+      md += "FE model, relative errors against " + c["fem"]["reference"].get<std::string>() + ": alpha (normal contact)" +
+            (with_force ? fmt::format(" and F_motor (stick/slip, F_T fed back, at v_r = {:.4f} m/s, half the FE no-load speed)",
+                                      mf["rotor_speed_m_s"].get<double>())
+                        : std::string()) +
+            ":\n\n| setting | unknowns | error of alpha | wall time [s] | F_motor [N] | error of F_motor | wall time [s] |\n"
+            "|---|---|---|---|---|---|---|\n";
+      for (std::size_t i = 0; i < c["fem"]["points"].size(); ++i)
+      {
+        const json &p = c["fem"]["points"][i];
+        const json  f = with_force ? mf["points"][i] : json::object();
+        md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", p["resolution"].get<std::string>(), cell(p["dofs"], "{:.0f}"),
+                          cell(p["error"], "{:.2e}"), cell(p["wall_time_s"], "{:.3f}"),
+                          cell(f.value("motor_force_n", json(nullptr)), "{:.5f}"), cell(f.value("error", json(nullptr)), "{:.2e}"),
+                          cell(f.value("wall_time_s", json(nullptr)), "{:.3f}"));
+      }
       md += "\nObserved orders in h: " + c["fem"]["observed_order_in_h"].dump() + ". Cheapest setting within 1 %: " +
             c["fem"]["cheapest_1_percent"].dump() + "; within 0.1 %: " + c["fem"]["cheapest_0_1_percent"].dump() + ".\n\n";
       md += image(top, name + "/work_precision.png", "work-precision") + image(top, name + "/fem_convergence.png", "FE convergence");
