@@ -48,7 +48,7 @@ int main(int argc, char **argv)
         usm::progress(fmt::format("usm-fem: scene '{}' -> {}; studies: {}; {} MPI process(es)", scene.name, out,
                                   fmt::join(scene.studies.names(), ", "),
                                   dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)));
-      nlohmann::json summary = usm::fem::run_planar_studies(scene, out);
+      nlohmann::json summary = usm::fem::run_planar_studies(scene, out, !cl.quiet);
       if (rank == 0)
       {
 #ifdef USM_HAVE_FEM_MODAL

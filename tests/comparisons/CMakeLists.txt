@@ -33,6 +33,12 @@ if(TARGET usm-fem)
      $<TARGET_FILE:usm-regress> ${out}/regression_fem/summary.json ${baselines}/regression_fem.json")
   set_tests_properties(regression_fem_mpirun=2 PROPERTIES LABELS "regression;fem" TIMEOUT 600
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # the flexible rotor strip: contact zone, rotor load and no-load speed against their baseline
+  add_test(NAME regression_fem_flexible_rotor COMMAND bash -c
+    "$<TARGET_FILE:usm-fem> ${regression} --set motor.rotor.rigid=false --set models.fem.cells_per_wavelength=128 --study speed_force \
+       --set models.fem.speed_force_points=3 --quiet --out ${out}/regression_fem_flexible && \
+     $<TARGET_FILE:usm-regress> ${out}/regression_fem_flexible/summary.json ${baselines}/regression_fem_flexible.json")
+  set_tests_properties(regression_fem_flexible_rotor PROPERTIES LABELS "regression;fem" TIMEOUT 600)
   # mpirun -np 2 (rows distributed to PETSc, MUMPS) against one process (UMFPACK): the same
   # contact zone, stick/slip state and speed-force curve to solver tolerance (1e-8 relative)
   set(fem_small "--study speed_force --set models.fem.speed_force_points=3 --quiet")

@@ -102,8 +102,11 @@ Table tangential_table(const NormalContactResult &r)
 }
 } // namespace
 
-nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir)
+nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir, const bool verbose)
 {
+  auto say = [&](const std::string &m) { if (verbose) progress(m); };
+  SolveOptions quiet_or_not;
+  quiet_or_not.verbose = verbose;
   using nlohmann::json;
   const auto t0 = std::chrono::steady_clock::now();
   if (!scene.fem)
@@ -119,8 +122,8 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
 
   if (scene.studies.normal_contact || scene.studies.reference_state)
   {
-    progress("fem planar: normal contact");
-    SolveOptions opts;
+    say("fem planar: normal contact");
+    SolveOptions opts = quiet_or_not;
     opts.vtu_file = out_dir + "/normal_contact.vtu";
     const NormalContactResult r = solve_normal_contact(scene, opts);
     if (!r.converged)
@@ -171,7 +174,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
       Scene ref = scene;
       ref.motor.layer.normal_damping_factor = 0.0;
       ref.motor.layer.loss_tangent          = 0.0;
-      SolveOptions o;
+      SolveOptions o = quiet_or_not;
       const NormalContactResult rs = solve_normal_contact(ref, o);
       if (!rs.converged)
         throw std::runtime_error("fem planar reference state: " + rs.failure);
@@ -182,8 +185,8 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
   if (scene.studies.speed_force)
   {
     // stick/slip at the scene's operating speed: distributions F_N, F_T, u_c, v_rel and subzones
-    progress(fmt::format("fem planar: stick/slip contact at v_r = {} m/s", scene.operating_point.rotor_speed_m_s));
-    SolveOptions opts;
+    say(fmt::format("fem planar: stick/slip contact at v_r = {} m/s", scene.operating_point.rotor_speed_m_s));
+    SolveOptions opts = quiet_or_not;
     opts.tangential = true;
     opts.vtu_file   = out_dir + "/tangential_contact.vtu";
     const NormalContactResult r = solve_normal_contact(scene, opts);
@@ -194,8 +197,8 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
 
     const int    points = scene.fem->speed_force_points;
     const double beyond = scene.studies.speed_force->beyond_no_load;
-    progress(fmt::format("fem planar: speed-force curve, {} points, stall to {} x no-load", points, beyond));
-    const SpeedForceResult sf = solve_speed_force(scene, points, beyond);
+    say(fmt::format("fem planar: speed-force curve, {} points, stall to {} x no-load", points, beyond));
+    const SpeedForceResult sf = solve_speed_force(scene, points, beyond, quiet_or_not);
     if (!sf.converged)
       fail_and_throw(out_dir, scene, "speed-force", sf.failure, 0, {}, t0);
     json pts = json::array();
@@ -232,10 +235,10 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     const auto  &q     = *scene.studies.resonance;
     const double f_min = scene.fem->resonance_frequency_min_hz.value_or(q.frequency_min_hz);
     const double f_max = scene.fem->resonance_frequency_max_hz.value_or(q.frequency_max_hz);
-    progress(fmt::format("fem planar: resonance curve at fixed M^, {:.0f}..{:.0f} Hz", f_min, f_max));
+    say(fmt::format("fem planar: resonance curve at fixed M^, {:.0f}..{:.0f} Hz", f_min, f_max));
     Scene rs = scene;
     rs.fem->cells_per_wavelength = scene.fem->resonance_cells_per_wavelength.value_or(scene.fem->cells_per_wavelength);
-    const ResonanceResult rr = solve_resonance(rs, f_min, f_max, q.max_steps, q.step);
+    const ResonanceResult rr = solve_resonance(rs, f_min, f_max, q.max_steps, q.step, quiet_or_not);
     if (!rr.converged)
       fail_and_throw(out_dir, scene, "resonance", rr.failure, 0, {}, t0);
     Table t({"frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});

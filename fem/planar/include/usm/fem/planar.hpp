@@ -175,5 +175,5 @@ LayerDissipation layer_dissipation_per_cycle(const Scene &scene);
 /// Runs the scene's FE studies (normal_contact; the others are reported as not run) and writes
 /// summary.json, CSVs and VTU into out_dir. Returns the summary. Throws std::runtime_error when a
 /// solve does not converge (nothing that looks converged is written then).
-nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir);
+nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir, bool verbose = true);
 } // namespace usm::fem
