@@ -1,5 +1,7 @@
 #include <usm/results.hpp>
 
+#include <sys/resource.h>
+
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -20,6 +22,13 @@ bool writer = true;
 }
 void set_writer(const bool is) { writer = is; }
 bool is_writer() { return writer; }
+
+double peak_memory_mib()
+{
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0; // Linux: kilobytes
+}
 
 void write_atomically(const std::string &path, const std::string &content)
 {

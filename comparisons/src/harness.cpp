@@ -176,6 +176,7 @@ public:
     if (scene_.studies.stability)
       out["stability"] = stability();
     out["wall_time_s"] = seconds_since(t0);
+    out["peak_memory_mib"] = usm::peak_memory_mib();
     bool ok = true;
     for (auto &[name, m] : models.items())
       ok = ok && m.value("converged", false);

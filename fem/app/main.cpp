@@ -60,6 +60,7 @@ int main(int argc, char **argv)
 #endif
         summary["mpi_processes"] = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
         summary["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        summary["peak_memory_mib"] = usm::peak_memory_mib(); // rank 0's
         usm::write_json(out + "/summary.json", summary);
         if (!cl.quiet)
           usm::progress("usm-fem: wrote " + out + "/summary.json");

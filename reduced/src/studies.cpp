@@ -151,6 +151,7 @@ public:
       guarded("coupling", [&] { return coupling(); });
     summary["converged"]   = ok;
     summary["wall_time_s"] = seconds_since(t0);
+    summary["peak_memory_mib"] = peak_memory_mib();
     summary["nondimensional_scales"] = {{"force_n", d_.force_scale}, {"pressure_n_m", d_.pressure_scale},
                                         {"speed_m_s", speed_scale_}, {"speed_scale_source", speed_source_}};
     return summary;

@@ -17,6 +17,9 @@ void write_atomically(const std::string &path, const std::string &content);
 void set_writer(bool is_writer);
 bool is_writer();
 
+/// Peak resident memory of this process so far [MiB] (getrusage), for the summaries' cost figures.
+double peak_memory_mib();
+
 /// A table with named columns, written as CSV with a header line.
 struct Table
 {
