@@ -273,7 +273,7 @@ private:
   };
   std::vector<types::global_dof_index> pair_dofs(std::size_t p) const; ///< stator cell, then upper cell or w_r0
   /// A cell's dofs and the extra unknowns its bulk terms couple to: stator (lambda_x, M^), rotor
-  /// (lambda_xr, w_r0), layer none.
+  /// (lambda_xr; the top row also w_r0), layer none.
   std::vector<types::global_dof_index> cell_dofs(const DoFHandler<2>::active_cell_iterator &cell,
                                                  const std::vector<types::global_dof_index> &idx) const
   {
@@ -281,7 +281,11 @@ private:
     if (cell->material_id() == stator_id)
       l.insert(l.end(), {i_lx, i_M});
     else if (cell->material_id() == rotor_id)
-      l.insert(l.end(), {i_rx, i_wr});
+    {
+      l.push_back(i_rx);
+      if (cell->face(3)->at_boundary()) // the top row: foundation about w_r0 and w_r0's own row
+        l.push_back(i_wr);
+    }
     return l;
   }
   PairState pair_state(std::size_t p) const;
