@@ -456,6 +456,18 @@ json slender_tangential(int div, int cells, double rotor_speed, bool coupled)
   return j;
 }
 
+/// "p1 p2 ... | reduced q1 q2 ..." for the test log
+std::string transitions_text(const std::vector<double> &fe, const std::vector<double> &reduced)
+{
+  std::ostringstream tp;
+  for (double x : fe)
+    tp << " " << x;
+  tp << " | reduced";
+  for (double x : reduced)
+    tp << " " << x;
+  return tp.str();
+}
+
 usm::fem::SolveOptions quiet_tangential()
 {
   usm::fem::SolveOptions o = quiet();
@@ -484,14 +496,9 @@ BOOST_AUTO_TEST_CASE(stick_slip_vs_reduced_slender)
       const auto red = usm::reduced::solve_operating_point(s, 32, s.operating_point.rotor_speed_m_s);
       red_force      = red.tangential.motor_force;
       force.push_back(fe.tangential.motor_force_n);
-      std::ostringstream tp;
-      for (double x : fe.tangential.transition_points_m)
-        tp << " " << x;
-      tp << " | reduced";
-      for (double x : red.tangential.transition_points)
-        tp << " " << x;
+      const std::string tp = transitions_text(fe.tangential.transition_points_m, red.tangential.transition_points);
       BOOST_TEST_MESSAGE("tan delta " << loss << ", " << cells << " cells: F_motor FE " << fe.tangential.motor_force_n
-                                      << " reduced " << red_force << "; transitions" << tp.str());
+                                      << " reduced " << red_force << "; transitions" << tp);
       // the same sequence of subzones, each transition within 2 um, once the nodes (spacing
       // 91 um at 128 cells) resolve the 20 um entry slip zone of the damped layer
       if (cells >= 128)
@@ -531,15 +538,10 @@ BOOST_AUTO_TEST_CASE(flexible_rotor_stick_slip_vs_reduced_slender)
     const auto red = usm::reduced::solve_operating_point(s, 32, s.operating_point.rotor_speed_m_s);
     diff.push_back(std::abs(fe.tangential.motor_force_n - red.tangential.motor_force) /
                    (s.motor.friction_coefficient * s.motor.axial_force_n));
-    std::ostringstream tp;
-    for (double x : fe.tangential.transition_points_m)
-      tp << " " << x;
-    tp << " | reduced";
-    for (double x : red.tangential.transition_points)
-      tp << " " << x;
+    const std::string tp = transitions_text(fe.tangential.transition_points_m, red.tangential.transition_points);
     BOOST_TEST_MESSAGE("h = lambda/" << div << ": F_motor FE " << fe.tangential.motor_force_n << " reduced "
                                      << red.tangential.motor_force << " (difference / mu F " << diff.back()
-                                     << "); transitions" << tp.str());
+                                     << "); transitions" << tp);
     BOOST_REQUIRE(fe.tangential.transition_points_m.size() == red.tangential.transition_points.size());
     if (div == 320)
       for (std::size_t i = 0; i < red.tangential.transition_points.size(); ++i)
