@@ -520,7 +520,7 @@ private:
 #ifdef USM_HAVE_FEM_PLANAR
       if (scene_.fem)
       {
-        // both layer models elastic (the FE continuum layer has no Kelvin-Voigt damping yet)
+        // both layer models elastic (the KV continuum with a rigid rotor costs ~10x per Newton step)
         Scene pt = scene_, ct = scene_;
         pt.motor.layer.loss_tangent = ct.motor.layer.loss_tangent = 0.0;
         pt.fem->layer_model = "foundation";
@@ -533,6 +533,24 @@ private:
             v.alpha = base.alpha * (1 + rel(a.alpha, b.alpha));
             note = fmt::format("FE, elastic layer (tan delta = 0): alpha {:.4f} with the point layer, {:.4f} with the continuum",
                                a.alpha, b.alpha);
+            if (scene_.studies.speed_force)
+            { // stick/slip with F_T not fed back (the coupled continuum's node states cycle, README)
+              pt.fem->tangential_coupling = ct.fem->tangential_coupling = false;
+              fem::SolveOptions o;
+              o.verbose = false;
+              say("FE planar model: decoupled speed-force, point layer vs continuum layer (elastic)");
+              const auto sa = fem::solve_speed_force(pt, 2, 1.0, o), sb = fem::solve_speed_force(ct, 2, 1.0, o);
+              if (sa.converged && sb.converged && sa.drives_at_stall && sb.drives_at_stall)
+              {
+                v.stall   = base.stall * (1 + rel(sa.stall_force_n, sb.stall_force_n));
+                v.no_load = base.no_load * (1 + rel(sa.no_load_speed_m_s, sb.no_load_speed_m_s));
+                note += fmt::format("; stick/slip, F_T not fed back: stall {:.3f} / {:.3f} N, no-load speed {:.4f} / {:.4f} m/s "
+                                    "(point / continuum)",
+                                    sa.stall_force_n, sb.stall_force_n, sa.no_load_speed_m_s, sb.no_load_speed_m_s);
+              }
+              else
+                note += "; decoupled speed-force did not converge: " + sa.failure + " " + sb.failure;
+            }
           }
           else
             note = "FE solve did not converge: " + a.failure + " " + b.failure;
