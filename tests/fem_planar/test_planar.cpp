@@ -237,6 +237,46 @@ BOOST_AUTO_TEST_CASE(flexible_rotor_vs_reduced_slender)
   BOOST_TEST(std::abs(extrapolated(rot_fe) / rot_red - 1) < 1.5e-3);
 }
 
+// The continuum layer bonded to a flexible rotor strip (shared vertices): thin, Poisson-free and
+// elastic, it carries the point layer's global state under the same flexible rotor once eps_N is
+// large (the penalty acts in series with the layer): rotor position and rotor deflection. (The
+// contact length is not such a quantity: at the zone's ends the 2D layer is not a Winkler bed, and
+// its zone shortens as eps_N grows, as with the rigid rotor.)
+BOOST_AUTO_TEST_CASE(continuum_layer_on_flexible_rotor_vs_point_layer)
+{
+  auto scene = [](const std::string &layer_model, double penalty) {
+    json j = slender_flexible(40, 64);
+    j["motor"]["layer"]["loss_tangent"]         = 0.0;
+    j["motor"]["layer"]["poisson_ratio"]        = 0.0;
+    j["models"]["fem"]["layer_model"]           = layer_model;
+    j["models"]["fem"]["normal_penalty_factor"] = penalty;
+    j["models"]["fem"]["max_iterations"]        = 60;
+    return scene_from(j);
+  };
+  const auto f = usm::fem::solve_normal_contact(scene("foundation", 1.0), quiet());
+  BOOST_REQUIRE(f.converged);
+  std::vector<double> dev_m, dev_r;
+  for (double eps : {10.0, 100.0, 1000.0})
+  {
+    const auto r = usm::fem::solve_normal_contact(scene("continuum", eps), quiet());
+    BOOST_REQUIRE(r.converged);
+    dev_m.push_back(std::abs(r.rotor_mean_m - f.rotor_mean_m) / std::abs(f.rotor_mean_m));
+    dev_r.push_back(std::abs(r.rotor_amplitude_m - f.rotor_amplitude_m) / f.rotor_amplitude_m);
+    BOOST_TEST_MESSAGE("eps_N = " << eps << " k_z: rotor mean " << r.rotor_mean_m << " (point layer " << f.rotor_mean_m
+                                  << "), rotor amplitude " << r.rotor_amplitude_m << " (" << f.rotor_amplitude_m << "), c "
+                                  << r.c_m << " (" << f.c_m << "), Newton " << r.iterations);
+    BOOST_TEST(std::abs(r.normal_force_integral_n - f.normal_force_integral_n) < 1e-6 * f.normal_force_integral_n);
+    BOOST_TEST(std::abs(r.b_m - r.c_m) < 1e-6 * r.c_m); // elastic: symmetric
+  }
+  for (std::size_t i = 1; i < dev_m.size(); ++i)
+  {
+    BOOST_TEST(dev_m[i] < 0.5 * dev_m[i - 1]);
+    BOOST_TEST(dev_r[i] < 0.5 * dev_r[i - 1]);
+  }
+  BOOST_TEST(dev_m.back() < 5e-3);
+  BOOST_TEST(dev_r.back() < 1e-3);
+}
+
 // A flexible rotor strip of growing stiffness tends to the rigid rotor (same scene, same mesh).
 BOOST_AUTO_TEST_CASE(stiff_flexible_rotor_tends_to_rigid)
 {

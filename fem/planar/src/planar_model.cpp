@@ -256,6 +256,10 @@ private:
   std::vector<std::pair<DoFHandler<2>::active_cell_iterator, DoFHandler<2>::active_cell_iterator>>
                                                    contact_pairs; ///< stator cell, upper cell (continuum)
   std::vector<DoFHandler<2>::active_cell_iterator> mid_cells;
+  /// flexible rotor: its bottom row of cells, in the order of contact_pairs (the same x-ranges)
+  std::vector<DoFHandler<2>::active_cell_iterator> rotor_bottom_cells;
+  /// u_z (component 1) or u_x (0) trace polynomial of the rotor's bottom under contact pair p
+  std::vector<double> rotor_bottom_trace(std::size_t p, unsigned int component) const;
   double                                           eta_mid = 1;
 
   Trace tr_top, tr_bottom, tr_mid;   ///< u_z traces
@@ -575,6 +579,16 @@ void PlanarModel::basis_at(const Trace &tr, const double t, std::vector<double> 
     }
     val[j] = v, dval[j] = dv;
   }
+}
+
+std::vector<double> PlanarModel::rotor_bottom_trace(const std::size_t p, const unsigned int component) const
+{
+  std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
+  rotor_bottom_cells[p]->get_dof_indices(idx);
+  Vector<double> u_cell(idx.size());
+  for (unsigned int j = 0; j < idx.size(); ++j)
+    u_cell[j] = solution(idx[j]);
+  return coefficients(component == 1 ? tr_bottom : trx_bottom, u_cell);
 }
 
 std::vector<types::global_dof_index> PlanarModel::pair_dofs(const std::size_t p) const
@@ -1008,7 +1022,7 @@ void PlanarModel::setup_system()
   const double dz = scene.motor.stator.height_m / Ms;
   const int    mid_row = Ms % 2 == 0 ? Ms / 2 - 1 : (Ms - 1) / 2;
   eta_mid              = Ms % 2 == 0 ? 1.0 : 0.5;
-  std::map<long, DoFHandler<2>::active_cell_iterator> top, bottom;
+  std::map<long, DoFHandler<2>::active_cell_iterator> top, bottom, rotor_bottom;
   const double dx = scene.motor.wavelength_m / scene.fem->cells_per_wavelength;
   for (const auto &cell : dof_handler.active_cell_iterators())
   {
@@ -1023,9 +1037,16 @@ void PlanarModel::setup_system()
     }
     else if (cell->face(2)->at_boundary())
       bottom[ix] = cell;
+    if (cell->material_id() == rotor_id &&
+        (cell->face(2)->at_boundary() || cell->neighbor(2)->material_id() == layer_id))
+      rotor_bottom[ix] = cell;
   }
   for (const auto &[ix, cell] : top)
+  {
     contact_pairs.emplace_back(cell, upper_mesh() ? bottom.at(ix) : dof_handler.end());
+    if (flexible())
+      rotor_bottom_cells.push_back(rotor_bottom.at(ix));
+  }
 
   tr_top    = make_trace(1.0);
   tr_bottom = make_trace(0.0);
@@ -1561,11 +1582,13 @@ void PlanarModel::postprocess()
     const QGauss<1> aq(std::max(8, 2 * degree + 4));
     for (std::size_t p = 0; p < contact_pairs.size(); ++p)
     {
-      const PairState ps = pair_state(p);
+      const auto  &cell = rotor_bottom_cells[p];
+      const double x0 = cell->vertex(0)[0], dx = cell->vertex(1)[0] - x0;
+      const auto   cu = rotor_bottom_trace(p, 1);
       for (unsigned int q = 0; q < aq.size(); ++q)
       {
-        const double t = aq.point(q)[0], x = ps.x0 + t * ps.dx, w = aq.weight(q) * ps.dx * 2.0 / L;
-        C1 += poly(ps.cu, t) * std::cos(d.k * x) * w, D1 += poly(ps.cu, t) * std::sin(d.k * x) * w;
+        const double t = aq.point(q)[0], x = x0 + t * dx, w = aq.weight(q) * dx * 2.0 / L;
+        C1 += poly(cu, t) * std::cos(d.k * x) * w, D1 += poly(cu, t) * std::sin(d.k * x) * w;
       }
     }
     result.rotor_amplitude_m = std::hypot(C1, D1);
@@ -1699,10 +1722,7 @@ void PlanarModel::postprocess_tangential()
       t.stator_surface_speed_peak_m_s = std::max(t.stator_surface_speed_peak_m_s, s);
       if (flexible())
       {
-        basis_at(trx_bottom, node.t, v, dv);
-        double sr = 0;
-        for (unsigned int k = 0; k < nd; ++k)
-          sr += v_d_now * dv[k] / ps.dx * solution(ps.l[nd + k]);
+        const double sr = v_d_now * dpoly(rotor_bottom_trace(node.pair, 0), node.t) / ps.dx;
         t.rotor_surface_speed_peak_m_s = std::max(t.rotor_surface_speed_peak_m_s, std::abs(sr));
       }
     }
