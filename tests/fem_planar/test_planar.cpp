@@ -182,6 +182,18 @@ BOOST_AUTO_TEST_CASE(winkler_limit_convergence)
 
 namespace
 {
+/// An elastic, Poisson-free layer (where the continuum and the point layer must agree) of the given
+/// model, with the continuum's penalty eps_N in units of k_z.
+json thin_elastic_layer(json j, const std::string &layer_model, double penalty)
+{
+  j["motor"]["layer"]["loss_tangent"]         = 0.0;
+  j["motor"]["layer"]["poisson_ratio"]        = 0.0;
+  j["models"]["fem"]["layer_model"]           = layer_model;
+  j["models"]["fem"]["normal_penalty_factor"] = penalty;
+  j["models"]["fem"]["max_iterations"]        = 60;
+  return j;
+}
+
 /// slender_stiff with a flexible rotor strip of height lambda/div whose beam properties E I_r and
 /// rho A_r are the reference rotor's (E and rho scaled with the height).
 json slender_flexible(int div, int cells)
@@ -245,13 +257,7 @@ BOOST_AUTO_TEST_CASE(flexible_rotor_vs_reduced_slender)
 BOOST_AUTO_TEST_CASE(continuum_layer_on_flexible_rotor_vs_point_layer)
 {
   auto scene = [](const std::string &layer_model, double penalty) {
-    json j = slender_flexible(40, 64);
-    j["motor"]["layer"]["loss_tangent"]         = 0.0;
-    j["motor"]["layer"]["poisson_ratio"]        = 0.0;
-    j["models"]["fem"]["layer_model"]           = layer_model;
-    j["models"]["fem"]["normal_penalty_factor"] = penalty;
-    j["models"]["fem"]["max_iterations"]        = 60;
-    return scene_from(j);
+    return scene_from(thin_elastic_layer(slender_flexible(40, 64), layer_model, penalty));
   };
   const auto f = usm::fem::solve_normal_contact(scene("foundation", 1.0), quiet());
   BOOST_REQUIRE(f.converged);
@@ -393,13 +399,7 @@ BOOST_AUTO_TEST_CASE(kelvin_voigt_layer_dissipation_per_cycle)
 BOOST_AUTO_TEST_CASE(continuum_layer_penalty_independence)
 {
   auto base = [](const std::string &layer_model, double penalty) {
-    json j = slender_stiff(40, 64);
-    j["motor"]["layer"]["loss_tangent"]          = 0.0;
-    j["motor"]["layer"]["poisson_ratio"]         = 0.0;
-    j["models"]["fem"]["layer_model"]            = layer_model;
-    j["models"]["fem"]["normal_penalty_factor"]  = penalty;
-    j["models"]["fem"]["max_iterations"]         = 60;
-    return scene_from(j);
+    return scene_from(thin_elastic_layer(slender_stiff(40, 64), layer_model, penalty));
   };
   const auto f = usm::fem::solve_normal_contact(base("foundation", 1.0), quiet());
   BOOST_REQUIRE(f.converged);
