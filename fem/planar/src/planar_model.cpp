@@ -71,6 +71,11 @@ constexpr types::boundary_id l_left = 10, l_right = 11, l_bottom = 12, l_top = 1
 struct Elastic
 {
   double lambda, mu, width, rho_v2; ///< Lame constants (plane condition applied), b, rho v^2
+  /// b C : a : e, the stiffness form per unit area (width b out of plane)
+  double stiffness(const SymmetricTensor<2, 2> &a, const SymmetricTensor<2, 2> &e) const
+  {
+    return width * (lambda * trace(a) * trace(e) + 2 * mu * (a * e));
+  }
 };
 
 Elastic elastic(double E, double nu, double width, double rho, double v, bool plane_stress)
@@ -234,6 +239,8 @@ private:
   };
   Trace make_trace(double eta, unsigned int component = 1) const;
   std::vector<double> coefficients(const Trace &tr, const Vector<double> &u_cell) const;
+  /// The trace polynomial tr of the current solution on a cell
+  std::vector<double> cell_trace(const DoFHandler<2>::active_cell_iterator &cell, const Trace &tr) const;
   void basis_at(const Trace &tr, double t, std::vector<double> &val, std::vector<double> &dval) const;
 
   const Scene      &scene;
@@ -581,14 +588,19 @@ void PlanarModel::basis_at(const Trace &tr, const double t, std::vector<double> 
   }
 }
 
-std::vector<double> PlanarModel::rotor_bottom_trace(const std::size_t p, const unsigned int component) const
+std::vector<double> PlanarModel::cell_trace(const DoFHandler<2>::active_cell_iterator &cell, const Trace &tr) const
 {
   std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
-  rotor_bottom_cells[p]->get_dof_indices(idx);
+  cell->get_dof_indices(idx);
   Vector<double> u_cell(idx.size());
   for (unsigned int j = 0; j < idx.size(); ++j)
     u_cell[j] = solution(idx[j]);
-  return coefficients(component == 1 ? tr_bottom : trx_bottom, u_cell);
+  return coefficients(tr, u_cell);
+}
+
+std::vector<double> PlanarModel::rotor_bottom_trace(const std::size_t p, const unsigned int component) const
+{
+  return cell_trace(rotor_bottom_cells[p], component == 1 ? tr_bottom : trx_bottom);
 }
 
 std::vector<types::global_dof_index> PlanarModel::pair_dofs(const std::size_t p) const
@@ -1130,7 +1142,7 @@ void PlanarModel::make_viscous_operator(DynamicSparsityPattern &dsp)
           {
             const auto ej = fv[disp].symmetric_gradient(j, q);
             const auto gj = fv[disp].gradient(j, q);
-            Kc(i, j) += el.width * (el.lambda * trace(ei) * trace(ej) + 2 * el.mu * (ei * ej)) * fv.JxW(q);
+            Kc(i, j) += el.stiffness(ei, ej) * fv.JxW(q);
             Cc(i, j) += (vi[0] * gj[0][0] + vi[1] * gj[1][0]) * fv.JxW(q);
           }
         }
@@ -1213,9 +1225,8 @@ void PlanarModel::assemble(const bool with_jacobian)
       for (unsigned int i = 0; i < nd; ++i)
       {
         for (unsigned int j = 0; j < nd; ++j)
-          A(i, j) += e.width *
-                     (e.lambda * trace(eps[i]) * trace(eps[j]) + 2 * e.mu * (eps[i] * eps[j]) -
-                      e.rho_v2 * (dxu[i] * dxu[j])) * JxW; // convected inertia -rho v^2 (dx u, dx w)
+          A(i, j) += (e.stiffness(eps[i], eps[j]) - e.width * e.rho_v2 * (dxu[i] * dxu[j])) *
+                     JxW; // convected inertia -rho v^2 (dx u, dx w)
         if (stator)
         {
           A(i, nd) += kappa_x * fv[disp].value(i, q)[0] * JxW; // mean u_x multiplier
@@ -1555,10 +1566,7 @@ void PlanarModel::postprocess()
   for (const auto &cell : mid_cells)
   {
     const double x0 = cell->vertex(0)[0], dx = cell->vertex(1)[0] - x0;
-    cell->get_dof_indices(idx);
-    for (unsigned int j = 0; j < nd; ++j)
-      u_cell[j] = solution(idx[j]);
-    const auto c = coefficients(tr_mid, u_cell);
+    const auto   c  = cell_trace(cell, tr_mid);
     for (int k = 0; k < 16; ++k)
     {
       const double t = (k + 0.5) / 16;
@@ -1670,10 +1678,7 @@ void PlanarModel::postprocess()
         const double x0 = cell->vertex(0)[0], dx = cell->vertex(1)[0] - x0;
         if (main.x_end >= x0 && main.x_end <= x0 + dx)
         {
-          cell->get_dof_indices(idx);
-          for (unsigned int j = 0; j < nd; ++j)
-            u_cell[j] = solution(idx[j]);
-          result.w_s_at_c_m = poly(coefficients(tr_mid, u_cell), (main.x_end - x0) / dx) - mean;
+          result.w_s_at_c_m = poly(cell_trace(cell, tr_mid), (main.x_end - x0) / dx) - mean;
           break;
         }
       }
@@ -1709,20 +1714,17 @@ void PlanarModel::postprocess_tangential()
     t.samples.push_back({{nodes[j].x, s.F_N, s.F_T, solution(i_g0 + j), s.v_rel, state}});
   }
   // stator top surface speed -v_w du_x/dx at the nodes, against the beam's (h_s/2) v_w w'' (eq. 12)
+  std::vector<double> v_s(nodes.size());
   {
-    std::vector<double> v, dv;
-    const unsigned int nd = fe.n_dofs_per_cell();
-    for (const auto &node : nodes)
+    for (std::size_t j = 0; j < nodes.size(); ++j)
     {
-      const PairState ps = pair_state(node.pair);
-      basis_at(trx_top, node.t, v, dv);
-      double s = 0;
-      for (unsigned int k = 0; k < nd; ++k)
-        s += -v_w_now * dv[k] / ps.dx * solution(ps.l[k]);
-      t.stator_surface_speed_peak_m_s = std::max(t.stator_surface_speed_peak_m_s, s);
+      const auto  &node = nodes[j];
+      const double dx   = contact_pairs[node.pair].first->vertex(1)[0] - contact_pairs[node.pair].first->vertex(0)[0];
+      v_s[j] = -v_w_now * dpoly(cell_trace(contact_pairs[node.pair].first, trx_top), node.t) / dx;
+      t.stator_surface_speed_peak_m_s = std::max(t.stator_surface_speed_peak_m_s, v_s[j]);
       if (flexible())
       {
-        const double sr = v_d_now * dpoly(rotor_bottom_trace(node.pair, 0), node.t) / ps.dx;
+        const double sr = v_d_now * dpoly(rotor_bottom_trace(node.pair, 0), node.t) / dx;
         t.rotor_surface_speed_peak_m_s = std::max(t.rotor_surface_speed_peak_m_s, std::abs(sr));
       }
     }
@@ -1739,19 +1741,12 @@ void PlanarModel::postprocess_tangential()
     pb.stator_to_layer_tangential = tangential_stator_power;
     pb.output                     = v_r_now * tangential_integral;
     pb.friction = pb.tangential_damping = pb.tangential_relaxation = 0;
-    std::vector<double> v, dv;
-    const unsigned int  nd = fe.n_dofs_per_cell();
     for (std::size_t j = 0; j < nodes.size(); ++j)
     {
       const NodeState &s = node_states[j];
       if (s.state == 0)
         continue;
-      const PairState ps = pair_state(nodes[j].pair);
-      basis_at(trx_top, nodes[j].t, v, dv);
-      double v_s = 0;
-      for (unsigned int k = 0; k < nd; ++k)
-        v_s += -v_w_now * dv[k] / ps.dx * solution(ps.l[k]);
-      const double g = solution(i_g0 + j), vg = (s.F_T - k_t * g) / d_t, v_rel = v_s - v_r_now - vg;
+      const double g = solution(i_g0 + j), vg = (s.F_T - k_t * g) / d_t, v_rel = v_s[j] - v_r_now - vg;
       pb.friction += nodes[j].weight * s.F_T * v_rel;
       pb.tangential_damping += nodes[j].weight * d_t * vg * vg;
       if (node_states[(j + nodes.size() - 1) % nodes.size()].state == 0) // the material leaves the zone here
@@ -2445,7 +2440,7 @@ LayerDissipation PlanarModel::layer_dissipation()
       fv.reinit(cell);
       fv[disp].get_function_symmetric_gradients(solution, eps);
       for (unsigned int q = 0; q < quad.size(); ++q)
-        U += 0.5 * el.width * (el.lambda * trace(eps[q]) * trace(eps[q]) + 2 * el.mu * (eps[q] * eps[q])) * fv.JxW(q);
+        U += 0.5 * el.stiffness(eps[q], eps[q]) * fv.JxW(q);
     }
   Vector<double> Pu(n_total), VU(n_total);
   material_derivative.vmult(Pu, solution);
