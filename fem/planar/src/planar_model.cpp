@@ -391,7 +391,7 @@ private:
   double kappa_xr = 0, kappa_wr = 0; ///< rotor mean-u_x multiplier weight; rotor mean-u_z row weight
   /// Kelvin-Voigt layer (continuum): V = theta K_l P with the discrete material velocity
   /// u_dot = P u, P = v_d M_L^-1 C_x (formulation §5); linear and constant, so built once
-  SparsityPattern      viscous_sparsity, layer_sparsity;
+  SparsityPattern      viscous_sparsity, layer_sparsity, derivative_sparsity;
   SparseMatrix<double> viscous_matrix, material_derivative; ///< V = theta K_l P and P (without v_d)
   bool                 have_viscous = false;
   void make_viscous_operator(DynamicSparsityPattern &dsp);
@@ -1119,9 +1119,7 @@ void PlanarModel::make_viscous_operator(DynamicSparsityPattern &dsp)
       constraints.add_entries_local_to_global(idx, dl, false);
     }
   layer_sparsity.copy_from(dl);
-  SparseMatrix<double> K(layer_sparsity);
-  SparseMatrix<double> &P = material_derivative;
-  P.reinit(layer_sparsity);
+  SparseMatrix<double> K(layer_sparsity), C(layer_sparsity);
   Vector<double>       lumped(n_total);
   QGauss<2>            quad(degree + 1);
   FEValues<2>          fv(fe, quad, update_values | update_gradients | update_JxW_values);
@@ -1148,14 +1146,28 @@ void PlanarModel::make_viscous_operator(DynamicSparsityPattern &dsp)
         }
       cell->get_dof_indices(idx);
       constraints.distribute_local_to_global(Kc, idx, K);
-      constraints.distribute_local_to_global(Cc, idx, P);
+      constraints.distribute_local_to_global(Cc, idx, C);
       constraints.distribute_local_to_global(mc, idx, lumped);
     }
-  // P = v_d M_L^-1 C_x on the free layer dofs; zero rows for constrained dofs and w_r0 (rigid)
+  // P = v_d M_L^-1 C_x on the free layer dofs (times v_d at assembly: v_r changes). The rows of
+  // constrained dofs and of w_r0 (rigid rotor) are zero and stay out of P's pattern: else K P
+  // carries the structural block K(:, w_r0) P(w_r0, :), dense over the layer top and all zeros,
+  // which the direct solver factors as such.
+  const auto free_row = [&](const types::global_dof_index i) {
+    return i < n_dofs && body_of_dof[i] != 0 && !constraints.is_constrained(i) && lumped(i) > 0;
+  };
+  DynamicSparsityPattern dp(n_total);
   for (types::global_dof_index i = 0; i < n_total; ++i)
-    for (auto it = P.begin(i); it != P.end(i); ++it)
-      it->value() = (i < n_dofs && body_of_dof[i] != 0 && !constraints.is_constrained(i) && lumped(i) > 0)
-                      ? it->value() / lumped(i) : 0.0; // times v_d at assembly (v_r changes)
+    if (free_row(i))
+      for (auto it = C.begin(i); it != C.end(i); ++it)
+        dp.add(i, it->column());
+  derivative_sparsity.copy_from(dp);
+  SparseMatrix<double> &P = material_derivative;
+  P.reinit(derivative_sparsity);
+  for (types::global_dof_index i = 0; i < n_total; ++i)
+    if (free_row(i))
+      for (auto it = C.begin(i); it != C.end(i); ++it)
+        P.set(i, it->column(), it->value() / lumped(i));
   viscous_sparsity.copy_from(dl);
   viscous_matrix.reinit(viscous_sparsity); // mmult rebuilds this pattern to that of K P
   K.mmult(viscous_matrix, P, Vector<double>(), true);
