@@ -335,7 +335,18 @@ private:
     int    state = 0; ///< 0 out of contact, 1 stick, 2 slip with F_T > 0, 3 slip with F_T < 0
     double F_N = 0, F_T = 0, v_rel = 0, margin = 0; ///< margin = mu F_N - |F_T trial|
     int    sign = 0;
+    double x_transition = NAN; ///< stick/slip change inside [x, x_up] when the states differ (NaN: none)
   };
+  /// The upstream end of a node's segment: the next node, or the entry point C inside the segment
+  /// when the contact starts there (sub-node accuracy); A = Q(x_e) - v_r x_e and its rows dA/dU
+  /// over the pair (with the motion of x_e as the compression's root at C).
+  struct UpstreamEnd
+  {
+    double              t = 1, A = 0;
+    bool                entry = false;
+    std::vector<double> dA;
+  };
+  UpstreamEnd upstream_end(const PairState &ps, const InterfaceNode &node) const;
   mutable std::vector<NodeState> node_states;
   double tangential_integral = 0; ///< int F_T dx over the wavelength, sub-segment exact [N]
   double tangential_stator_power = 0; ///< int F_T (-v_w du_x/dx)(stator top) dx, sub-segment exact [W]
@@ -401,6 +412,9 @@ private:
   std::chrono::steady_clock::time_point t_start = std::chrono::steady_clock::now();
   void finish(bool ok);
   bool continue_coupling(double target);
+  /// Stick/slip at the current speed from `start`, first decoupled, then by continuation in the
+  /// coupling (the fallback when Newton from a neighbouring speed fails); true if converged.
+  bool restart_decoupled(const Vector<double> &start);
 };
 
 PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
@@ -798,33 +812,17 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
     {
       auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) { kinematic_rows(ps, t, q, dq); };
       auto dot    = [&](const std::vector<double> &row) { return pair_dot(ps, row); };
-      // upstream end of the stick integral: the next node, or the entry point C inside the
-      // segment (root of the compression) when the contact starts there (sub-node accuracy)
-      double t_e   = node.t_up;
-      bool   entry = false;
-      if (poly(ps.cc, node.t_up) <= 0)
-        for (double t : roots_in_unit_interval(ps.cc))
-          if (t > node.t + 1e-12 && t < node.t_up)
-          {
-            t_e = t, entry = true;
-            break;
-          }
-      std::vector<double> qj, dqj, qe, dqe;
+      const UpstreamEnd ue = upstream_end(ps, node);
+      const double      t_e = ue.t;
+      const bool        entry = ue.entry;
+      std::vector<double> qj, dqj;
       q_rows(node.t, qj, dqj);
-      q_rows(t_e, qe, dqe);
       // v_d (g_up - g_j) = int_{x_j}^{x_e} v_rel dx in stick: K = Q(x_e) - Q(x_j) - v_r (x_e - x_j)
       const double x_e = ps.x0 + t_e * ps.dx, Delta = x_e - node.x;
-      double       K = dot(qe) - dot(qj) - v_r * Delta;
+      const double K = ue.A - (dot(qj) - v_r * node.x);
       std::vector<double> dK(n);
       for (unsigned int k = 0; k < n; ++k)
-        dK[k] = qe[k] - qj[k];
-      if (entry) // dx_e/dU = -dx (dc/dU) / c'(t_e), and dK/dx_e = v_rel of stick at x_e
-      {
-        compression_rows(ps, t_e, phi, dphi);
-        const double slope = dpoly(ps.cc, t_e), vrel_e = dot(dqe) - v_r;
-        for (unsigned int k = 0; k < n; ++k)
-          dK[k] += vrel_e * (-ps.dx * phi[k] / slope);
-      }
+        dK[k] = ue.dA[k] - qj[k];
       const double g_up = entry ? 0.0 : solution(i_g0 + up);
       const double vrel0 = dot(dqj) - v_r; // v_rel with the layer tip at rest relative to the rotor
       const double g_tr  = g_up - K / v_d;
@@ -877,34 +875,46 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
   }
 
   // F_T(x) on each segment [x_j, x_up], integrated exactly on the sub-segments where F_N > 0 (the
-  // zone boundaries inside an element, as for F_N): in stick the layer tip follows the stator,
-  // g(x) = g_ref + (Q(x) - Q(x_ref) - v_r (x - x_ref)) / v_d; in slip F_T = sign mu F_N(x). The
-  // state is the downstream node's, or the upstream node's where the zone ends inside the segment.
-  // The stator top receives -F_T e_x, the layer bottom +F_T e_x (eq. 23).
+  // zone boundaries inside an element, as for F_N). F_T is the Coulomb projection of the stick
+  // trial carried from the segment's upstream end, F_T = proj_[-mu F_N, mu F_N] T(x) with
+  // T(x) = k_t (g_e + (Q(x) - v_r x - A_e) / v_d) + d_t (Q'(x) - v_r): in stick the layer tip
+  // follows the stator, in slip F_T = sign mu F_N. The projection agrees with the node equations
+  // at both ends and puts a stick/slip change inside the segment where T meets the bound; so F_T
+  // is continuous in x and in the unknowns (a segment switching state as a whole would make the
+  // discrete Coulomb problem discontinuous; with the continuum layer's stiff tangential penalty the
+  // states would cycle). The kinks are integration cuts; F_T is continuous there, so their motion
+  // adds no Leibniz term to the Jacobian. The stator top receives -F_T e_x, the layer bottom
+  // +F_T e_x (eq. 23).
   const QGauss<1> seg_quad(degree + 2);
   tangential_integral = tangential_stator_power = 0;
-  std::vector<double> ux_s, dux_s, ux_l, dux_l, qv, dqv, qr, dqr;
+  std::vector<double> ux_s, dux_s, ux_l, dux_l, qv, dqv;
   for (std::size_t j = 0; tangential_on && j < nn; ++j)
   {
     const InterfaceNode &node = nodes[j];
     const std::size_t    up   = (j + 1) % nn;
-    const int ref_node = node_states[j].state != 0 ? int(j) : node_states[up].state != 0 ? int(up) : -1;
-    if (ref_node < 0)
+    NodeState           &sj   = node_states[j];
+    sj.x_transition           = NAN;
+    if (sj.state == 0 && node_states[up].state == 0)
       continue;
-    const NodeState   &rs = node_states[ref_node];
     const PairState    ps = pair_state(node.pair);
-    const unsigned int n = ps.l.size(), ig = n, iu = n + 1, i_ref = ref_node == int(j) ? ig : iu;
-    const double       t_ref = ref_node == int(j) ? node.t : node.t_up;
+    const unsigned int n = ps.l.size(), iu = n + 1;
     std::vector<types::global_dof_index> l = ps.l;
     l.push_back(i_g0 + j);
     l.push_back(i_g0 + up);
     FullMatrix<double> A(n + 2, n + 2);
     Vector<double>     r(n + 2);
-    auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) { kinematic_rows(ps, t, q, dq); };
-    auto dot    = [&](const std::vector<double> &row) { return pair_dot(ps, row); };
-    if (rs.state == 1)
-      q_rows(t_ref, qr, dqr);
-    const double g_ref = solution(i_g0 + ref_node), x_ref = ps.x0 + t_ref * ps.dx;
+    const UpstreamEnd ue  = upstream_end(ps, node);
+    const double      g_e = ue.entry ? 0.0 : solution(i_g0 + up);
+    auto trial = [&](double t) { // T(t); leaves the kinematic rows at t in qv, dqv
+      kinematic_rows(ps, t, qv, dqv);
+      return k_t * (g_e + (pair_dot(ps, qv) - v_r * (ps.x0 + t * ps.dx) - ue.A) / v_d) + d_t * (pair_dot(ps, dqv) - v_r);
+    };
+    auto excess = [&](double t, int sign) { // T - sign mu F_N: its roots are the kinks of F_T
+      const double T = trial(t);
+      double       F_N = 0;
+      normal_force_at(ps, t, F_N, dFN);
+      return T - sign * mu * F_N;
+    };
     std::vector<double> cuts = {node.t, node.t_up};
     for (double t : roots_in_unit_interval(ps.cc))
       if (t > node.t && t < node.t_up)
@@ -913,34 +923,63 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
       for (double t : roots_in_unit_interval(ps.ff))
         if (t > node.t && t < node.t_up)
           cuts.push_back(t);
+    // T -+ mu F_N is a polynomial of degree <= p on the segment: sample, then bisect each sign change
+    const int n_sample = 4 * degree;
+    for (int sign : {1, -1})
+    {
+      double ta = node.t, fa = excess(ta, sign);
+      for (int k = 1; k <= n_sample; ++k)
+      {
+        double tb = node.t + (node.t_up - node.t) * k / n_sample, fb = excess(tb, sign);
+        if ((fa > 0) != (fb > 0))
+        {
+          double lo = ta, hi = tb;
+          const bool lo_pos = fa > 0;
+          for (int it = 0; it < 60 && hi - lo > 1e-13; ++it)
+          {
+            const double tm = 0.5 * (lo + hi);
+            ((excess(tm, sign) > 0) == lo_pos ? lo : hi) = tm;
+          }
+          const double t_kink = 0.5 * (lo + hi);
+          cuts.push_back(t_kink);
+          if (sj.state != 0 && node_states[up].state != 0 && sj.state != node_states[up].state)
+            sj.x_transition = ps.x0 + t_kink * ps.dx;
+        }
+        ta = tb, fa = fb;
+      }
+    }
     std::sort(cuts.begin(), cuts.end());
     std::vector<double> dFT(n + 2);
     for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
     {
-      const double ta = cuts[s], tb = cuts[s + 1];
-      if (tb - ta < 1e-14 || !(poly(ps.cc, 0.5 * (ta + tb)) > 0 && poly(ps.ff, 0.5 * (ta + tb)) > 0))
+      const double ta = cuts[s], tb = cuts[s + 1], tm = 0.5 * (ta + tb);
+      if (tb - ta < 1e-14 || !(poly(ps.cc, tm) > 0 && poly(ps.ff, tm) > 0))
         continue;
+      double F_N_mid = 0;
+      normal_force_at(ps, tm, F_N_mid, dFN);
+      const double T_mid = trial(tm);
+      const bool   stick = std::abs(T_mid) <= mu * F_N_mid;
+      const int    sign  = T_mid > 0 ? 1 : -1;
       for (unsigned int q = 0; q < seg_quad.size(); ++q)
       {
         const double t = ta + (tb - ta) * seg_quad.point(q)[0], w = (tb - ta) * seg_quad.weight(q) * ps.dx;
-        const double x = ps.x0 + t * ps.dx;
         double       F_T;
         std::fill(dFT.begin(), dFT.end(), 0.0);
-        if (rs.state == 1)
+        if (stick)
         {
-          q_rows(t, qv, dqv);
-          F_T = k_t * (g_ref + (dot(qv) - dot(qr) - v_r * (x - x_ref)) / v_d) + d_t * (dot(dqv) - v_r);
-          dFT[i_ref] = k_t;
+          F_T = trial(t);
+          if (!ue.entry)
+            dFT[iu] = k_t;
           for (unsigned int k = 0; k < n; ++k)
-            dFT[k] = k_t * (qv[k] - qr[k]) / v_d + d_t * dqv[k];
+            dFT[k] = k_t * (qv[k] - ue.dA[k]) / v_d + d_t * dqv[k];
         }
         else
         {
           double F_N;
           normal_force_at(ps, t, F_N, dFN);
-          F_T = rs.sign * mu * F_N;
+          F_T = sign * mu * F_N;
           for (unsigned int k = 0; k < n; ++k)
-            dFT[k] = rs.sign * mu * dFN[k];
+            dFT[k] = sign * mu * dFN[k];
         }
         tangential_integral += F_T * w;
         basis_at(trx_top, t, ux_s, dux_s);
@@ -977,6 +1016,31 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
     else
       constraints.distribute_local_to_global(r, l, residual);
   }
+}
+
+PlanarModel::UpstreamEnd PlanarModel::upstream_end(const PairState &ps, const InterfaceNode &node) const
+{
+  UpstreamEnd ue;
+  ue.t = node.t_up;
+  if (poly(ps.cc, node.t_up) <= 0) // the compression's root C inside the segment
+    for (double t : roots_in_unit_interval(ps.cc))
+      if (t > node.t + 1e-12 && t < node.t_up)
+      {
+        ue.t = t, ue.entry = true;
+        break;
+      }
+  std::vector<double> dq;
+  kinematic_rows(ps, ue.t, ue.dA, dq);
+  ue.A = pair_dot(ps, ue.dA) - v_r_now * (ps.x0 + ue.t * ps.dx);
+  if (ue.entry) // dx_e/dU = -dx (dc/dU) / c'(t_e), and dA/dx_e = v_rel of stick at x_e
+  {
+    std::vector<double> phi, dphi;
+    compression_rows(ps, ue.t, phi, dphi);
+    const double slope = dpoly(ps.cc, ue.t), vrel_e = pair_dot(ps, dq) - v_r_now;
+    for (unsigned int k = 0; k < ps.l.size(); ++k)
+      ue.dA[k] += vrel_e * (-ps.dx * phi[k] / slope);
+  }
+  return ue;
 }
 
 void PlanarModel::setup_system()
@@ -1496,8 +1560,25 @@ bool PlanarModel::newton(const std::string &stage)
     result.residual_history.push_back(rel);
     if (opts.verbose)
       std::cerr << fmt::format("  [{}] Newton {:2d}: |R|/R_ref = {:.3e}\n", stage, it, rel);
+    if (std::getenv("USM_STATE_TRACE") && !nodes.empty()) // debugging aid: the node states per iteration
+    {
+      std::string states;
+      for (std::size_t j = 0; j < nodes.size(); ++j)
+        if (node_states[j].state != 0)
+          states += fmt::format("{}{} ", j, ".s+-"[node_states[j].state]);
+      std::cerr << "    states: " << states << "\n";
+    }
     if (rel < tol)
       return true;
+    // stagnation with F_T fed back (the states frozen on an ended branch, see restart_decoupled):
+    // give up early, the caller restarts
+    const auto &h = result.residual_history;
+    if (tangential_on && coupling_scale > 0 && it >= 10 && rel > 0.5 * h[h.size() - 9])
+    {
+      if (opts.verbose)
+        std::cerr << fmt::format("  [{}] stagnates (|R| fell by less than 2 in 8 iterations)\n", stage);
+      return false;
+    }
     ++result.iterations;
     Vector<double> delta(residual);
     delta *= -1.0;
@@ -1773,8 +1854,9 @@ void PlanarModel::postprocess_tangential()
   // the load on the flexible rotor through its mean-u_x multiplier (= -int F_T when coupled)
   t.rotor_reaction_n = flexible() ? -kappa_xr * solution(i_rx) * m.rotor.height_m * L : 0.0;
 
-  // subzones of the main zone [-b~, c~] in material order (decreasing x~), transitions located
-  // between nodes of different state by linear interpolation of the stick margin mu F_N - |F_T|
+  // subzones of the main zone [-b~, c~] in material order (decreasing x~), transitions where F_T's
+  // projection changes branch inside the segment, else by linear interpolation of the stick margin
+  // mu F_N - |F_T|
   if (result.zones.empty())
     return;
   const double c = result.c_m, b = result.b_m;
@@ -1802,7 +1884,9 @@ void PlanarModel::postprocess_tangential()
     const double ma = node_states[a].margin, mb = node_states[bb].margin;
     const bool   across_stick = (ma >= 0) != (mb >= 0);
     const double w = across_stick ? ma / (ma - mb) : 0.5;
-    const double x = xs(a) + (xs(bb) - xs(a)) * w;
+    double       x = xs(a) + (xs(bb) - xs(a)) * w;
+    if (std::isfinite(node_states[bb].x_transition) && (bb + 1) % nodes.size() == a) // found inside the segment
+      x = node_states[bb].x_transition > c ? node_states[bb].x_transition - L : node_states[bb].x_transition;
     z.x_downstream = x;
     t.subzones.push_back(z);
     t.transition_points_m.push_back(x);
@@ -1944,6 +2028,23 @@ bool PlanarModel::continue_coupling(const double target)
   return ok;
 }
 
+bool PlanarModel::restart_decoupled(const Vector<double> &start)
+{
+  // With F_T fed back the stick/slip problem need not have a unique solution, and the node states
+  // followed from the last speed may belong to a branch that has ended (Newton then stagnates
+  // with the states frozen). The decoupled problem's states follow from the upwind sweep alone:
+  // restart there from the last converged state and continue in the coupling, as a cold start does.
+  if (!tangential_on || coupling_scale == 0)
+    return false;
+  const double target = coupling_scale;
+  solution = start, coupling_scale = 0.0;
+  if (opts.verbose)
+    std::cerr << fmt::format("  [v_r = {:.5g} m/s] restart from the decoupled problem\n", v_r_now);
+  const bool ok = newton("stick/slip, decoupled") && continue_coupling(target);
+  coupling_scale = target;
+  return ok;
+}
+
 bool PlanarModel::solve_at_speed(const double v_r)
 {
   t_start = std::chrono::steady_clock::now();
@@ -1958,7 +2059,7 @@ bool PlanarModel::solve_at_speed(const double v_r)
   {
     const double v = std::abs(v_r - v_done) <= std::abs(step) ? v_r : v_done + step;
     v_r_now = v, v_d_now = v - v_w_now;
-    if (newton(fmt::format("v_r = {:.5g} m/s", v)))
+    if (newton(fmt::format("v_r = {:.5g} m/s", v)) || restart_decoupled(last))
       v_done = v, last = solution;
     else if (std::abs(step) > 1e-3 * std::abs(v_r - v_done) + 1e-9)
       solution = last, step *= 0.25;

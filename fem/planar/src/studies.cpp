@@ -148,6 +148,8 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     nc["n_unknowns"]         = r.n_dofs;
     nc["n_cells"]            = r.n_cells;
     nc["wall_time_s"]        = r.wall_time_s;
+    nc["assemble_time_s"]    = r.assemble_time_s; // where a Newton run spends its time
+    nc["solve_time_s"]       = r.solve_time_s;
     json zones = json::array();
     for (const auto &z : r.zones)
       zones.push_back({{"x_begin_m", z.x_begin}, {"x_end_m", z.x_end}});
