@@ -698,28 +698,47 @@ BOOST_AUTO_TEST_CASE(speed_force_curve_continuation)
 // F_T, the stator stays in x-equilibrium with its support, and Coulomb's bound holds node by node
 // and for the motor force (|F_motor| <= mu F_axial). (Newton on the coupled continuum stick/slip problem needs
 // many iterations from eps_T ~ 100 on; see README, known limitations.)
-BOOST_AUTO_TEST_CASE(continuum_layer_stick_slip_at_stall)
+// The continuum layer with F_T fed back to both bodies, at stall and at an operating point well
+// below it (v_r = -0.3 m/s, where a whole-segment state decision made the node states cycle): the
+// Coulomb bound at every node, the mount's reaction = int F_T, stick inside the zone away from stall,
+// the subzones in material order, and (an independent check) F_motor = -n_w int F_T matches the
+// nodal quadrature of F_T to the quadrature error of the kinks.
+BOOST_AUTO_TEST_CASE(continuum_layer_stick_slip_with_feedback)
 {
-  json j = reference_json();
-  j["operating_point"]["rotor_speed_m_s"]         = 0.0;
-  j["motor"]["layer"]["loss_tangent"]             = 0.0;
-  j["models"]["fem"]["cells_per_wavelength"]      = 64;
-  j["models"]["fem"]["layer_model"]               = "continuum";
-  j["models"]["fem"]["normal_penalty_factor"]     = 100.0;
-  j["models"]["fem"]["tangential_penalty_factor"] = 10.0;
-  j["models"]["fem"]["max_iterations"]            = 80;
-  const usm::Scene s = scene_from(j);
-  const auto r = usm::fem::solve_normal_contact(s, quiet_tangential());
-  BOOST_REQUIRE(r.converged);
-  const double mu_f = s.motor.friction_coefficient * s.motor.axial_force_n;
-  BOOST_TEST_MESSAGE("continuum stall: F_motor " << r.tangential.motor_force_n << " N, subzones "
-                                                 << r.tangential.subzones.size() << ", Newton " << r.iterations);
-  BOOST_TEST(r.tangential.motor_force_n > 0.5 * mu_f); // drives at stall
-  BOOST_TEST(r.tangential.motor_force_n <= mu_f * (1 + 1e-9));
-  for (const auto &n : r.tangential.samples)
-    BOOST_TEST(std::abs(n[2]) <= s.motor.friction_coefficient * n[1] * (1 + 1e-9) + 1e-9);
-  BOOST_TEST(std::abs(r.tangential.stator_reaction_n - r.tangential.tangential_force_integral_n) <
-             1e-7 * std::abs(r.tangential.tangential_force_integral_n));
+  for (const double v_r : {0.0, -0.3})
+  {
+    json j = reference_json();
+    j["operating_point"]["rotor_speed_m_s"]         = v_r;
+    j["motor"]["layer"]["loss_tangent"]             = 0.0;
+    j["models"]["fem"]["cells_per_wavelength"]      = 64;
+    j["models"]["fem"]["layer_model"]               = "continuum";
+    j["models"]["fem"]["normal_penalty_factor"]     = 100.0;
+    j["models"]["fem"]["tangential_penalty_factor"] = 10.0;
+    j["models"]["fem"]["max_iterations"]            = 80;
+    const usm::Scene s = scene_from(j);
+    const auto r = usm::fem::solve_normal_contact(s, quiet_tangential());
+    BOOST_REQUIRE(r.converged);
+    const double mu_f = s.motor.friction_coefficient * s.motor.axial_force_n;
+    const auto  &t    = r.tangential;
+    BOOST_TEST_MESSAGE("continuum, v_r = " << v_r << ": F_motor " << t.motor_force_n << " N, subzones "
+                                           << t.subzones.size() << ", Newton " << r.iterations);
+    BOOST_TEST(t.motor_force_n > 0.5 * mu_f); // drives at both speeds (no-load is beyond -0.5 m/s)
+    BOOST_TEST(t.motor_force_n <= mu_f * (1 + 1e-9));
+    for (const auto &n : t.samples)
+      BOOST_TEST(std::abs(n[2]) <= s.motor.friction_coefficient * n[1] * (1 + 1e-9) + 1e-9);
+    BOOST_TEST(std::abs(t.stator_reaction_n - t.tangential_force_integral_n) < 1e-7 * std::abs(t.tangential_force_integral_n));
+    BOOST_TEST(std::abs(t.nodal_force_integral_n - t.tangential_force_integral_n) < 0.05 * std::abs(t.tangential_force_integral_n));
+    for (std::size_t k = 1; k < t.transition_points_m.size(); ++k)
+      BOOST_TEST(t.transition_points_m[k] <= t.transition_points_m[k - 1] + 1e-12);
+    if (v_r != 0)
+    {
+      BOOST_TEST(t.motor_force_n < 0.99 * mu_f);
+      bool sticks = false;
+      for (const auto &z : t.subzones)
+        sticks = sticks || z.state == 0;
+      BOOST_TEST(sticks);
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -909,12 +909,6 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
       kinematic_rows(ps, t, qv, dqv);
       return k_t * (g_e + (pair_dot(ps, qv) - v_r * (ps.x0 + t * ps.dx) - ue.A) / v_d) + d_t * (pair_dot(ps, dqv) - v_r);
     };
-    auto excess = [&](double t, int sign) { // T - sign mu F_N: its roots are the kinks of F_T
-      const double T = trial(t);
-      double       F_N = 0;
-      normal_force_at(ps, t, F_N, dFN);
-      return T - sign * mu * F_N;
-    };
     std::vector<double> cuts = {node.t, node.t_up};
     for (double t : roots_in_unit_interval(ps.cc))
       if (t > node.t && t < node.t_up)
@@ -923,29 +917,35 @@ void PlanarModel::assemble_tangential(const bool with_jacobian)
       for (double t : roots_in_unit_interval(ps.ff))
         if (t > node.t && t < node.t_up)
           cuts.push_back(t);
-    // T -+ mu F_N is a polynomial of degree <= p on the segment: sample, then bisect each sign change
-    const int n_sample = 4 * degree;
-    for (int sign : {1, -1})
+    // the kinks of F_T are the roots of T -+ mu F_N, polynomials of degree <= p in the cell's
+    // coordinate: T's coefficients by interpolation at p + 1 points
     {
-      double ta = node.t, fa = excess(ta, sign);
-      for (int k = 1; k <= n_sample; ++k)
+      const unsigned int m = degree + 1;
+      FullMatrix<double> V(m, m);
+      Vector<double>     Tv(m), Tc(m);
+      for (unsigned int i = 0; i < m; ++i)
       {
-        double tb = node.t + (node.t_up - node.t) * k / n_sample, fb = excess(tb, sign);
-        if ((fa > 0) != (fb > 0))
-        {
-          double lo = ta, hi = tb;
-          const bool lo_pos = fa > 0;
-          for (int it = 0; it < 60 && hi - lo > 1e-13; ++it)
+        const double t = (i + 0.5) / m;
+        for (unsigned int k = 0; k < m; ++k)
+          V(i, k) = std::pow(t, k);
+        Tv(i) = trial(t);
+      }
+      V.gauss_jordan();
+      V.vmult(Tc, Tv);
+      for (int sign : {1, -1})
+      {
+        std::vector<double> c(std::max<std::size_t>(m, ps.ff.size()), 0.0);
+        for (unsigned int k = 0; k < m; ++k)
+          c[k] += Tc(k);
+        for (std::size_t k = 0; k < ps.ff.size(); ++k)
+          c[k] -= sign * mu * ps.ff[k];
+        for (double t : roots_in_unit_interval(c))
+          if (t > node.t && t < node.t_up)
           {
-            const double tm = 0.5 * (lo + hi);
-            ((excess(tm, sign) > 0) == lo_pos ? lo : hi) = tm;
+            cuts.push_back(t);
+            if (sj.state != 0 && node_states[up].state != 0 && sj.state != node_states[up].state)
+              sj.x_transition = ps.x0 + t * ps.dx;
           }
-          const double t_kink = 0.5 * (lo + hi);
-          cuts.push_back(t_kink);
-          if (sj.state != 0 && node_states[up].state != 0 && sj.state != node_states[up].state)
-            sj.x_transition = ps.x0 + t_kink * ps.dx;
-        }
-        ta = tb, fa = fb;
       }
     }
     std::sort(cuts.begin(), cuts.end());
