@@ -520,7 +520,7 @@ private:
 #ifdef USM_HAVE_FEM_PLANAR
       if (scene_.fem)
       {
-        // both layer models elastic (the KV continuum with a rigid rotor costs ~10x per Newton step)
+        // both layer models elastic: the layer's geometry and Poisson effect alone
         Scene pt = scene_, ct = scene_;
         pt.motor.layer.loss_tangent = ct.motor.layer.loss_tangent = 0.0;
         pt.fem->layer_model = "foundation";
@@ -534,7 +534,7 @@ private:
             note = fmt::format("FE, elastic layer (tan delta = 0): alpha {:.4f} with the point layer, {:.4f} with the continuum",
                                a.alpha, b.alpha);
             if (scene_.studies.speed_force)
-            { // stick/slip with F_T not fed back (the coupled continuum's node states cycle, README)
+            { // the whole curves with F_T not fed back (the paper's decoupling)
               pt.fem->tangential_coupling = ct.fem->tangential_coupling = false;
               fem::SolveOptions o;
               o.verbose = false;
@@ -547,6 +547,20 @@ private:
                 note += fmt::format("; stick/slip, F_T not fed back: stall {:.3f} / {:.3f} N, no-load speed {:.4f} / {:.4f} m/s "
                                     "(point / continuum)",
                                     sa.stall_force_n, sb.stall_force_n, sa.no_load_speed_m_s, sb.no_load_speed_m_s);
+                // one operating point with F_T fed back (the coupled continuum's whole curve costs
+                // ~100 s at 64 cells, README): half the point layer's decoupled no-load speed
+                const double v_op = 0.5 * sa.no_load_speed_m_s;
+                for (Scene *sc : {&pt, &ct})
+                  sc->fem->tangential_coupling = true, sc->operating_point.rotor_speed_m_s = v_op;
+                o.tangential = true;
+                say(fmt::format("FE planar model: stick/slip with F_T fed back at v_r = {:.4f} m/s, point vs continuum layer", v_op));
+                const auto ca = fem::solve_normal_contact(pt, o), cb = fem::solve_normal_contact(ct, o);
+                if (ca.converged && cb.converged)
+                  note += fmt::format("; F_T fed back, v_r = {:.4f} m/s: F_motor {:.3f} / {:.3f} N (point / continuum)", v_op,
+                                      ca.tangential.motor_force_n, cb.tangential.motor_force_n);
+                else
+                  note += fmt::format("; F_T fed back, v_r = {:.4f} m/s: did not converge ({} / {})", v_op,
+                                      ca.converged ? "point converged" : ca.failure, cb.converged ? "continuum converged" : cb.failure);
               }
               else
                 note += "; decoupled speed-force did not converge: " + sa.failure + " " + sb.failure;
