@@ -741,6 +741,33 @@ BOOST_AUTO_TEST_CASE(continuum_layer_stick_slip_with_feedback)
   }
 }
 
+// The tangential penalty eps_T of the continuum layer (F_T = eps_T g, in series with the layer's
+// shear): with F_T fed back, F_motor at an operating point below stall stops depending on eps_T
+// once it is large: the successive differences (eps_T x 10/3 each) shrink as for an O(1/eps_T)
+// error (ratio 2.9, then 3.5; measured 3.5, 4.2) and the last one is below 1e-3 of F_motor.
+BOOST_AUTO_TEST_CASE(continuum_layer_tangential_penalty_independence)
+{
+  std::vector<double> force;
+  for (double eps_t : {10.0, 30.0, 100.0, 300.0})
+  {
+    json j = reference_json();
+    j["operating_point"]["rotor_speed_m_s"]         = -0.3;
+    j["motor"]["layer"]["loss_tangent"]             = 0.0;
+    j["models"]["fem"]["cells_per_wavelength"]      = 128;
+    j["models"]["fem"]["layer_model"]               = "continuum";
+    j["models"]["fem"]["tangential_penalty_factor"] = eps_t;
+    j["models"]["fem"]["max_iterations"]            = 80;
+    const auto r = usm::fem::solve_normal_contact(scene_from(j), quiet_tangential());
+    BOOST_REQUIRE(r.converged);
+    force.push_back(r.tangential.motor_force_n);
+    BOOST_TEST_MESSAGE("eps_T = " << eps_t << " s G_c/h_c: F_motor " << r.tangential.motor_force_n << " N, Newton "
+                                  << r.iterations);
+  }
+  for (std::size_t i = 2; i < force.size(); ++i)
+    BOOST_TEST(std::abs(force[i - 1] - force[i - 2]) / std::abs(force[i] - force[i - 1]) > 2.5);
+  BOOST_TEST(std::abs(force[3] - force[2]) < 1e-3 * force[3]);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Stage 4: resonance at fixed M^ by pseudo-arclength continuation through the turning points.
 
