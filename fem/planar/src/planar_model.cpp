@@ -144,9 +144,11 @@ double dpoly(const std::vector<double> &c, double t)
   return v;
 }
 
-/// Sparse direct solve of the Jacobian, which every process assembles in full (a wavelength strip
-/// has ~1e4 unknowns): UMFPACK in one process; under mpirun the rows go in contiguous blocks to a
-/// PETSc MPI matrix and MUMPS solves in parallel (the Jacobian is nonsymmetric: K - v^2 M_x).
+/// Sparse direct solve of the Jacobian: UMFPACK in one process; under mpirun each process holds
+/// its part of the Jacobian (the bulk cells and contact pairs it assembled, see PlanarModel::
+/// assemble), the parts are added into a PETSc MPI matrix (rows in contiguous blocks, PETSc sends
+/// the off-process rows to their owners) and MUMPS solves in parallel (the Jacobian is
+/// nonsymmetric: K - v^2 M_x).
 class DirectSolver
 {
 public:
@@ -169,16 +171,19 @@ public:
       A = std::make_unique<PETScWrappers::MPI::SparseMatrix>(); // PETSc objects only under MPI
       A->reinit(owned, owned, J.get_sparsity_pattern(), MPI_COMM_WORLD);
     }
+    *A = 0;
     std::vector<PETScWrappers::MatrixBase::size_type> cols;
     std::vector<PetscScalar>                         vals;
-    for (const auto i : owned)
+    for (types::global_dof_index i = 0; i < n; ++i)
     {
       cols.clear(), vals.clear();
       for (auto it = J.begin(i); it != J.end(i); ++it)
-        cols.push_back(it->column()), vals.push_back(it->value());
-      A->set(i, cols, vals);
+        if (it->value() != 0)
+          cols.push_back(it->column()), vals.push_back(it->value());
+      if (!cols.empty())
+        A->add(i, cols, vals);
     }
-    A->compress(VectorOperation::insert);
+    A->compress(VectorOperation::add);
   }
   void solve(Vector<double> &x) // in place: right-hand side in, solution out
   {
@@ -353,6 +358,7 @@ private:
   double excitation_power() const;    ///< power of the travelling eigenstress on the stator [W per wavelength]
   void make_interface_nodes();
   void assemble_tangential(bool jacobian);
+  bool jacobian_here = true; ///< this process adds the Jacobian of the replicated terms (the first one)
   void postprocess_tangential();
 
 public:
@@ -780,8 +786,9 @@ void PlanarModel::make_interface_nodes()
   node_states.assign(nodes.size(), NodeState{});
 }
 
-void PlanarModel::assemble_tangential(const bool with_jacobian)
+void PlanarModel::assemble_tangential(bool with_jacobian)
 {
+  with_jacobian = with_jacobian && jacobian_here; // replicated terms: the first process adds their Jacobian
   const unsigned int nd = fe.n_dofs_per_cell();
   const std::size_t  nn = nodes.size();
   const double       v_r = v_r_now, v_d = v_d_now;
@@ -1277,9 +1284,21 @@ void PlanarModel::assemble(const bool with_jacobian)
   std::vector<SymmetricTensor<2, 2>>   eps(nd);
   std::vector<Tensor<1, 2>>            dxu(nd);
 
+  // Under mpirun each process assembles a contiguous block of the bulk cells and of the contact
+  // pairs (the mesh is replicated: one wavelength is small); the residual is then summed over the
+  // processes and the Jacobian parts are summed by the solver. The remaining terms (the viscous
+  // operator, the extra rows, the interface nodes, the amplitude row) are cheap and computed by
+  // every process (the node states are needed everywhere); only the first adds their Jacobian.
+  const unsigned int n_proc = Utilities::MPI::job_supports_mpi() ? Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) : 1;
+  const unsigned int rank   = Utilities::MPI::job_supports_mpi() ? Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) : 0;
+  auto mine = [&](std::size_t i, std::size_t count) { return i * n_proc / count == rank; };
+  jacobian_here = with_jacobian && rank == 0;
+
   // bulk: both bodies
   for (const auto &cell : dof_handler.active_cell_iterators())
   {
+    if (!mine(cell->active_cell_index(), triangulation.n_active_cells()))
+      continue;
     const bool   stator = cell->material_id() == stator_id, rotor = cell->material_id() == rotor_id;
     const auto  &e      = stator ? es : rotor ? er : el;
     fv.reinit(cell);
@@ -1351,18 +1370,6 @@ void PlanarModel::assemble(const bool with_jacobian)
       constraints.distribute_local_to_global(r, l, residual);
   }
 
-  if (have_viscous && damping_scale > 0) // Kelvin-Voigt layer, linear in U
-  {
-    Vector<double> r(n_total);
-    viscous_matrix.vmult(r, solution);
-    const double scale = damping_scale * v_d_now;
-    residual.add(scale, r);
-    if (with_jacobian)
-      for (types::global_dof_index i = 0; i < n_total; ++i)
-        for (auto it = viscous_matrix.begin(i); it != viscous_matrix.end(i); ++it)
-          jacobian_matrix.add(i, it->column(), scale * it->value());
-  }
-
   // contact: integrate exactly on the sub-segments between the roots of the compression c(x)
   // and (foundation) of the Kelvin-Voigt force, eq. (40); F_N = H(c) <k_z c + d_z dc/dt>_+
   if (contact_on)
@@ -1371,6 +1378,8 @@ void PlanarModel::assemble(const bool with_jacobian)
     std::vector<double> phi, dphi;
     for (std::size_t p = 0; p < contact_pairs.size(); ++p)
     {
+      if (!mine(p, contact_pairs.size()))
+        continue;
       const PairState ps = pair_state(p);
       const unsigned int n = ps.l.size();
       std::vector<double> cuts = {0.0, 1.0};
@@ -1432,35 +1441,57 @@ void PlanarModel::assemble(const bool with_jacobian)
       else
         constraints.distribute_local_to_global(r, ps.l, residual);
     }
+  }
+  if (n_proc > 1)
+  {
+    const Vector<double> part = residual;
+    Utilities::MPI::sum(ArrayView<const double>(part.begin(), part.size()), MPI_COMM_WORLD,
+                        ArrayView<double>(residual.begin(), residual.size()));
+  }
+
+  if (have_viscous && damping_scale > 0) // Kelvin-Voigt layer, linear in U
+  {
+    Vector<double> r(n_total);
+    viscous_matrix.vmult(r, solution);
+    const double scale = damping_scale * v_d_now;
+    residual.add(scale, r);
+    if (jacobian_here)
+      for (types::global_dof_index i = 0; i < n_total; ++i)
+        for (auto it = viscous_matrix.begin(i); it != viscous_matrix.end(i); ++it)
+          jacobian_matrix.add(i, it->column(), scale * it->value());
+  }
+
+  if (contact_on)
+  {
     if (!flexible())
       residual(i_wr) += preload_total; // eq. (26): the preload p over one wavelength
-    if (with_jacobian && !upper_mesh())
+    if (jacobian_here && !upper_mesh())
       jacobian_matrix.add(i_wr, i_wr, 1e-9 * k_z_eff * m.wavelength_m); // guards an empty contact set
   }
   if (flexible())
   { // w_r0 = mean rotor-top u_z (its coupling to u_z is in the bulk loop); 0 without contact
     residual(i_wr) += kappa_wr * m.wavelength_m * solution(i_wr);
-    if (with_jacobian)
+    if (jacobian_here)
       jacobian_matrix.add(i_wr, i_wr, kappa_wr * m.wavelength_m);
   }
   else if (!contact_on && !continuum())
   {
     residual(i_wr) += solution(i_wr); // no contact: w_r0 = 0, decoupled
-    if (with_jacobian)
+    if (jacobian_here)
       jacobian_matrix.add(i_wr, i_wr, 1.0);
   }
   else if (!contact_on)
   {
     // no contact, continuum layer: the layer hangs on the rotor; hold w_r0 = 0
     residual(i_wr) += kappa_A * solution(i_wr);
-    if (with_jacobian)
+    if (jacobian_here)
       jacobian_matrix.add(i_wr, i_wr, kappa_A);
   }
 
   if (!flexible()) // no rotor mesh: lambda_xr = 0
   {
     residual(i_rx) += kappa_A * solution(i_rx);
-    if (with_jacobian)
+    if (jacobian_here)
       jacobian_matrix.add(i_rx, i_rx, kappa_A);
   }
 
@@ -1498,7 +1529,7 @@ void PlanarModel::assemble(const bool with_jacobian)
       const double amp = std::hypot(A1, B1);
       const bool   lin = amplitude_linear || amp == 0;
       residual(i_M) += kappa_amp * ((lin ? A1 : amp) - *op.stator_amplitude_m);
-      if (with_jacobian)
+      if (jacobian_here)
         for (std::size_t c = 0; c < mid_cells.size(); ++c)
         {
           mid_cells[c]->get_dof_indices(idx);
@@ -1513,7 +1544,7 @@ void PlanarModel::assemble(const bool with_jacobian)
     else
     {
       residual(i_M) += kappa_A * (solution(i_M) - (fixed_moment ? *fixed_moment : *op.moment_amplitude_n));
-      if (with_jacobian)
+      if (jacobian_here)
         jacobian_matrix.add(i_M, i_M, kappa_A);
     }
   }
