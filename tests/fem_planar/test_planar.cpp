@@ -671,6 +671,39 @@ BOOST_AUTO_TEST_CASE(power_balance_of_an_operating_point)
   }
 }
 
+// The stator's power balance (excitation = power through the contact, F_N and F_T times the stator
+// top's velocity) does not depend on what is above the contact: it closes under refinement, at
+// order 2 as for the point layer, with the Kelvin-Voigt continuum layer (F_T fed back) on the rigid
+// rotor and with the point layer on the flexible rotor strip.
+BOOST_AUTO_TEST_CASE(stator_power_balance_for_continuum_layer_and_flexible_rotor)
+{
+  for (const std::string variant : {"continuum layer", "flexible rotor"})
+  {
+    std::vector<double> err;
+    for (int cells : {64, 128})
+    {
+      json j = reference_json();
+      j["operating_point"]["rotor_speed_m_s"]    = -0.3;
+      j["models"]["fem"]["cells_per_wavelength"] = cells;
+      j["models"]["fem"]["max_iterations"]       = 80;
+      if (variant == "continuum layer")
+        j["models"]["fem"]["layer_model"] = "continuum";
+      else
+        j["motor"]["rotor"]["rigid"] = false;
+      const auto r = usm::fem::solve_normal_contact(scene_from(j), quiet_tangential());
+      BOOST_REQUIRE(r.converged);
+      const auto &p = r.power;
+      err.push_back(std::abs(p.excitation - p.stator_to_layer_normal - p.stator_to_layer_tangential) / p.excitation);
+      BOOST_TEST_MESSAGE(variant << ", " << cells << " cells: excitation " << p.excitation << " W = " << p.stator_to_layer_normal
+                                 << " (F_N) + " << p.stator_to_layer_tangential << " (F_T) W, rel. imbalance " << err.back());
+      BOOST_TEST(p.excitation > 0);
+      BOOST_TEST(std::isnan(p.friction)); // the layer's terms: point layer on a rigid rotor only
+    }
+    BOOST_TEST(err[1] < 0.35 * err[0]); // ~order 2 (measured 0.29, 0.24)
+    BOOST_TEST(err[1] < 2e-3);
+  }
+}
+
 // Speed-force curve by continuation in v_r: stall at mu F_axial, F_motor decreasing in |v_r|,
 // and at the no-load speed int F_T = 0 with stick between slip zones of both signs.
 BOOST_AUTO_TEST_CASE(speed_force_curve_continuation)

@@ -1756,17 +1756,17 @@ void PlanarModel::postprocess()
           total += b - a;
           for (int k = 0; k <= degree; ++k) // exact: F is a polynomial on the sub-segment
             force_integral += ff[k] * (std::pow(cuts[s + 1], k + 1) - std::pow(cuts[s], k + 1)) / (k + 1) * dx;
-          if (!upper_mesh())
-          { // power into the point layer: F_N times the stator top's velocity -v_w dw_s/dx; the
-            // dashpot d_z c_dot^2 and the elastic energy carried across the ends (c_dot = -v_w c')
+          { // power through the contact: F_N times the stator top's velocity -v_w dw_s/dx (any
+            // upper side); into the point layer: the dashpot d_z c_dot^2 and the elastic energy
+            // carried across the ends (c_dot = -v_w c')
             const QGauss<1> pq(degree + 2);
             const double    dz_coef = damping_scale * d_z_eff;
             for (unsigned int q = 0; q < pq.size(); ++q)
             {
               const double t = cuts[s] + (cuts[s + 1] - cuts[s]) * pq.point(q)[0];
-              const double w = (cuts[s + 1] - cuts[s]) * pq.weight(q) * dx, c_dot = -v_w_now * dpoly(cs, t) / dx;
-              p_normal += poly(ff, t) * c_dot * w;
-              p_damp += dz_coef * c_dot * c_dot * w;
+              const double w = (cuts[s + 1] - cuts[s]) * pq.weight(q) * dx, v_sz = -v_w_now * dpoly(cs, t) / dx;
+              p_normal += poly(ff, t) * v_sz * w;
+              p_damp += dz_coef * v_sz * v_sz * w;
             }
             p_relax += 0.5 * v_w_now * k_z_eff * (std::pow(poly(cc, cuts[s]), 2) - std::pow(poly(cc, cuts[s + 1]), 2));
           }
@@ -1808,12 +1808,14 @@ void PlanarModel::postprocess()
       }
     }
     result.normal_force_integral_n = force_integral;
+    // the stator's balance holds for every upper side (the stator has no loss); the layer's
+    // split into dashpot and relaxation only for the point layer on a rigid rotor
+    result.power.excitation             = excitation_power();
+    result.power.stator_to_layer_normal = p_normal;
     if (!upper_mesh())
     {
-      result.power.excitation             = excitation_power();
-      result.power.stator_to_layer_normal = p_normal;
-      result.power.normal_damping         = p_damp;
-      result.power.normal_relaxation      = p_relax;
+      result.power.normal_damping    = p_damp;
+      result.power.normal_relaxation = p_relax;
     }
   }
   result.n_dofs  = n_total;
@@ -1858,12 +1860,12 @@ void PlanarModel::postprocess_tangential()
                                             result.rotor_amplitude_m;
   }
   t.tangential_force_integral_n = tangential_integral;
+  result.power.stator_to_layer_tangential = tangential_stator_power;
+  result.power.output                     = v_r_now * tangential_integral;
   if (!upper_mesh() && d_t > 0)
   { // the layer tip's balance, node by node: v_d g' from the tip's force balance
     // F_T = k_t g + d_t v_d g' (stick: v_d g' = v_s - v_r), v_rel = v_s - v_r - v_d g'
     PowerBalance &pb = result.power;
-    pb.stator_to_layer_tangential = tangential_stator_power;
-    pb.output                     = v_r_now * tangential_integral;
     pb.friction = pb.tangential_damping = pb.tangential_relaxation = 0;
     for (std::size_t j = 0; j < nodes.size(); ++j)
     {
@@ -2091,7 +2093,7 @@ bool PlanarModel::solve_at_speed(const double v_r)
     const double v = std::abs(v_r - v_done) <= std::abs(step) ? v_r : v_done + step;
     v_r_now = v, v_d_now = v - v_w_now;
     if (newton(fmt::format("v_r = {:.5g} m/s", v)) || restart_decoupled(last))
-      v_done = v, last = solution;
+      v_done = v, last = solution, step *= 2; // grow the step again after a retaken one
     else if (std::abs(step) > 1e-3 * std::abs(v_r - v_done) + 1e-9)
       solution = last, step *= 0.25;
     else

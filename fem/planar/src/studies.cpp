@@ -61,7 +61,8 @@ nlohmann::json power_json(const PowerBalance &p)
           {"friction_w", v(p.friction)},
           {"tangential_damping_w", v(p.tangential_damping)},
           {"tangential_relaxation_w", v(p.tangential_relaxation)},
-          {"note", "per wavelength, lab frame; point layer and rigid rotor only"}};
+          {"note", "per wavelength, lab frame; the stator's balance (excitation = stator_to_layer_*) for every layer and rotor, "
+                   "the layer's terms for the point layer on a rigid rotor only"}};
 }
 
 nlohmann::json tangential_json(const NormalContactResult &r)

@@ -50,7 +50,8 @@ struct TangentialResult
   std::vector<std::array<double, 6>> samples;
 };
 
-/// Power balance over one wavelength [W], lab frame (point layer and rigid rotor; NaN otherwise).
+/// Power balance over one wavelength [W], lab frame. The stator's terms for every layer model and
+/// rotor; the layer's (dashpot, relaxation, friction) for the point layer on a rigid rotor (NaN otherwise).
 /// Stator: excitation = stator_to_layer_normal + stator_to_layer_tangential (no stator loss).
 /// Layer (normal): stator_to_layer_normal = normal_damping + normal_relaxation, the elastic energy
 /// k_z c^2 / 2 the layer carries across the zone ends. Layer (tangential): stator_to_layer_tangential
