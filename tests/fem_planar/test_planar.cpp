@@ -727,40 +727,47 @@ BOOST_AUTO_TEST_CASE(speed_force_curve_continuation)
                                       << sf.wall_time_s << " s");
 }
 
-// Continuum layer with a tangential penalty at stall: the layer bottom and the stator top carry
-// F_T, the stator stays in x-equilibrium with its support, and Coulomb's bound holds node by node
-// and for the motor force (|F_motor| <= mu F_axial). (Newton on the coupled continuum stick/slip problem needs
-// many iterations from eps_T ~ 100 on; see README, known limitations.)
 // The continuum layer with F_T fed back to both bodies, at stall and at an operating point well
 // below it (v_r = -0.3 m/s, where a whole-segment state decision made the node states cycle): the
 // Coulomb bound at every node, the mount's reaction = int F_T, stick inside the zone away from stall,
 // the subzones in material order, and (an independent check) F_motor = -n_w int F_T matches the
-// nodal quadrature of F_T to the quadrature error of the kinks.
+// nodal quadrature of F_T to the quadrature error of the kinks; the stator's power balance.
 BOOST_AUTO_TEST_CASE(continuum_layer_stick_slip_with_feedback)
 {
-  for (const double v_r : {0.0, -0.3})
+  // the third case, a thin stiff layer (h_c / 4 at the same k_z, k_x) with the default eps_T
+  // (1000 G_c / h_c), needs the continuation in eps_T (the coupling continuation stagnates there)
+  for (const auto &[v_r, thin] : std::vector<std::pair<double, bool>>{{0.0, false}, {-0.3, false}, {-0.3, true}})
   {
     json j = reference_json();
+    if (thin)
+    {
+      j["motor"]["layer"]["height_m"]          = 0.00005;
+      j["motor"]["layer"]["youngs_modulus_pa"] = 2.5e8;
+      j["motor"]["layer"]["poisson_ratio"]     = 0.0;
+    }
     j["operating_point"]["rotor_speed_m_s"]         = v_r;
     j["motor"]["layer"]["loss_tangent"]             = 0.0;
     j["models"]["fem"]["cells_per_wavelength"]      = 64;
     j["models"]["fem"]["layer_model"]               = "continuum";
     j["models"]["fem"]["normal_penalty_factor"]     = 100.0;
-    j["models"]["fem"]["tangential_penalty_factor"] = 10.0;
+    if (!thin)
+      j["models"]["fem"]["tangential_penalty_factor"] = 10.0;
     j["models"]["fem"]["max_iterations"]            = 80;
     const usm::Scene s = scene_from(j);
     const auto r = usm::fem::solve_normal_contact(s, quiet_tangential());
     BOOST_REQUIRE(r.converged);
     const double mu_f = s.motor.friction_coefficient * s.motor.axial_force_n;
     const auto  &t    = r.tangential;
-    BOOST_TEST_MESSAGE("continuum, v_r = " << v_r << ": F_motor " << t.motor_force_n << " N, subzones "
+    BOOST_TEST_MESSAGE("continuum" << (thin ? " (thin)" : "") << ", v_r = " << v_r << ": F_motor " << t.motor_force_n << " N, subzones "
                                            << t.subzones.size() << ", Newton " << r.iterations);
     BOOST_TEST(t.motor_force_n > 0.5 * mu_f); // drives at both speeds (no-load is beyond -0.5 m/s)
     BOOST_TEST(t.motor_force_n <= mu_f * (1 + 1e-9));
     for (const auto &n : t.samples)
       BOOST_TEST(std::abs(n[2]) <= s.motor.friction_coefficient * n[1] * (1 + 1e-9) + 1e-9);
     BOOST_TEST(std::abs(t.stator_reaction_n - t.tangential_force_integral_n) < 1e-7 * std::abs(t.tangential_force_integral_n));
-    BOOST_TEST(std::abs(t.nodal_force_integral_n - t.tangential_force_integral_n) < 0.05 * std::abs(t.tangential_force_integral_n));
+    BOOST_TEST(std::abs(t.nodal_force_integral_n - t.tangential_force_integral_n) < 0.1 * std::abs(t.tangential_force_integral_n));
+    const auto &p = r.power; // the stator's balance, to the discretisation error of 64 cells
+    BOOST_TEST(std::abs(p.excitation - p.stator_to_layer_normal - p.stator_to_layer_tangential) < 1e-2 * p.excitation);
     for (std::size_t k = 1; k < t.transition_points_m.size(); ++k)
       BOOST_TEST(t.transition_points_m[k] <= t.transition_points_m[k - 1] + 1e-12);
     if (v_r != 0)

@@ -421,6 +421,9 @@ private:
   /// Stick/slip at the current speed from `start`, first decoupled, then by continuation in the
   /// coupling (the fallback when Newton from a neighbouring speed fails); true if converged.
   bool restart_decoupled(const Vector<double> &start);
+  /// Coupled stick/slip from `start` by continuation in the continuum layer's tangential penalty
+  /// (from a soft one up to its value); the last fallback. True if converged.
+  bool continue_tangential_penalty(const Vector<double> &start);
 };
 
 PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
@@ -2034,10 +2037,13 @@ NormalContactResult PlanarModel::run()
     //    then with F_T acting on the bodies, by continuation in that coupling if needed
     tangential_on = true;
     const double target = coupling_scale;
+    const Vector<double> normal_state = solution;
     coupling_scale = 0.0;
     ok = newton("stick/slip, decoupled");
     if (ok && target > 0)
       ok = continue_coupling(target);
+    if (!ok && target > 0)
+      coupling_scale = target, ok = continue_tangential_penalty(normal_state);
   }
   finish(ok);
   return result;
@@ -2053,7 +2059,7 @@ bool PlanarModel::continue_coupling(const double target)
     coupling_scale = std::min(target, done_s + ds);
     if (newton(fmt::format("stick/slip, F_T on the bodies x {:.3g}", coupling_scale)))
       done_s = coupling_scale, last = solution, ds = std::min(target, 2 * ds);
-    else if (ds > target / 64)
+    else if (ds > target / (continuum() ? 8 : 64)) // the continuum has the eps_T continuation to fall back on
       solution = last, ds *= 0.5;
     else
       ok = false;
@@ -2073,8 +2079,49 @@ bool PlanarModel::restart_decoupled(const Vector<double> &start)
   solution = start, coupling_scale = 0.0;
   if (opts.verbose)
     std::cerr << fmt::format("  [v_r = {:.5g} m/s] restart from the decoupled problem\n", v_r_now);
-  const bool ok = newton("stick/slip, decoupled") && continue_coupling(target);
+  bool ok = newton("stick/slip, decoupled") && continue_coupling(target);
   coupling_scale = target;
+  if (!ok)
+    ok = continue_tangential_penalty(start);
+  return ok;
+}
+
+bool PlanarModel::continue_tangential_penalty(const Vector<double> &start)
+{
+  // The continuum layer's tangential penalty eps_T is a numerical parameter (F_motor converges as
+  // eps_T grows, see the tests); the coupled problem is much better conditioned for a soft one.
+  // Solve there (decoupled, then coupled) and raise eps_T to its value from converged states,
+  // rescaling g = F_T / eps_T with it.
+  if (!continuum() || !tangential_on || coupling_scale == 0)
+    return false;
+  const double k_target = k_t, target = coupling_scale;
+  auto set_k = [&](double k) { k_t = k, w_g = k * scene.motor.wavelength_m / nodes.size(); };
+  auto set_penalty = [&](double k) { // and rescale the current g to the same F_T
+    for (std::size_t j = 0; j < nodes.size(); ++j)
+      solution(i_g0 + j) *= k_t / k;
+    set_k(k);
+  };
+  solution = start; // its g belong to the target penalty
+  set_penalty(k_target / 16);
+  coupling_scale = 0.0;
+  if (opts.verbose)
+    std::cerr << fmt::format("  [v_r = {:.5g} m/s] continuation in eps_T from 1/16 of its value\n", v_r_now);
+  bool ok = newton("stick/slip, soft eps_T, decoupled") && continue_coupling(target);
+  coupling_scale = target;
+  double growth = 2.0, k_last = k_t;
+  Vector<double> last = solution;
+  while (ok && k_t < k_target)
+  {
+    set_penalty(std::min(k_target, k_t * growth));
+    if (newton(fmt::format("stick/slip, eps_T x {:.3g}", k_t / k_target)))
+      last = solution, k_last = k_t, growth = std::min(2.0, growth * growth);
+    else if (growth > 1.05)
+      set_k(k_last), solution = last, growth = std::sqrt(growth);
+    else
+      ok = false;
+  }
+  if (!ok) // leave the target penalty in place (the caller restores its own state)
+    set_penalty(k_target);
   return ok;
 }
 
