@@ -702,10 +702,11 @@ private:
       Table t({"degree", "cells_per_wavelength", "dofs", "wall_time_s", "alpha", "error_alpha", "error_c",
                "wall_time_tangential_s", "motor_force_n", "error_motor_force"});
       json pts = json::array(), fpts = json::array();
+      auto alpha_error = [&](const Run &r) { return std::abs(r.alpha - ref.alpha) / ref.alpha; };
       auto force_error = [&](const Run &r) { return std::abs(r.motor_force - ref.motor_force) / std::abs(ref.motor_force); };
       for (const auto &r : runs)
       {
-        const double ea = std::abs(r.alpha - ref.alpha) / ref.alpha, ec = std::abs(r.c - ref.c) / std::abs(ref.c);
+        const double ea = alpha_error(r), ec = std::abs(r.c - ref.c) / std::abs(ref.c);
         t.add({double(r.degree), double(r.cells), r.dofs, r.time, r.alpha, ea, ec, r.time_tangential, r.motor_force, force_error(r)});
         pts.push_back({{"resolution", fmt::format("p{}-h{}", r.degree, r.cells)}, {"degree", r.degree}, {"cells_per_wavelength", r.cells},
                        {"dofs", r.dofs}, {"error", num(&r == &ref ? NAN : ea)}, {"wall_time_s", r.time}, {"converged", r.ok}});
@@ -722,7 +723,7 @@ private:
         for (const auto &r : runs)
           if (r.degree == p && &r != &ref)
           {
-            const double e = std::abs(r.alpha - ref.alpha) / ref.alpha;
+            const double e = alpha_error(r);
             if (e <= 1e-13)
               continue;
             const double x = std::log(r.cells), y = std::log(e);
@@ -734,7 +735,7 @@ private:
       auto cheapest = [&](double tol) {
         const Run *best = nullptr;
         for (const auto &r : runs)
-          if (&r != &ref && std::abs(r.alpha - ref.alpha) / ref.alpha <= tol && (!best || r.time < best->time))
+          if (&r != &ref && alpha_error(r) <= tol && (!best || r.time < best->time))
             best = &r;
         return best ? json{{"degree", best->degree}, {"cells_per_wavelength", best->cells}, {"wall_time_s", best->time}} : json(nullptr);
       };
@@ -749,7 +750,7 @@ private:
         Table d({"wall_time_s", "error_alpha", "dofs", "wall_time_tangential_s", "error_motor_force"});
         for (const auto &r : runs)
           if (r.degree == p && &r != &ref)
-            d.add({r.time, std::max(std::abs(r.alpha - ref.alpha) / ref.alpha, 1e-16), r.dofs, r.time_tangential,
+            d.add({r.time, std::max(alpha_error(r), 1e-16), r.dofs, r.time_tangential,
                    std::isfinite(r.motor_force) ? std::max(force_error(r), 1e-16) : NAN});
         by_degree.push_back(d);
       }

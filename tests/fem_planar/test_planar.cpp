@@ -625,6 +625,15 @@ BOOST_AUTO_TEST_CASE(stall_is_full_slip_and_equilibrium)
   }
 }
 
+namespace
+{
+/// The stator's relative power imbalance: excitation against the power through the contact.
+double stator_imbalance(const usm::fem::PowerBalance &p)
+{
+  return std::abs(p.excitation - p.stator_to_layer_normal - p.stator_to_layer_tangential) / p.excitation;
+}
+} // namespace
+
 // Power balance (lab frame, one wavelength) of an operating point with stick/slip and F_T fed
 // back: the excitation's power leaves the (lossless) stator through the contact, and the point
 // layer turns what it receives into dashpot and friction losses, the elastic energy it carries out
@@ -644,8 +653,7 @@ BOOST_AUTO_TEST_CASE(power_balance_of_an_operating_point)
       const auto r = usm::fem::solve_normal_contact(scene_from(j), quiet_tangential());
       BOOST_REQUIRE(r.converged);
       const auto &p = r.power;
-      const double to_layer = p.stator_to_layer_normal + p.stator_to_layer_tangential;
-      stator_err.push_back(std::abs(p.excitation - to_layer) / p.excitation);
+      stator_err.push_back(stator_imbalance(p));
       const double losses = p.friction + p.tangential_damping + p.tangential_relaxation;
       layer_err.push_back(std::abs(p.stator_to_layer_tangential - p.output - losses) / p.excitation);
       BOOST_TEST_MESSAGE(excitation << ", " << cells << " cells: excitation " << p.excitation << " W, to the layer "
@@ -693,7 +701,7 @@ BOOST_AUTO_TEST_CASE(stator_power_balance_for_continuum_layer_and_flexible_rotor
       const auto r = usm::fem::solve_normal_contact(scene_from(j), quiet_tangential());
       BOOST_REQUIRE(r.converged);
       const auto &p = r.power;
-      err.push_back(std::abs(p.excitation - p.stator_to_layer_normal - p.stator_to_layer_tangential) / p.excitation);
+      err.push_back(stator_imbalance(p));
       BOOST_TEST_MESSAGE(variant << ", " << cells << " cells: excitation " << p.excitation << " W = " << p.stator_to_layer_normal
                                  << " (F_N) + " << p.stator_to_layer_tangential << " (F_T) W, rel. imbalance " << err.back());
       BOOST_TEST(p.excitation > 0);
@@ -767,7 +775,8 @@ BOOST_AUTO_TEST_CASE(continuum_layer_stick_slip_with_feedback)
     BOOST_TEST(std::abs(t.stator_reaction_n - t.tangential_force_integral_n) < 1e-7 * std::abs(t.tangential_force_integral_n));
     BOOST_TEST(std::abs(t.nodal_force_integral_n - t.tangential_force_integral_n) < 0.1 * std::abs(t.tangential_force_integral_n));
     const auto &p = r.power; // the stator's balance, to the discretisation error of 64 cells
-    BOOST_TEST(std::abs(p.excitation - p.stator_to_layer_normal - p.stator_to_layer_tangential) < 1e-2 * p.excitation);
+    BOOST_TEST(p.excitation > 0);
+    BOOST_TEST(stator_imbalance(p) < 1e-2);
     for (std::size_t k = 1; k < t.transition_points_m.size(); ++k)
       BOOST_TEST(t.transition_points_m[k] <= t.transition_points_m[k - 1] + 1e-12);
     if (v_r != 0)

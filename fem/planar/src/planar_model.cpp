@@ -144,6 +144,16 @@ double dpoly(const std::vector<double> &c, double t)
   return v;
 }
 
+/// The MPI processes and this one's rank (a library user that never initialised MPI runs as one).
+unsigned int n_processes()
+{
+  return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) : 1;
+}
+unsigned int process_rank()
+{
+  return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) : 0;
+}
+
 /// Sparse direct solve of the Jacobian: UMFPACK in one process; under mpirun each process holds
 /// its part of the Jacobian (the bulk cells and contact pairs it assembled, see PlanarModel::
 /// assemble), the parts are added into a PETSc MPI matrix (rows in contiguous blocks, PETSc sends
@@ -152,9 +162,9 @@ double dpoly(const std::vector<double> &c, double t)
 class DirectSolver
 {
 public:
-  DirectSolver() // a library user that never initialised MPI solves in one process
-    : n_proc(Utilities::MPI::job_supports_mpi() ? Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) : 1)
-    , rank(Utilities::MPI::job_supports_mpi() ? Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) : 0)
+  DirectSolver()
+    : n_proc(n_processes())
+    , rank(process_rank())
   {}
   void factorize(const SparseMatrix<double> &J)
   {
@@ -333,6 +343,10 @@ private:
   bool   tangential_on = false;  ///< false: g = 0 (the normal problem alone)
   double coupling_scale = 1.0;   ///< F_T on the bodies (0: the paper's decoupling, eq. 36 without F_T')
   double k_t = 0, d_t = 0, mu = 0, w_g = 0;
+  void   set_slip_penalty(double k) // and the slip rows' weight, in force units: k_t g times the
+  {                                 // node spacing compares with p lambda
+    k_t = k, w_g = k * scene.motor.wavelength_m / nodes.size();
+  }
   double v_r_now = 0, v_d_now = 0, v_w_now = 0; ///< current rotor, layer and wave speeds (continuation)
   std::optional<double> fixed_moment;            ///< resonance: M^ held fixed, the frequency varies
   struct NodeState
@@ -1144,8 +1158,7 @@ void PlanarModel::setup_system()
     make_interface_nodes();
     i_g0 = n_total;
     n_total += nodes.size();
-    // slip rows in force units: k_t g times the node spacing compares with p lambda
-    w_g = k_t * scene.motor.wavelength_m / nodes.size();
+    set_slip_penalty(k_t);
   }
 
   DynamicSparsityPattern dsp(n_total);
@@ -1292,8 +1305,7 @@ void PlanarModel::assemble(const bool with_jacobian)
   // processes and the Jacobian parts are summed by the solver. The remaining terms (the viscous
   // operator, the extra rows, the interface nodes, the amplitude row) are cheap and computed by
   // every process (the node states are needed everywhere); only the first adds their Jacobian.
-  const unsigned int n_proc = Utilities::MPI::job_supports_mpi() ? Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) : 1;
-  const unsigned int rank   = Utilities::MPI::job_supports_mpi() ? Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) : 0;
+  const unsigned int n_proc = n_processes(), rank = process_rank();
   auto mine = [&](std::size_t i, std::size_t count) { return i * n_proc / count == rank; };
   jacobian_here = with_jacobian && rank == 0;
 
@@ -1446,11 +1458,8 @@ void PlanarModel::assemble(const bool with_jacobian)
     }
   }
   if (n_proc > 1)
-  {
-    const Vector<double> part = residual;
-    Utilities::MPI::sum(ArrayView<const double>(part.begin(), part.size()), MPI_COMM_WORLD,
-                        ArrayView<double>(residual.begin(), residual.size()));
-  }
+    Utilities::MPI::sum(ArrayView<const double>(residual.begin(), residual.size()), MPI_COMM_WORLD,
+                        ArrayView<double>(residual.begin(), residual.size())); // in place
 
   if (have_viscous && damping_scale > 0) // Kelvin-Voigt layer, linear in U
   {
@@ -2095,11 +2104,10 @@ bool PlanarModel::continue_tangential_penalty(const Vector<double> &start)
   if (!continuum() || !tangential_on || coupling_scale == 0)
     return false;
   const double k_target = k_t, target = coupling_scale;
-  auto set_k = [&](double k) { k_t = k, w_g = k * scene.motor.wavelength_m / nodes.size(); };
   auto set_penalty = [&](double k) { // and rescale the current g to the same F_T
     for (std::size_t j = 0; j < nodes.size(); ++j)
       solution(i_g0 + j) *= k_t / k;
-    set_k(k);
+    set_slip_penalty(k);
   };
   solution = start; // its g belong to the target penalty
   set_penalty(k_target / 16);
@@ -2116,12 +2124,12 @@ bool PlanarModel::continue_tangential_penalty(const Vector<double> &start)
     if (newton(fmt::format("stick/slip, eps_T x {:.3g}", k_t / k_target)))
       last = solution, k_last = k_t, growth = std::min(2.0, growth * growth);
     else if (growth > 1.05)
-      set_k(k_last), solution = last, growth = std::sqrt(growth);
+      set_slip_penalty(k_last), solution = last, growth = std::sqrt(growth);
     else
       ok = false;
   }
   if (!ok) // leave the target penalty in place (the caller restores its own state)
-    set_penalty(k_target);
+    set_slip_penalty(k_target);
   return ok;
 }
 
