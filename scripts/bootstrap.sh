@@ -3,6 +3,8 @@
 #   bootstrap.sh report   runs the reference validation (usm-compare) and writes out/report/
 #   bootstrap.sh test     runs the test suite (ctest: unit, fem and regression labels)
 #   bootstrap.sh build    only sets up and builds
+# USM_BUILD_DIR (default build) and USM_REPORT_DIR (default out/report) move the two folders; the
+# test suite runs "bootstrap.sh report" itself with its own build folder (test readme_main_command).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-report}
@@ -24,7 +26,7 @@ cmake --build "$build" -j2
 case "$mode" in
   build) ;;
   report)
-    "$build"/comparisons/usm-compare comparisons/scenes/reference.json --out out/report ;;
+    "$build"/bin/usm-compare comparisons/scenes/reference.json --out "${USM_REPORT_DIR:-out/report}" ;;
   test)
     cd "$build" && ctest --output-on-failure -j2 --timeout 1200 ;;
   *) echo "usage: $0 [report|test|build]" >&2; exit 2 ;;

@@ -1,11 +1,36 @@
 #include <usm/cli.hpp>
+#include <usm/exit_status.hpp>
 
 #include <CLI/CLI.hpp>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <iostream>
 
 namespace usm
 {
+bool parse_arguments(CLI::App &app, const int argc, char **argv, int &exit_code)
+{
+  try
+  {
+    app.parse(argc, argv);
+    return true;
+  }
+  catch (const CLI::ParseError &e)
+  {
+    if (e.get_exit_code() == 0) // --help
+    {
+      exit_code = app.exit(e);
+      return false;
+    }
+    // contracts: every command-line error is bad input (1), with a one-line reason
+    std::cerr << app.get_name() << ": " << e.what() << " (see --help)\n";
+    exit_code = exit_bad_input;
+    return false;
+  }
+}
+
 bool parse_command_line(int argc, char **argv, const std::string &program, const std::string &about,
                         const bool several_scenes, CommandLine &cl, int &exit_code)
 {
@@ -22,15 +47,8 @@ bool parse_command_line(int argc, char **argv, const std::string &program, const
   app.add_option("--out", cl.out_dir, "output folder (default: out/<scene name>)");
   app.add_option("--study", cl.study, "run only this study of the scene");
   app.add_flag("--quiet", cl.quiet, "no progress on stderr");
-  try
-  {
-    app.parse(argc, argv);
-  }
-  catch (const CLI::ParseError &e)
-  {
-    exit_code = app.exit(e);
+  if (!parse_arguments(app, argc, argv, exit_code))
     return false;
-  }
   for (const auto &s : sets)
     cl.overrides.push_back(parse_override(s));
   return true;
@@ -42,6 +60,14 @@ Scene load_scene(const CommandLine &cl, const std::string &file)
   if (!cl.study.empty())
     restrict_to_study(scene, cl.study);
   return scene;
+}
+
+void require_study_run_by(const CommandLine &cl, const Scene &scene, const std::string &program,
+                          const std::vector<std::string> &runs)
+{
+  if (!cl.study.empty() && std::find(runs.begin(), runs.end(), cl.study) == runs.end())
+    throw InputError(fmt::format("{}: --study {}: {} does not compute this study (it computes: {})",
+                                 scene.source_file, cl.study, program, fmt::join(runs, ", ")));
 }
 
 std::string output_directory(const CommandLine &cl, const Scene &scene)

@@ -1,3 +1,5 @@
+#include <usm/exit_status.hpp>
+#include <usm/process.hpp>
 #include <usm/results.hpp>
 
 #include <sys/resource.h>
@@ -9,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -30,24 +33,71 @@ double peak_memory_mib()
   return usage.ru_maxrss / 1024.0; // Linux: kilobytes
 }
 
+namespace
+{
+/// Files written by this process, in order, so that a failed study can take back its own.
+std::vector<std::string> &written_files()
+{
+  static std::vector<std::string> files;
+  return files;
+}
+} // namespace
+
 void write_atomically(const std::string &path, const std::string &content)
 {
   if (!writer)
     return;
   const fs::path target(path);
+  std::error_code ec;
   if (target.has_parent_path())
-    fs::create_directories(target.parent_path());
+  {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec)
+      throw IOError(fmt::format("cannot create folder {}: {}", target.parent_path().string(), ec.message()));
+  }
   const fs::path tmp = target.string() + fmt::format(".tmp{}", ::getpid());
+  bool ok = false;
   {
     std::ofstream out(tmp, std::ios::binary);
-    if (!out)
-      throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-    out << content;
-    out.flush();
-    if (!out)
-      throw std::runtime_error(fmt::format("error writing {}", tmp.string()));
+    if (out)
+    {
+      out << content;
+      out.flush();
+      ok = static_cast<bool>(out);
+    }
   }
-  fs::rename(tmp, target);
+  if (ok)
+  {
+    fs::rename(tmp, target, ec);
+    ok = !ec;
+  }
+  if (!ok)
+  {
+    fs::remove(tmp, ec); // no debris: a failed write leaves neither the temporary nor a partial file
+    throw IOError(fmt::format("cannot write {}", target.string()));
+  }
+  written_files().push_back(target.string());
+}
+
+std::size_t output_mark() { return written_files().size(); }
+
+void discard_outputs_since(const std::size_t mark)
+{
+  auto &files = written_files();
+  std::error_code ec;
+  for (std::size_t i = mark; i < files.size(); ++i)
+    fs::remove(files[i], ec);
+  if (mark < files.size())
+    files.resize(mark);
+}
+
+void remove_stale_results(const std::string &out_dir, const std::vector<std::string> &names)
+{
+  if (!writer)
+    return;
+  std::error_code ec;
+  for (const auto &n : names)
+    fs::remove(fs::path(out_dir) / n, ec);
 }
 
 void Table::add(std::vector<double> row)
@@ -89,11 +139,30 @@ void write_json(const std::string &path, const nlohmann::json &value)
   write_atomically(path, value.dump(2) + "\n");
 }
 
+namespace
+{
+/// A gnuplot single-quoted string: '' stands for a quote, and no line break can end the command.
+std::string gnuplot_quoted(const std::string &text)
+{
+  std::string q = "'";
+  for (const char ch : text)
+  {
+    if (ch == '\'')
+      q += "''";
+    else if (ch == '\n' || ch == '\r' || ch == '\0')
+      q += ' ';
+    else
+      q += ch;
+  }
+  return q + "'";
+}
+} // namespace
+
 bool write_plot(const std::string &png_path, const Plot &plot)
 {
   if (!writer)
     return false;
-  static const bool have_gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  static const bool have_gnuplot = executable_exists("gnuplot");
   if (!have_gnuplot)
   {
     static bool warned = false;
@@ -102,34 +171,38 @@ bool write_plot(const std::string &png_path, const Plot &plot)
     warned = true;
     return false;
   }
-  const fs::path png(png_path);
-  const std::string stem = png.parent_path() / png.stem();
+  // Data, script and the PNG being drawn live in a private scratch folder with fixed names: no
+  // output path or scene text reaches gnuplot's command language, and a killed run leaves nothing
+  // half-made in the output folder. gnuplot is started with an argument vector, never a shell.
+  const ScratchDirectory scratch;
+  const std::string      dir = scratch.path();
   std::string script = fmt::format(
-    "set terminal pngcairo size 900,600 noenhanced font 'sans,11'\nset output '{}.tmp.png'\n"
-    "set title '{}'\nset xlabel '{}'\nset ylabel '{}'\nset grid\nset key outside right\n{}\nplot ",
-    stem, plot.title, plot.x_label, plot.y_label, plot.extra);
+    "set terminal pngcairo size 900,600 noenhanced font 'sans,11'\nset output {}\n"
+    "set title {}\nset xlabel {}\nset ylabel {}\nset grid\nset key outside right\n{}\nplot ",
+    gnuplot_quoted(dir + "/plot.png"), gnuplot_quoted(plot.title), gnuplot_quoted(plot.x_label),
+    gnuplot_quoted(plot.y_label), plot.extra);
   for (std::size_t i = 0; i < plot.curves.size(); ++i)
   {
     const Curve &c = plot.curves[i];
-    const std::string data = fmt::format("{}.curve{}.dat", stem, i);
+    const std::string data = fmt::format("{}/curve{}.dat", dir, i);
     std::string body = fmt::format("# {} {}\n", c.x, c.y);
     const auto xs = c.table->column(c.x), ys = c.table->column(c.y);
     for (std::size_t j = 0; j < xs.size(); ++j)
       body += std::isfinite(ys[j]) ? fmt::format("{:.10g} {:.10g}\n", xs[j] * c.x_scale, ys[j] * c.y_scale)
                                    : std::string("\n");
-    write_atomically(data, body);
-    script += fmt::format("{}'{}' using 1:2 with {} lw 2 title '{}'", i ? ", " : "", data, c.style, c.title);
+    std::ofstream(data) << body;
+    script += fmt::format("{}{} using 1:2 with {} lw 2 title {}", i ? ", " : "", gnuplot_quoted(data), c.style,
+                          gnuplot_quoted(c.title));
   }
   script += "\n";
-  const std::string script_path = stem + ".gp";
-  write_atomically(script_path, script);
-  const int rc = std::system(fmt::format("gnuplot '{}' 2>/dev/null", script_path).c_str());
-  if (rc != 0 || !fs::exists(stem + ".tmp.png"))
+  const std::string script_path = dir + "/plot.gp";
+  std::ofstream(script_path) << script;
+  if (run_process({"gnuplot", script_path}) != 0 || !fs::exists(dir + "/plot.png"))
     return false;
-  fs::rename(stem + ".tmp.png", png_path);
-  for (std::size_t i = 0; i < plot.curves.size(); ++i)
-    fs::remove(fmt::format("{}.curve{}.dat", stem, i));
-  fs::remove(script_path);
+  std::ifstream png(dir + "/plot.png", std::ios::binary);
+  std::stringstream bytes;
+  bytes << png.rdbuf();
+  write_atomically(png_path, bytes.str());
   return true;
 }
 

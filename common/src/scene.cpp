@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -46,6 +48,9 @@ public:
       return *fallback;
     if (!v->is_number_integer())
       fail(path, "expected an integer, got " + std::string(v->type_name()));
+    // an unsigned value beyond long long would wrap: compare as written
+    if (v->is_number_unsigned() && v->get<unsigned long long>() > static_cast<unsigned long long>(hi))
+      fail(path, fmt::format("value {} out of range [{}, {}]", v->dump(), lo, hi));
     const auto x = v->get<long long>();
     if (x < lo || x > hi)
       fail(path, fmt::format("value {} out of range [{}, {}]", x, lo, hi));
@@ -116,7 +121,9 @@ public:
     std::vector<int> out;
     for (const auto &e : *v)
     {
-      if (!e.is_number_integer() || e.get<long long>() < lo || e.get<long long>() > hi)
+      if (!e.is_number_integer() ||
+          (e.is_number_unsigned() && e.get<unsigned long long>() > static_cast<unsigned long long>(hi)) ||
+          e.get<long long>() < lo || e.get<long long>() > hi)
         fail(path, fmt::format("entries must be integers in [{}, {}]", lo, hi));
       out.push_back(e.get<int>());
     }
@@ -188,16 +195,125 @@ private:
   std::set<std::string> read_;
 };
 
-json parse_value(const std::string &text)
+/// Builds the scene's JSON like json::parse, and also rejects duplicate keys (json::parse keeps the
+/// last one silently) and names the key being read when the text is not valid (e.g. 1e400).
+class StrictJson : public nlohmann::json_sax<json>
 {
-  try
+public:
+  json        root;
+  std::string error;             ///< empty: parsed
+  bool        duplicate = false; ///< the error is a duplicate key (valid JSON syntax, but ambiguous)
+
+  bool null() override { return add(nullptr); }
+  bool boolean(bool v) override { return add(v); }
+  bool number_integer(number_integer_t v) override { return add(v); }
+  bool number_unsigned(number_unsigned_t v) override { return add(v); }
+  bool number_float(number_float_t v, const string_t &) override { return add(v); }
+  bool string(string_t &v) override { return add(v); }
+  bool binary(binary_t &v) override { return add(json::binary(v)); }
+  bool start_object(std::size_t) override { return open(json::object()); }
+  bool start_array(std::size_t) override { return open(json::array()); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t &k) override
   {
-    return json::parse(text);
+    Level &l = levels_.back();
+    if (!l.keys.insert(k).second)
+    {
+      l.key = k;
+      error = fmt::format("key '{}': given twice (duplicate keys are ambiguous)", path());
+      duplicate = true;
+      return false;
+    }
+    l.key = k;
+    return true;
   }
-  catch (const json::parse_error &)
+  bool parse_error(std::size_t, const std::string &, const nlohmann::detail::exception &ex) override
   {
-    return json(text); // a bare word is a string
+    std::string what = ex.what();
+    if (const auto b = what.find("] "); what.rfind("[json.exception", 0) == 0 && b != std::string::npos)
+      what = what.substr(b + 2);
+    const std::string where = path();
+    error = where.empty() ? what : fmt::format("key '{}': {}", where, what);
+    return false;
   }
+
+private:
+  struct Level
+  {
+    json                 *node;
+    std::set<std::string> keys;
+    std::string           key;     ///< current key (objects)
+    std::size_t           index = 0; ///< next index (arrays)
+  };
+  std::vector<Level> levels_;
+
+  std::string path() const
+  {
+    std::string p;
+    for (const Level &l : levels_)
+    {
+      if (l.node->is_object() && !l.key.empty())
+        p += (p.empty() ? "" : ".") + l.key;
+      else if (l.node->is_array())
+        p += fmt::format("[{}]", l.index);
+    }
+    return p;
+  }
+  json *place(json v)
+  {
+    if (levels_.empty())
+    {
+      root = std::move(v);
+      return &root;
+    }
+    Level &l = levels_.back();
+    if (l.node->is_object())
+      return &((*l.node)[l.key] = std::move(v));
+    l.node->push_back(std::move(v));
+    ++l.index;
+    return &l.node->back();
+  }
+  bool add(json v)
+  {
+    place(std::move(v));
+    return true;
+  }
+  bool open(json container)
+  {
+    levels_.push_back({place(std::move(container)), {}, {}, 0});
+    return true;
+  }
+  bool close()
+  {
+    levels_.pop_back();
+    return true;
+  }
+};
+
+/// Parses JSON text strictly (StrictJson) into `out`; returns the reason where it is not valid.
+std::optional<std::string> parse_strict(const std::string &text, json &out)
+{
+  StrictJson sax;
+  if (!json::sax_parse(text, &sax) || !sax.error.empty())
+    return sax.duplicate ? sax.error : "not valid JSON: " + (sax.error.empty() ? std::string("parse error") : sax.error);
+  out = std::move(sax.root);
+  return std::nullopt;
+}
+
+/// The value of --set KEY=VALUE: JSON where it parses as JSON, else a bare word (a string).
+json parse_value(const std::string &file, const Override &o)
+{
+  const std::string &text = o.value;
+  json value;
+  const auto error = parse_strict(text, value);
+  if (!error)
+    return value;
+  // a number that JSON cannot hold (1e400) or broken JSON is an error, not a string
+  const char first = text.empty() ? ' ' : text[0];
+  if (std::isdigit(static_cast<unsigned char>(first)) || std::string("-+.{[\"").find(first) != std::string::npos)
+    throw SceneError(fmt::format("{}: key '{}' (set by --set): value '{}' is not valid: {}", file, o.path, text, *error));
+  return json(text); // a bare word is a string
 }
 
 StudySettings read_studies(Reader &r)
@@ -271,6 +387,18 @@ Scene build(Reader &r, const std::string &file)
   Scene sc;
   sc.source_file = file;
   sc.name        = r.string("name");
+  // the name becomes a folder under --out (out/<name>, usm-compare's per-scene folders): a plain
+  // file name, so that a scene from somebody else cannot write outside the output folder
+  {
+    const bool plain = sc.name.size() <= 100 && std::isalnum(static_cast<unsigned char>(sc.name[0])) &&
+                       std::all_of(sc.name.begin(), sc.name.end(), [](const char ch) {
+                         return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+                       });
+    if (!plain)
+      r.fail("name", fmt::format("'{}' is not a plain name: use letters, digits, '_', '-' and '.' (it names the "
+                                 "output folder), starting with a letter or digit, at most 100 characters",
+                                 sc.name));
+  }
 
   MotorData &m = sc.motor;
   const double big = 1e30;
@@ -408,14 +536,8 @@ Override parse_override(const std::string &assignment)
 Scene parse_scene(const std::string &text, const std::string &file, const std::vector<Override> &overrides)
 {
   json root;
-  try
-  {
-    root = json::parse(text);
-  }
-  catch (const json::parse_error &e)
-  {
-    throw SceneError(fmt::format("{}: not valid JSON: {}", file, e.what()));
-  }
+  if (const auto error = parse_strict(text, root))
+    throw SceneError(fmt::format("{}: {}", file, *error));
   if (!root.is_object())
     throw SceneError(fmt::format("{}: the scene must be a JSON object", file));
 
@@ -436,7 +558,13 @@ Scene parse_scene(const std::string &text, const std::string &file, const std::v
       if (!node->is_object())
         throw SceneError(fmt::format("{}: --set {}: '{}' is not an object", file, o.path, parts[i]));
     }
-    (*node)[parts.back()] = parse_value(o.value);
+    json value = parse_value(file, o);
+    // replacing a whole section by a value would only show up later as a "missing key" below it
+    if (node->contains(parts.back()) && (*node)[parts.back()].is_object() && !value.is_object())
+      throw SceneError(fmt::format("{}: key '{}' (set by --set): '{}' is a section; set one of its keys "
+                                   "(e.g. --set {}.<key>=...)",
+                                   file, o.path, o.path, o.path));
+    (*node)[parts.back()] = std::move(value);
     overridden.insert(o.path);
   }
 

@@ -128,11 +128,13 @@ json point_json(const ReducedPoint &p)
 #ifdef USM_HAVE_FEM_PLANAR
 json fem_normal_json(const fem::NormalContactResult &r)
 {
-  return json{{"converged", r.converged},   {"failure", r.failure},         {"b_m", r.b_m},
-              {"c_m", r.c_m},               {"alpha", r.alpha},             {"stator_amplitude_m", r.stator_amplitude_m},
-              {"stator_peak_m", r.stator_peak_m}, {"rotor_mean_m", r.rotor_mean_m},
-              {"moment_amplitude_n", r.moment_amplitude_n}, {"iterations", r.iterations},
-              {"n_dofs", r.n_dofs},         {"wall_time_s", r.wall_time_s}, {"w_s_at_c_m", r.w_s_at_c_m}};
+  // a value that was not computed is absent (null), never a zero that looks like a result
+  auto value = [&](double v) { return r.converged ? num(v) : json(nullptr); };
+  return json{{"converged", r.converged},   {"failure", r.failure},         {"b_m", value(r.b_m)},
+              {"c_m", value(r.c_m)},        {"alpha", value(r.alpha)},      {"stator_amplitude_m", value(r.stator_amplitude_m)},
+              {"stator_peak_m", value(r.stator_peak_m)}, {"rotor_mean_m", value(r.rotor_mean_m)},
+              {"moment_amplitude_n", value(r.moment_amplitude_n)}, {"iterations", r.iterations},
+              {"n_dofs", r.n_dofs},         {"wall_time_s", r.wall_time_s}, {"w_s_at_c_m", value(r.w_s_at_c_m)}};
 }
 
 fem::NormalContactResult fem_normal(const Scene &scene, const std::string &vtu = "")
@@ -140,7 +142,9 @@ fem::NormalContactResult fem_normal(const Scene &scene, const std::string &vtu =
   fem::SolveOptions o;
   o.vtu_file = vtu;
   o.verbose  = false;
-  return fem::solve_normal_contact(scene, o);
+  fem::NormalContactResult r = fem::solve_normal_contact(scene, o);
+  fem::check_admissibility(scene, r);
+  return r;
 }
 #endif
 
@@ -220,7 +224,7 @@ private:
       say("FE modal analyses (periodic cell, axisymmetric)");
       try
       {
-        f["modal"] = fem::run_modal_study(scene_, o_.out_dir + "/fem_modal");
+        f["modal"] = fem::run_modal_study(scene_, o_.out_dir + "/fem_modal", o_.show_progress);
       }
       catch (const std::exception &e)
       {
@@ -255,7 +259,8 @@ private:
       say(fmt::format("FE planar model: speed-force curve ({} points, stick/slip)", points));
       fem::SolveOptions o;
       o.verbose = false;
-      const auto sf = fem::solve_speed_force(scene_, points, beyond, o);
+      auto sf = fem::solve_speed_force(scene_, points, beyond, o);
+      fem::check_admissibility(scene_, sf);
       json s{{"converged", sf.converged}, {"solves", sf.solves}, {"wall_time_s", sf.wall_time_s},
              {"tangential_coupling", scene_.fem->tangential_coupling}};
       if (sf.converged)

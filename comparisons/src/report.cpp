@@ -33,6 +33,25 @@ std::string image(const std::string &dir, const std::string &file, const std::st
   return fmt::format("![{}]({})\n\n", caption, file);
 }
 
+/// "—" in a table means "not computed": list every study section of every model that failed, with its reason.
+std::string not_computed(const json &r)
+{
+  std::string md;
+  if (!r.contains("models"))
+    return md;
+  for (const auto &[model, m] : r["models"].items())
+    for (const auto &[study, section] : m.items())
+      if (section.is_object() && section.contains("converged") && section["converged"].is_boolean() &&
+          !section["converged"].get<bool>())
+      {
+        std::string why = section.value("failure", std::string());
+        if (why.empty())
+          why = section.value("error", std::string("no reason recorded"));
+        md += fmt::format("- {} `{}`: not computed (—): {}\n", model, study, why);
+      }
+  return md.empty() ? md : "Values shown as — were not computed:\n\n" + md + "\n";
+}
+
 std::string scene_section(const json &r, const std::string &top)
 {
   const std::string name = r["scene"];
@@ -53,6 +72,7 @@ std::string scene_section(const json &r, const std::string &top)
                       pct(row["fem_vs_reduced"]), v, row["note"].get<std::string>());
   }
   md += "\nVerdicts: agrees < 2 %, close < 10 %, differs otherwise. Paper values are Table 1, Sec. 4 and App. B.\n\n";
+  md += not_computed(r);
   const std::string red = name + "/reduced/";
   md += image(top, name + "/normal_force_overlay.png", "F_N overlay");
   md += image(top, name + "/speed_force_overlay.png", "speed-force overlay (reduced vs FE)");

@@ -3,8 +3,10 @@
 //   usm-compare comparisons/scenes/reference.json --out out/report
 //
 // Output: report.md and summary.json in the output folder, one subfolder per scene with each
-// model's files. Exit status 0 when every model run converged, 2 otherwise, 1 on bad input.
+// model's files. Exit status (contracts.md): 0 every model run converged, 1 bad input, 2 a run did
+// not converge or failed its admissibility check, 3 other errors (I/O, memory).
 #include <usm/cli.hpp>
+#include <usm/exit_status.hpp>
 #include <usm/compare/harness.hpp>
 #include <usm/results.hpp>
 
@@ -16,29 +18,38 @@
 
 #include <iostream>
 #include <memory>
+#include <set>
 
 int main(int argc, char **argv)
 {
 #ifdef USM_HAVE_FEM_MODAL
   usm::fem::ParallelEnvironment mpi(argc, argv); // PETSc/SLEPc for the modal analyses
 #endif
-  usm::CommandLine cl;
-  int              code = 0;
-  try
-  {
+  return usm::run_guarded("usm-compare", [&]() -> int {
+    usm::CommandLine cl;
+    int              code = 0;
     if (!usm::parse_command_line(argc, argv, "usm-compare", "Runs the models a scene names and writes the validation report",
                                  true, cl, code))
       return code;
     const std::string out = cl.out_dir.empty() ? "out/report" : cl.out_dir;
     std::vector<usm::Scene> scenes;
+    std::set<std::string>   names;
     for (const auto &f : cl.scene_files)
+    {
       scenes.push_back(usm::load_scene(cl, f)); // all scenes are validated before anything runs
+      // each scene writes into out/<name>: two scenes of one name would overwrite each other
+      if (!names.insert(scenes.back().name).second)
+        throw usm::SceneError(fmt::format("{}: key 'name': '{}' is also the name of an earlier scene on the command line",
+                                          f, scenes.back().name));
+    }
+    usm::remove_stale_results(out, {"summary.json", "report.md"});
     std::vector<nlohmann::json> results;
     bool ok = true;
     for (const auto &s : scenes)
     {
       if (!cl.quiet)
         usm::progress(fmt::format("usm-compare: scene '{}' ({}), studies: {}", s.name, s.source_file, fmt::join(s.studies.names(), ", ")));
+      usm::remove_stale_results(out + "/" + s.name, {"reduced/summary.json"});
       results.push_back(usm::compare::compare_scene(s, {out + "/" + s.name, !cl.quiet}));
       ok = ok && results.back()["converged"].get<bool>();
     }
@@ -48,18 +59,8 @@ int main(int argc, char **argv)
     if (!ok)
     {
       std::cerr << "usm-compare: some model runs did not converge (see " << out << "/report.md)\n";
-      return 2;
+      return usm::exit_not_converged;
     }
-    return 0;
-  }
-  catch (const usm::SceneError &e)
-  {
-    std::cerr << "usm-compare: " << e.what() << "\n";
-    return 1;
-  }
-  catch (const std::exception &e)
-  {
-    std::cerr << "usm-compare: " << e.what() << "\n";
-    return 3;
-  }
+    return usm::exit_success;
+  });
 }

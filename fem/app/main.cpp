@@ -6,7 +6,10 @@
 //           --set models.fem.layer_model=foundation --study normal_contact --out out/fem-ref
 // Under mpirun -np N every rank runs the planar studies and the sparse direct solves are
 // distributed (PETSc, MUMPS); rank 0 writes the results.
+// Exit status (contracts.md): 0 ok, 1 bad input, 2 a study did not converge or failed its
+// admissibility check, 3 other errors (I/O, memory).
 #include <usm/cli.hpp>
+#include <usm/exit_status.hpp>
 #include <usm/fem/planar.hpp>
 #include <usm/results.hpp>
 #ifdef USM_HAVE_FEM_MODAL
@@ -27,23 +30,23 @@ int main(int argc, char **argv)
   // every rank runs the planar studies (their direct solves are distributed by PETSc/MUMPS);
   // rank 0 alone writes files and progress, and runs the modal analyses (serial SLEPc)
   usm::set_writer(rank == 0);
-  int status = 0;
-  try
-  {
-    usm::CommandLine cl;
-    int              exit_code = 0;
-    if (!usm::parse_command_line(argc, argv, "usm-fem",
-                                 "Planar FE model of the stator-rotor contact of traveling-wave "
-                                 "ultrasonic motors (steady state in the wave frame)",
-                                 false, cl, exit_code))
-      status = exit_code;
-    else
-    {
+  int status = usm::run_guarded(
+    "usm-fem",
+    [&]() -> int {
+      usm::CommandLine cl;
+      int              exit_code = 0;
+      if (!usm::parse_command_line(argc, argv, "usm-fem",
+                                   "Planar FE model of the stator-rotor contact of traveling-wave "
+                                   "ultrasonic motors (steady state in the wave frame)",
+                                   false, cl, exit_code))
+        return exit_code;
       const auto t0 = std::chrono::steady_clock::now();
       usm::Scene scene = usm::load_scene(cl, cl.scene_files[0]);
       if (!scene.fem)
-        throw usm::SceneError(scene.source_file + ": the scene has no models.fem section");
+        throw usm::SceneError(scene.source_file + ": key 'models.fem': the scene has no models.fem section");
+      usm::require_study_run_by(cl, scene, "usm-fem", usm::fem::studies_run());
       const std::string out = usm::output_directory(cl, scene);
+      usm::remove_stale_results(out, {"summary.json"});
       if (!cl.quiet)
         usm::progress(fmt::format("usm-fem: scene '{}' -> {}; studies: {}; {} MPI process(es)", scene.name, out,
                                   fmt::join(scene.studies.names(), ", "),
@@ -53,7 +56,7 @@ int main(int argc, char **argv)
       {
 #ifdef USM_HAVE_FEM_MODAL
         if (scene.studies.modal)
-          summary["modal"] = usm::fem::run_modal_study(scene, out);
+          summary["modal"] = usm::fem::run_modal_study(scene, out, !cl.quiet);
 #else
         if (scene.studies.modal)
           summary["not_run"].push_back("modal: usm-fem was built without fem/modal");
@@ -65,14 +68,10 @@ int main(int argc, char **argv)
         if (!cl.quiet)
           usm::progress("usm-fem: wrote " + out + "/summary.json");
       }
-    }
-  }
-  catch (const std::exception &e)
-  {
-    if (rank == 0)
-      std::cerr << "usm-fem: " << e.what() << "\n";
-    status = 1;
-  }
+      return usm::exit_success;
+    },
+    rank == 0);
+  // the contract's status on every rank: the worst one
   status = dealii::Utilities::MPI::max(status, MPI_COMM_WORLD);
   return status;
 }

@@ -1,3 +1,4 @@
+#include <usm/admissibility.hpp>
 #include <usm/reduced/normal_contact.hpp>
 
 #include <fmt/format.h>
@@ -435,6 +436,7 @@ NormalSolution NormalContactModel::newton(Eigen::VectorXd u, const bool amplitud
       NormalSolution s = unpack(u.head(unknowns()), amplitude_mode ? u(n - 1) : moment);
       s.iterations       = it;
       s.residual_history = history;
+      check_admissible(s, amplitude_mode, target);
       return s;
     }
     if (it == max_it)
@@ -546,7 +548,34 @@ NormalSolution NormalContactModel::solve_full_contact(const bool amplitude_mode,
   s.moment_amplitude = M;
   s.frequency_hz = scene_.operating_point.frequency_hz;
   s.rotor_speed_m_s = scene_.operating_point.rotor_speed_m_s;
+  check_admissible(s, amplitude_mode, target);
   return s;
+}
+
+void NormalContactModel::check_admissible(const NormalSolution &s, const bool amplitude_mode, const double target) const
+{
+  // A small residual is not enough at extreme scene values: the target amplitude must be met, the
+  // layer not be compressed through its height and the stator strain stay in linear theory.
+  AdmissibilityCheck check;
+  if (amplitude_mode)
+    check.amplitude(s.stator_amplitude(), target);
+  const double lambda = wavelength(), len = s.full_contact ? lambda : s.b + s.c;
+  const double from = s.full_contact ? -0.5 * lambda : -s.b;
+  const Eigen::VectorXd g = gap_coefficients(s);
+  const int samples = 8 * basis_.harmonics() + 32;
+  Eigen::VectorXd phi;
+  double compression = 0, deflection = 0;
+  for (int i = 0; i <= samples; ++i)
+  {
+    basis_.values(from + len * i / samples, phi);
+    compression = std::max(compression, g.dot(phi));
+    deflection  = std::max(deflection, std::abs(stator(s, -0.5 * lambda + lambda * i / samples)));
+  }
+  check.layer_compression(compression, scene_.motor.layer.height_m);
+  check.bending_strain(deflection, basis_.wave_number(), scene_.motor.stator.height_m);
+  check.finite("moment amplitude", s.moment_amplitude);
+  if (!check.ok()) // as a non-convergence, so that every continuation and retry treats it as one
+    throw NotConverged(check.message("normal contact"), s.residual_history);
 }
 
 NormalSolution NormalContactModel::solve_for_amplitude(const double amplitude, const NormalSolution *guess) const

@@ -105,22 +105,22 @@ public:
       if (show_)
         progress("reduced: " + name);
       const auto ts = Clock::now();
+      const std::size_t mark = output_mark();
       try
       {
         json section = body();
         section["wall_time_s"] = seconds_since(ts);
         summary[name] = section;
       }
-      catch (const NotConverged &e)
-      {
-        ok = false;
-        summary[name] = {{"converged", false}, {"error", e.what()}, {"residual_history", e.residual_history}};
-        progress(fmt::format("reduced: {} FAILED: {}", name, e.what()));
-      }
       catch (const std::exception &e)
       {
+        discard_outputs_since(mark); // a failed study leaves no CSV or PNG that looks like a result
+        if (ends_the_run(e))          // bad input, I/O, memory: not a convergence failure (exit 1 or 3)
+          throw;
         ok = false;
         summary[name] = {{"converged", false}, {"error", e.what()}};
+        if (const auto *nc = dynamic_cast<const NotConverged *>(&e))
+          summary[name]["residual_history"] = nc->residual_history;
         progress(fmt::format("reduced: {} FAILED: {}", name, e.what()));
       }
     };
@@ -131,6 +131,11 @@ public:
       guarded("reference_state", [&] { return reference_section(st.reference_state); });
     if (!st.reference_state)
       summary.erase("reference_state");
+    else if (summary["reference_state"].contains("f_free_hz"))
+      // contracts.md names modal.f_free_hz: the beam's linear frequencies, also under the contract's key
+      summary["modal"] = {{"f_free_hz", summary["reference_state"]["f_free_hz"]},
+                          {"f_full_contact_hz", summary["reference_state"]["f_full_contact_rigid_hz"]},
+                          {"source", "Bernoulli-Euler beam on its foundation (reference_state)"}};
     if (st.normal_contact)
       guarded("normal_contact", [&] { return normal_contact(); });
     if (st.speed_force)
@@ -573,6 +578,12 @@ private:
   std::string speed_source_ = "paper";
 };
 } // namespace
+
+std::vector<std::string> studies_run()
+{
+  return {"normal_contact", "reference_state", "speed_force", "resonance", "alpha_vs_amplitude",
+          "rotor_deformation", "distributions", "speed_force_families", "convergence", "coupling"};
+}
 
 json run_reduced_studies(const Scene &scene, const std::string &out_dir, const bool show_progress)
 {

@@ -1,3 +1,4 @@
+#include <usm/admissibility.hpp>
 #include <usm/reduced/tangential_contact.hpp>
 
 #include <boost/math/tools/roots.hpp>
@@ -155,7 +156,7 @@ TangentialSolution TangentialContactModel::solve() const
   for (int count = 0; x0 > lower; ++count)
   {
     if (count > 10000)
-      throw std::runtime_error("tangential contact: more than 10000 stick/slip subzones; giving up");
+      throw NotConverged("tangential contact: more than 10000 stick/slip subzones; giving up", {});
     // Decide the state just downstream of x0 (eqs. 65, 66 at C; the indicator changes later).
     Zone z{true, 0, x0, lower, stick_profile(x0, u0)};
     const double xp = std::max(lower, x0 - probe);
@@ -187,6 +188,13 @@ TangentialSolution TangentialContactModel::solve() const
   const int nw = normal_.scene().motor.n_waves;
   t.motor_force_eq45 = nw * t.force_integral;
   t.motor_force      = -t.motor_force_eq45;
+  {
+    // |F_T| <= mu F_N pointwise, so |F_motor| <= mu n_w int F_N = mu F_axial (eqs. 43, 45)
+    AdmissibilityCheck check;
+    check.motor_force(t.motor_force, mu_, normal_.scene().motor.axial_force_n);
+    if (!check.ok())
+      throw NotConverged(check.message("tangential contact"), {});
+  }
 
   // <F_T, phi_j> by composite Gauss-Legendre on each subzone (F_T is smooth inside a subzone)
   static const double gx[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274, 0.6178762444026438,

@@ -6,8 +6,17 @@
 #include <string>
 #include <vector>
 
+namespace CLI
+{
+class App;
+}
+
 namespace usm
 {
+/// app.parse with the exit-status contract: --help gives 0, every command-line error a one-line
+/// reason on stderr and status 1 (exit_bad_input). Returns false if the program should exit now.
+bool parse_arguments(CLI::App &app, int argc, char **argv, int &exit_code);
+
 struct CommandLine
 {
   std::vector<std::string> scene_files;
@@ -24,6 +33,11 @@ bool parse_command_line(int argc, char **argv, const std::string &program, const
 
 /// Loads the scene with the command line's overrides and --study restriction.
 Scene load_scene(const CommandLine &cl, const std::string &file);
+
+/// With --study NAME: an InputError (exit 1) unless `program` computes that study (one of `runs`),
+/// so that a study the model does not run never ends in a silent success.
+void require_study_run_by(const CommandLine &cl, const Scene &scene, const std::string &program,
+                          const std::vector<std::string> &runs);
 
 /// Output folder for a scene: --out DIR, or out/<scene name>.
 std::string output_directory(const CommandLine &cl, const Scene &scene);

@@ -10,7 +10,17 @@ namespace usm
 {
 /// Writes `content` to `path` through a temporary file and a rename, so that an interrupted run
 /// never leaves a half-written file. Creates missing parent directories.
+/// On failure the temporary is removed and an IOError names the file.
 void write_atomically(const std::string &path, const std::string &content);
+
+/// Every file write_atomically wrote is recorded: output_mark() before a study, and
+/// discard_outputs_since(mark) when it fails, so that a failed study leaves no CSV or PNG behind.
+std::size_t output_mark();
+void        discard_outputs_since(std::size_t mark);
+
+/// Removes result files of an earlier run (e.g. summary.json) from the output folder before a new
+/// run writes there, so that a failed or killed rerun never leaves an old summary beside new files.
+void remove_stale_results(const std::string &out_dir, const std::vector<std::string> &names);
 
 /// Under mpirun every rank runs the same computation; only the writer (rank 0) writes files,
 /// plots and progress. Default: writer.

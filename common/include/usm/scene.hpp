@@ -2,6 +2,8 @@
 // point, the models to run and the studies to do. Read from JSON, validated key by key.
 #pragma once
 
+#include <usm/exit_status.hpp>
+
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -11,10 +13,10 @@
 namespace usm
 {
 /// Error in a scene file or an override; the message names the key and the file.
-class SceneError : public std::runtime_error
+class SceneError : public InputError
 {
 public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct StatorData

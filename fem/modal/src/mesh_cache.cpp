@@ -1,8 +1,11 @@
+#include <usm/exit_status.hpp>
 #include <usm/fem/mesh_cache.hpp>
+#include <usm/process.hpp>
 
 #include <fmt/format.h>
 
 #include <cstdint>
+#include <vector>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -49,9 +52,13 @@ std::string generate_mesh(const std::string &geo_name, const std::map<std::strin
 {
   namespace fs = std::filesystem;
   const fs::path geo = fs::path(mesh_source_directory()) / geo_name;
-  std::string    arguments;
+  std::string              arguments; // for the cache key
+  std::vector<std::string> argv{USM_GMSH_EXECUTABLE, "-2", "-v", "1"};
   for (const auto &[name, value] : parameters)
+  {
     arguments += fmt::format(" -setnumber {} {:.17g}", name, value);
+    argv.insert(argv.end(), {"-setnumber", name, fmt::format("{:.17g}", value)});
+  }
 
   const std::string key  = read_file(geo.string()) + arguments;
   const fs::path    dir  = cache_directory();
@@ -62,10 +69,14 @@ std::string generate_mesh(const std::string &geo_name, const std::map<std::strin
   fs::create_directories(dir);
   // Unique temporary name, then rename: concurrent test processes never read a partial file.
   const fs::path tmp = dir / fmt::format(".{}.{}.msh", mesh.filename().string(), ::getpid());
-  const std::string command = fmt::format("'{}' -2 -v 1{} '{}' -o '{}' > /dev/null 2>&1",
-                                          USM_GMSH_EXECUTABLE, arguments, geo.string(), tmp.string());
-  if (std::system(command.c_str()) != 0 || !fs::exists(tmp))
-    throw std::runtime_error(fmt::format("mesh generation failed: {}", command));
+  argv.insert(argv.end(), {geo.string(), "-o", tmp.string()});
+  // an argument vector, no shell: a cache folder from USM_MESH_CACHE is never read as shell syntax
+  if (usm::run_process(argv) != 0 || !fs::exists(tmp))
+  {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw usm::IOError(fmt::format("mesh generation failed: gmsh on {} ({}) -> {}", geo.string(), arguments, tmp.string()));
+  }
   fs::rename(tmp, mesh);
   return mesh.string();
 }

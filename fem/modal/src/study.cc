@@ -94,8 +94,9 @@ double beam_modulus_factor(const usm::Scene &scene, const double omega)
   return (omega * omega * s.density_kg_m3 * A - s.foundation_n_m2) / (s.youngs_modulus_pa * I * std::pow(k, 4));
 }
 
-nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir)
+nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir, const bool verbose)
 {
+  auto say = [verbose](const std::string &m) { if (verbose) usm::progress(m); };
   using Partner = PeriodicCellProblem::Partner;
   using nlohmann::json;
   dealii::Timer timer;
@@ -104,13 +105,13 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
 
   const Partner scene_partner = scene.motor.rotor.rigid ? Partner::rigid : Partner::flexible;
 
-  usm::progress("modal: free stator");
+  say("modal: free stator");
   const PeriodicCellResult free = solve_periodic_cell(periodic_cell_problem(scene, Partner::none),
                                                       file("mode_free.vtu"));
-  usm::progress("modal: full contact, rigid rotor");
+  say("modal: full contact, rigid rotor");
   const PeriodicCellResult rigid = solve_periodic_cell(periodic_cell_problem(scene, Partner::rigid),
                                                        file("mode_full_contact_rigid.vtu"));
-  usm::progress("modal: full contact, flexible rotor");
+  say("modal: full contact, flexible rotor");
   const PeriodicCellResult flexible = solve_periodic_cell(periodic_cell_problem(scene, Partner::flexible),
                                                           file("mode_full_contact_flexible.vtu"));
 
@@ -118,7 +119,7 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
   // models; frequency_hz follows the scene's layer model. The bonded continuum acts node by node:
   // alpha is sampled on the node grid so that the zone ends on nodes. The Winkler springs are
   // integrated exactly on the zone.
-  usm::progress("modal: f(alpha)");
+  say("modal: f(alpha)");
   PeriodicCellProblem cont = periodic_cell_problem(scene, scene_partner);
   const bool scene_point_layer = cont.layer_model == PeriodicCellProblem::LayerModel::foundation;
   cont.layer_model          = PeriodicCellProblem::LayerModel::continuum;
@@ -150,7 +151,7 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
                        {"beam_estimate_hz", beam_hz}});
   }
 
-  usm::progress("modal: axisymmetric stator");
+  say("modal: axisymmetric stator");
   const AxisymmetricProblem axi_problem = axisymmetric_problem(scene);
   const AxisymmetricResult  axi = solve_axisymmetric(axi_problem, file("mode_axisymmetric.vtu"));
   const double omega_axi = 2 * M_PI * axi.frequency_hz();
@@ -158,7 +159,7 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
   // Tooth ring (Table 1 gives no tooth geometry): teeth over the contact strip, slotted, without
   // hoop stiffness, full volume fraction; frequency versus tooth height at the same total height,
   // and the tooth height that brings the operational frequency to the reference frequency.
-  usm::progress("modal: tooth ring");
+  say("modal: tooth ring");
   auto with_teeth = [&](const double tooth_height) {
     AxisymmetricProblem q = axi_problem;
     q.tooth_height_m = tooth_height;
@@ -200,7 +201,7 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
   // Convergence in h and p of the free stator and the axisymmetric stator: uniform refinements of
   // coarse meshes (whatever the scene's resolution, so that the cost stays bounded) for degrees
   // 1..3, errors against the finest degree-3 solution.
-  usm::progress("modal: convergence in h and p");
+  say("modal: convergence in h and p");
   json convergence = json::array();
   std::vector<usm::Table> conv_tables;
   for (const int model : {0, 1})

@@ -1,5 +1,7 @@
 // The scene's FE planar studies -> summary.json, CSV, VTU (contracts.md, "Results").
+#include <usm/admissibility.hpp>
 #include <usm/derived.hpp>
+#include <usm/exit_status.hpp>
 #include <usm/fem/planar.hpp>
 #include <usm/results.hpp>
 
@@ -34,8 +36,9 @@ double winkler_contact_half_length(const Scene &scene, double w)
 /// The failure of a study: a summary that only says so (nothing that looks converged), then throw.
 [[noreturn]] void fail_and_throw(const std::string &out_dir, const Scene &scene, const std::string &what,
                                  const std::string &failure, int iterations, const std::vector<double> &history,
-                                 std::chrono::steady_clock::time_point t0)
+                                 std::chrono::steady_clock::time_point t0, const std::size_t output_mark_at_start)
 {
+  discard_outputs_since(output_mark_at_start); // no CSV or PNG of the failed run beside the failure
   nlohmann::json fail;
   fail["wall_time_s"]      = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fail["scene"]            = scene.name;
@@ -45,7 +48,7 @@ double winkler_contact_half_length(const Scene &scene, double w)
   fail["iterations"]       = iterations;
   fail["residual_history"] = history;
   write_json(out_dir + "/summary.json", fail);
-  throw std::runtime_error("fem planar " + what + ": " + failure);
+  throw NotConvergedError("fem planar " + what + ": " + failure);
 }
 
 /// Power balance per wavelength (NaN where the model does not compute it: null in JSON).
@@ -103,6 +106,56 @@ Table tangential_table(const NormalContactResult &r)
 }
 } // namespace
 
+void check_admissibility(const Scene &scene, NormalContactResult &r)
+{
+  if (!r.converged)
+    return;
+  const auto &m = scene.motor;
+  AdmissibilityCheck check;
+  if (scene.operating_point.stator_amplitude_m)
+    check.amplitude(r.stator_amplitude_m, *scene.operating_point.stator_amplitude_m);
+  check.force_balance(m.n_waves * r.normal_force_integral_n, m.axial_force_n);
+  double compression = 0;
+  for (const auto &s : r.samples)
+    compression = std::max(compression, s[2]);
+  check.layer_compression(compression, m.layer.height_m);
+  check.bending_strain(r.stator_peak_m, 2 * M_PI / m.wavelength_m, m.stator.height_m);
+  if (r.tangential.solved)
+    check.motor_force(r.tangential.motor_force_n, m.friction_coefficient, m.axial_force_n);
+  if (!check.ok())
+  {
+    r.converged = false;
+    r.failure   = check.message("FE contact");
+  }
+}
+
+void check_admissibility(const Scene &scene, SpeedForceResult &r)
+{
+  if (!r.converged)
+    return;
+  check_admissibility(scene, r.no_load);
+  for (auto &p : r.points)
+    check_admissibility(scene, p);
+  AdmissibilityCheck check;
+  check.motor_force(r.stall_force_n, scene.motor.friction_coefficient, scene.motor.axial_force_n);
+  std::string failure = check.ok() ? "" : check.message("FE speed-force");
+  if (!r.no_load.converged && r.no_load.tangential.solved)
+    failure = "at the no-load speed: " + r.no_load.failure;
+  for (const auto &p : r.points)
+    if (!p.converged)
+      failure = fmt::format("at v_r = {:.6g} m/s: {}", p.tangential.rotor_speed_m_s, p.failure);
+  if (!failure.empty())
+  {
+    r.converged = false;
+    r.failure   = failure;
+  }
+}
+
+std::vector<std::string> studies_run()
+{
+  return {"normal_contact", "reference_state", "speed_force", "resonance", "modal"};
+}
+
 nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir, const bool verbose)
 {
   auto say = [&](const std::string &m) { if (verbose) progress(m); };
@@ -114,6 +167,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     throw std::runtime_error(scene.source_file + ": the scene has no models.fem section");
   std::filesystem::create_directories(out_dir);
   write_atomically(out_dir + "/scene.json", scene.resolved_json + "\n");
+  const std::size_t mark = output_mark(); // what a failure takes back: everything after the inputs
 
   json summary;
   summary["scene"]     = scene.name;
@@ -126,9 +180,10 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     say("fem planar: normal contact");
     SolveOptions opts = quiet_or_not;
     opts.vtu_file = out_dir + "/normal_contact.vtu";
-    const NormalContactResult r = solve_normal_contact(scene, opts);
+    NormalContactResult r = solve_normal_contact(scene, opts);
+    check_admissibility(scene, r);
     if (!r.converged)
-      fail_and_throw(out_dir, scene, "normal contact", r.failure, r.iterations, r.residual_history, t0);
+      fail_and_throw(out_dir, scene, "normal contact", r.failure, r.iterations, r.residual_history, t0, mark);
     json nc;
     nc["b_m"]                = r.b_m;
     nc["c_m"]                = r.c_m;
@@ -178,9 +233,10 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
       ref.motor.layer.normal_damping_factor = 0.0;
       ref.motor.layer.loss_tangent          = 0.0;
       SolveOptions o = quiet_or_not;
-      const NormalContactResult rs = solve_normal_contact(ref, o);
+      NormalContactResult rs = solve_normal_contact(ref, o);
+      check_admissibility(ref, rs);
       if (!rs.converged)
-        throw std::runtime_error("fem planar reference state: " + rs.failure);
+        fail_and_throw(out_dir, scene, "reference state", rs.failure, rs.iterations, rs.residual_history, t0, mark);
       summary["reference_state"] = {{"c_star_m", rs.c_m}, {"w_s_at_c_star_m", rs.w_s_at_c_m},
                                     {"note", "v_r_ref_m_s needs the tangential model (not implemented)"}};
     }
@@ -192,18 +248,20 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     SolveOptions opts = quiet_or_not;
     opts.tangential = true;
     opts.vtu_file   = out_dir + "/tangential_contact.vtu";
-    const NormalContactResult r = solve_normal_contact(scene, opts);
+    NormalContactResult r = solve_normal_contact(scene, opts);
+    check_admissibility(scene, r);
     if (!r.converged)
-      fail_and_throw(out_dir, scene, "tangential contact", r.failure, r.iterations, r.residual_history, t0);
+      fail_and_throw(out_dir, scene, "tangential contact", r.failure, r.iterations, r.residual_history, t0, mark);
     summary["tangential_contact"] = tangential_json(r);
     write_csv(out_dir + "/tangential_contact.csv", tangential_table(r));
 
     const int    points = scene.fem->speed_force_points;
     const double beyond = scene.studies.speed_force->beyond_no_load;
     say(fmt::format("fem planar: speed-force curve, {} points, stall to {} x no-load", points, beyond));
-    const SpeedForceResult sf = solve_speed_force(scene, points, beyond, quiet_or_not);
+    SpeedForceResult sf = solve_speed_force(scene, points, beyond, quiet_or_not);
+    check_admissibility(scene, sf);
     if (!sf.converged)
-      fail_and_throw(out_dir, scene, "speed-force", sf.failure, 0, {}, t0);
+      fail_and_throw(out_dir, scene, "speed-force", sf.failure, 0, {}, t0, mark);
     json pts = json::array();
     Table t({"rotor_speed_m_s", "motor_force_n", "subzones", "alpha", "b_m", "c_m", "friction_power_w"});
     for (const auto &p : sf.points)
@@ -243,7 +301,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     rs.fem->cells_per_wavelength = scene.fem->resonance_cells_per_wavelength.value_or(scene.fem->cells_per_wavelength);
     const ResonanceResult rr = solve_resonance(rs, f_min, f_max, q.max_steps, q.step, quiet_or_not);
     if (!rr.converged)
-      fail_and_throw(out_dir, scene, "resonance", rr.failure, 0, {}, t0);
+      fail_and_throw(out_dir, scene, "resonance", rr.failure, 0, {}, t0, mark);
     Table t({"frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});
     json  pts = json::array();
     for (const auto &p : rr.points)

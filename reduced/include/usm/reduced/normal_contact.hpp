@@ -15,11 +15,11 @@
 namespace usm::reduced
 {
 /// Raised when Newton does not converge; carries the iteration history.
-class NotConverged : public std::runtime_error
+class NotConverged : public usm::NotConvergedError
 {
 public:
   NotConverged(const std::string &what, std::vector<double> history)
-    : std::runtime_error(what), residual_history(std::move(history))
+    : usm::NotConvergedError(what), residual_history(std::move(history))
   {}
   std::vector<double> residual_history;
 };
@@ -119,6 +119,8 @@ private:
                                double moment, double omega, Eigen::VectorXd &r, Eigen::MatrixXd *jac,
                                Eigen::VectorXd *d_omega) const;
   NormalSolution initial_guess(double amplitude) const;
+  /// Throws NotConverged naming every violated condition (usm::AdmissibilityCheck) of a solution.
+  void check_admissible(const NormalSolution &s, bool amplitude_mode, double target) const;
   struct BeamStiffness
   {
     double stator, stator_loss, rotor;

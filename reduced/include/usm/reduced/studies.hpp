@@ -84,4 +84,7 @@ double linearised_frequency_hz(const Scene &scene, double alpha);
 /// Runs every reduced-model study that the scene names, writes CSV/PNG into out_dir and returns
 /// the summary (contracts: summary.json).
 nlohmann::json run_reduced_studies(const Scene &scene, const std::string &out_dir, bool show_progress);
+
+/// The studies that run_reduced_studies computes (the others of a scene belong to other programs).
+std::vector<std::string> studies_run();
 } // namespace usm::reduced

@@ -183,5 +183,6 @@ double beam_modulus_factor(const usm::Scene &scene, double omega);
 /// f_alpha.csv / radial_profile.csv into out_dir (rank 0 only). Runs in every MPI process on
 /// MPI_COMM_SELF (the problems are small). Needs MPI/PETSc/SLEPc initialised (ParallelEnvironment
 /// or deal.II's MPI_InitFinalize).
-nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir);
+/// `verbose`: progress lines on stderr (off under --quiet).
+nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir, bool verbose = true);
 } // namespace usm::fem

@@ -173,8 +173,18 @@ struct LayerDissipation
 };
 LayerDissipation layer_dissipation_per_cycle(const Scene &scene);
 
+/// What a converged solution must satisfy before it is reported (usm::AdmissibilityCheck): the
+/// target first-harmonic amplitude, the axial force balance n_w int F_N = F_axial, a layer
+/// compression below the layer height, bending strains of linear theory and, with stick/slip,
+/// |F_motor| <= mu F_axial. A violation marks the result not converged, with the reason in `failure`.
+void check_admissibility(const Scene &scene, NormalContactResult &result);
+void check_admissibility(const Scene &scene, SpeedForceResult &result);
+
+/// The studies run_planar_studies (and usm-fem's modal part) compute.
+std::vector<std::string> studies_run();
+
 /// Runs the scene's FE studies (normal_contact; the others are reported as not run) and writes
-/// summary.json, CSVs and VTU into out_dir. Returns the summary. Throws std::runtime_error when a
-/// solve does not converge (nothing that looks converged is written then).
+/// summary.json, CSVs and VTU into out_dir. Returns the summary. Throws usm::NotConvergedError when a
+/// solve does not converge or fails its admissibility check (nothing that looks converged is written then).
 nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir, bool verbose = true);
 } // namespace usm::fem
