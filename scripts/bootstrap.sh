@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-report}
 packages=(cmake g++ make libdeal.ii-dev libeigen3-dev gmsh libboost-test-dev libboost-math-dev
-          nlohmann-json3-dev libcli11-dev libfmt-dev gnuplot-nox ccache)
+          nlohmann-json3-dev libcli11-dev libfmt-dev gnuplot-nox ccache python3)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -64,6 +64,14 @@ void AdmissibilityCheck::force_balance(const double normal_force_total_n, const 
                                       normal_force_total_n, axial_force_n, d, limits_.force_balance_relative));
 }
 
+std::string admissibility_limits_json(const AdmissibilityLimits &l)
+{
+  return fmt::format("{{\"amplitude_relative\": {:.17g}, \"layer_strain_max\": {:.17g}, \"bending_strain_max\": {:.17g}, "
+                     "\"coulomb_relative\": {:.17g}, \"force_balance_relative\": {:.17g}}}",
+                     l.amplitude_relative, l.layer_strain_max, l.bending_strain_max, l.coulomb_relative,
+                     l.force_balance_relative);
+}
+
 std::string AdmissibilityCheck::message(const std::string &what) const
 {
   return fmt::format("{}: solution not admissible: {}", what, fmt::join(violations_, "; "));

@@ -442,7 +442,14 @@ Scene build(Reader &r, const std::string &file)
   c.tangential_stiffness_factor = r.number("motor.layer.tangential_stiffness_factor", 0, 1e12, 1.0, true);
 
   OperatingPoint &op = sc.operating_point;
+  // a travelling-wave ultrasonic motor: below 100 Hz the layer hardly moves through the zone in the
+  // wave frame and the stick/slip march needs of the order of 1/f subzones (7 s at 1 Hz, 76 s at 0.1 Hz)
   op.frequency_hz    = r.number("operating_point.frequency_hz", 0, 1e9, {}, true);
+  if (op.frequency_hz < 100)
+    r.fail("operating_point.frequency_hz",
+           fmt::format("value {} below 100 Hz: the wave-frame model of a travelling-wave motor is not meant for it "
+                       "(the stick/slip march would need ~1/f subzones)",
+                       op.frequency_hz));
   op.rotor_speed_m_s = r.number("operating_point.rotor_speed_m_s", -1e4, 1e4, 0.0);
   const bool has_w = r.has("operating_point.stator_amplitude_m");
   const bool has_m = r.has("operating_point.moment_amplitude_n");
@@ -498,6 +505,15 @@ Scene build(Reader &r, const std::string &file)
   if (!sc.reduced && !sc.fem)
     r.fail("models", "the scene names no model (models.reduced and/or models.fem)");
 
+  if (r.section("checks"))
+  {
+    AdmissibilityLimits &c = sc.checks;
+    c.amplitude_relative     = r.number("checks.amplitude_relative", 0, 1e300, c.amplitude_relative, true);
+    c.layer_strain_max       = r.number("checks.layer_strain_max", 0, 1e300, c.layer_strain_max, true);
+    c.bending_strain_max     = r.number("checks.bending_strain_max", 0, 1e300, c.bending_strain_max, true);
+    c.coulomb_relative       = r.number("checks.coulomb_relative", 0, 1e300, c.coulomb_relative, true);
+    c.force_balance_relative = r.number("checks.force_balance_relative", 0, 1e300, c.force_balance_relative, true);
+  }
   r.section("studies");
   sc.studies = read_studies(r);
   r.reject_unknown();

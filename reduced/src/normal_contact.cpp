@@ -556,7 +556,7 @@ void NormalContactModel::check_admissible(const NormalSolution &s, const bool am
 {
   // A small residual is not enough at extreme scene values: the target amplitude must be met, the
   // layer not be compressed through its height and the stator strain stay in linear theory.
-  AdmissibilityCheck check;
+  AdmissibilityCheck check(scene_.checks);
   if (amplitude_mode)
     check.amplitude(s.stator_amplitude(), target);
   const double lambda = wavelength(), len = s.full_contact ? lambda : s.b + s.c;

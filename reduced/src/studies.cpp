@@ -155,6 +155,7 @@ public:
     if (st.coupling)
       guarded("coupling", [&] { return coupling(); });
     summary["converged"]   = ok;
+    summary["checks"]      = json::parse(admissibility_limits_json(scene_.checks)); // what "converged" was judged by
     summary["wall_time_s"] = seconds_since(t0);
     summary["peak_memory_mib"] = peak_memory_mib();
     summary["nondimensional_scales"] = {{"force_n", d_.force_scale}, {"pressure_n_m", d_.pressure_scale},

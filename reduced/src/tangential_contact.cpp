@@ -190,7 +190,7 @@ TangentialSolution TangentialContactModel::solve() const
   t.motor_force      = -t.motor_force_eq45;
   {
     // |F_T| <= mu F_N pointwise, so |F_motor| <= mu n_w int F_N = mu F_axial (eqs. 43, 45)
-    AdmissibilityCheck check;
+    AdmissibilityCheck check(normal_.scene().checks);
     check.motor_force(t.motor_force, mu_, normal_.scene().motor.axial_force_n);
     if (!check.ok())
       throw NotConverged(check.message("tangential contact"), {});

@@ -53,8 +53,16 @@ if(TARGET usm-fem)
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()
 
-# The main job (the README's first quick-start command) on the reference scene.
-add_test(NAME main_job_report COMMAND bash -c
-  "$<TARGET_FILE:usm-compare> ${scene} --out ${out}/report --quiet && test -s ${out}/report/report.md")
-set_tests_properties(main_job_report PROPERTIES LABELS regression TIMEOUT 900
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+# Reliability contract (issue 12): one program-level test per defect class (tests/program_checks.sh).
+set(checks ${CMAKE_SOURCE_DIR}/tests/program_checks.sh)
+set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+foreach(check shell_injection regress_baseline exit_status smaller failed_fem_is_null admissibility output_debris quiet_modal)
+  add_test(NAME program_${check} COMMAND ${checks} ${CMAKE_BINARY_DIR}/bin ${USM_SCENE_DIR} ${out}/checks_${check} ${check})
+  set_tests_properties(program_${check} PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "${mpi_env}")
+endforeach()
+
+# The main job as the README writes it: the quick start's first command, run word for word through
+# scripts/bootstrap.sh with this build folder (so that a broken quick start fails CI).
+add_test(NAME readme_main_command COMMAND ${CMAKE_SOURCE_DIR}/tests/readme_quickstart.sh
+  ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${out}/readme_report)
+set_tests_properties(readme_main_command PROPERTIES LABELS regression TIMEOUT 1500 ENVIRONMENT "${mpi_env}")

@@ -572,6 +572,9 @@ BOOST_AUTO_TEST_CASE(flexible_rotor_stick_slip_vs_reduced_slender)
     j["motor"]["layer"]["youngs_modulus_pa"] = j["motor"]["layer"]["youngs_modulus_pa"].get<double>() * 1e-3;
     j["operating_point"]["rotor_speed_m_s"]   = -0.022;
     j["models"]["fem"]["tangential_coupling"] = false;
+    // the thin-layer limit at fixed k_z is a mathematical one: the point layer's compression
+    // exceeds its vanishing height, which the admissibility check would otherwise refuse
+    j["checks"]["layer_strain_max"] = 1e30;
     const usm::Scene s = scene_from(j);
     const auto fe = usm::fem::solve_normal_contact(s, quiet_tangential());
     BOOST_REQUIRE(fe.converged);

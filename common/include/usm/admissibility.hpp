@@ -19,6 +19,9 @@ struct AdmissibilityLimits
   double force_balance_relative = 1e-6; ///< |n_w int F_N - F_axial| / F_axial
 };
 
+/// The limits as written into summary.json beside the results they judged (keys of the scene's "checks").
+std::string admissibility_limits_json(const AdmissibilityLimits &limits);
+
 /// Collects the violated conditions of one solution; `throw_if_violated` turns them into a
 /// NotConvergedError (exit status 2) whose message names each condition and its numbers.
 class AdmissibilityCheck

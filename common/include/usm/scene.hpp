@@ -2,6 +2,7 @@
 // point, the models to run and the studies to do. Read from JSON, validated key by key.
 #pragma once
 
+#include <usm/admissibility.hpp>
 #include <usm/exit_status.hpp>
 
 #include <map>
@@ -198,6 +199,7 @@ struct Scene
   std::optional<ReducedModelSettings> reduced;
   std::optional<FemModelSettings>     fem;
   StudySettings  studies;
+  AdmissibilityLimits checks; ///< optional "checks.*": what a converged solution must satisfy
   std::string    resolved_json; ///< the scene as run, overrides applied (written beside results)
 };
 

@@ -111,7 +111,7 @@ void check_admissibility(const Scene &scene, NormalContactResult &r)
   if (!r.converged)
     return;
   const auto &m = scene.motor;
-  AdmissibilityCheck check;
+  AdmissibilityCheck check(scene.checks);
   if (scene.operating_point.stator_amplitude_m)
     check.amplitude(r.stator_amplitude_m, *scene.operating_point.stator_amplitude_m);
   check.force_balance(m.n_waves * r.normal_force_integral_n, m.axial_force_n);
@@ -136,7 +136,7 @@ void check_admissibility(const Scene &scene, SpeedForceResult &r)
   check_admissibility(scene, r.no_load);
   for (auto &p : r.points)
     check_admissibility(scene, p);
-  AdmissibilityCheck check;
+  AdmissibilityCheck check(scene.checks);
   check.motor_force(r.stall_force_n, scene.motor.friction_coefficient, scene.motor.axial_force_n);
   std::string failure = check.ok() ? "" : check.message("FE speed-force");
   if (!r.no_load.converged && r.no_load.tangential.solved)
@@ -173,6 +173,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
   summary["scene"]     = scene.name;
   summary["model"]     = "fem";
   summary["converged"] = true;
+  summary["checks"]    = json::parse(admissibility_limits_json(scene.checks)); // what "converged" was judged by
   json not_run         = json::array();
 
   if (scene.studies.normal_contact || scene.studies.reference_state)
