@@ -83,7 +83,8 @@ case $case in
       expect 1 "reference.json: key 'motor.axial_force_n' \(set by --set\)" "$bin/$p" "$ref" --set motor.axial_force_n=1e400
     done
     expect 1 "File does not exist" "$bin/usm-regress" no_summary.json no_baseline.json
-    expect 1 "--bogus" "$bin/usm-regress" --bogus
+    echo "{}" >some.json
+    expect 1 "--bogus" "$bin/usm-regress" some.json some.json --bogus
     # a number JSON cannot hold, inside the file: names the key and the file
     derive "$ref" overflow.json 's#"axial_force_n": 900#"axial_force_n": 1e400#'
     expect 1 "overflow.json: not valid JSON: key 'motor.axial_force_n': number overflow" "$bin/usm-reduced" overflow.json
@@ -138,6 +139,10 @@ EOF
     expect 2 "" "$bin/usm-fem" "$reg" --study normal_contact --quiet --out f1 --set models.fem.max_iterations=1
     extra=$(ls f1 | grep -vx -e summary.json -e scene.json)
     [ -z "$extra" ] || fail "failed FE study left: $extra"
+    # a converged FE solve that fails its admissibility check takes back its VTU and CSV too
+    expect 2 "not admissible" "$bin/usm-fem" "$reg" --study normal_contact --quiet --out f3 --set motor.axial_force_n=1e20
+    extra=$(ls -a f3 | grep -vx -e . -e .. -e summary.json -e scene.json)
+    [ -z "$extra" ] || fail "inadmissible FE study left: $extra"
     # a failed reduced study takes back its own CSV/PNG
     expect 2 "" "$bin/usm-reduced" "$reg" --study normal_contact --quiet --out f2 --set models.reduced.max_iterations=1
     extra=$(ls f2 | grep -vx summary.json)

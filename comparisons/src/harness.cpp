@@ -238,11 +238,8 @@ private:
     if (scene_.studies.reference_state)
     {
 #ifdef USM_HAVE_FEM_PLANAR
-      // App. B reference state: rigid rotor, elastic layer, the reference frequency
-      Scene s = scene_;
-      s.motor.rotor.rigid = true;
-      s.motor.layer.loss_tangent = 0.0;
-      s.operating_point.frequency_hz = s.motor.reference_frequency_hz;
+      // App. B reference state (one definition for every model): rigid rotor, elastic layer, f_ref
+      const Scene s = reference_state_scene(scene_);
       say("FE planar model: reference state (App. B)");
       const auto r = fem_normal(s);
       f["reference_state"] = {{"converged", r.converged}, {"c_star_m", num(r.converged ? r.c_m : NAN)},

@@ -124,21 +124,7 @@ double linearised_frequency_hz(const Scene &scene, const double alpha)
 
 ReferenceState reference_state(const Scene &scene, const int harmonics)
 {
-  Scene sc = scene;
-  sc.motor.rotor.rigid = true;
-  sc.motor.layer.loss_tangent = 0.0; // d_x = d_z = 0
-  sc.operating_point.frequency_hz = sc.motor.reference_frequency_hz;
-  sc.operating_point.rotor_speed_m_s = 0.0;
-  if (!sc.operating_point.stator_amplitude_m)
-  {
-    sc.operating_point.stator_amplitude_m = 2e-6; // App. B: M is adjusted to give 2 um
-    sc.operating_point.moment_amplitude_n.reset();
-  }
-  if (sc.reduced)
-  {
-    sc.reduced->coupled = false;
-    sc.reduced->normal_at_rotor_speed = false;
-  }
+  const Scene sc = reference_state_scene(scene);
   NormalContactModel   model(sc, harmonics);
   const NormalSolution s = model.solve();
   if (s.full_contact)

@@ -39,4 +39,9 @@ Derived derive(const Scene &scene);
 
 /// Same, at a different frequency or rotor speed (continuation studies).
 Derived derive(const Scene &scene, double frequency_hz, double rotor_speed_m_s);
+
+/// The reference state of App. B, for every model: rigid rotor, elastic layer (d_x = d_z = 0), the
+/// reference frequency, v_r = 0, the first-harmonic stator amplitude 2 um unless the scene gives one;
+/// the reduced model's optional couplings off.
+Scene reference_state_scene(const Scene &scene);
 } // namespace usm

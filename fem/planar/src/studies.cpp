@@ -202,7 +202,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     nc["w_s_at_c_m"]         = r.w_s_at_c_m;
     nc["iterations"]         = r.iterations;
     nc["residual_history"]   = r.residual_history;
-    nc["n_unknowns"]         = r.n_dofs;
+    nc["n_dofs"]             = r.n_dofs; // the name usm-compare uses too
     nc["n_cells"]            = r.n_cells;
     nc["wall_time_s"]        = r.wall_time_s;
     nc["assemble_time_s"]    = r.assemble_time_s; // where a Newton run spends its time
@@ -229,10 +229,8 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     write_csv(out_dir + "/normal_force.csv", t);
     if (scene.studies.reference_state)
     {
-      // App. B: the reference state has an elastic layer (d_z = d_x = 0) and a rigid rotor
-      Scene ref = scene;
-      ref.motor.layer.normal_damping_factor = 0.0;
-      ref.motor.layer.loss_tangent          = 0.0;
+      // App. B (one definition for every model): rigid rotor, elastic layer, the reference frequency
+      const Scene ref = reference_state_scene(scene);
       SolveOptions o = quiet_or_not;
       NormalContactResult rs = solve_normal_contact(ref, o);
       check_admissibility(ref, rs);
