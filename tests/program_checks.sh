@@ -176,6 +176,20 @@ EOF
       fail "usm-reduced summary lacks modal.f_free_hz"
     ;;
 
+  reference_state_definition)
+    # App. B's reference state is one definition for every model and program: rigid rotor, elastic
+    # layer, the reference frequency. usm-fem on a flexible-rotor scene at another frequency must
+    # give the same reference state as on the rigid scene at the reference frequency.
+    small=(--study reference_state --quiet --set models.fem.cells_per_wavelength=64)
+    expect 0 "" "$bin/usm-fem" "$reg" "${small[@]}" --out rigid
+    expect 0 "" "$bin/usm-fem" "$reg" "${small[@]}" --out flexible --set motor.rotor.rigid=false \
+      --set operating_point.frequency_hz=43000
+    echo '{"quantities": [{"pointer": "/reference_state/c_star_m", "value": 0, "relative_tolerance": 1e-9},
+                          {"pointer": "/reference_state/w_s_at_c_star_m", "value": 0, "relative_tolerance": 1e-9}]}' >ref.json
+    expect 0 "" "$bin/usm-regress" rigid/summary.json ref.json --update
+    expect 0 "" "$bin/usm-regress" flexible/summary.json ref.json
+    ;;
+
   quiet_modal)
     # --quiet: no progress lines on stderr, modal analyses included
     expect 0 "" "$bin/usm-fem" "$reg" --set 'studies.modal={"n_eigenvalues": 2}' --study modal --quiet --out q

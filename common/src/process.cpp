@@ -8,6 +8,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <thread>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -17,10 +20,11 @@ extern char **environ;
 
 namespace usm
 {
-int run_process(const std::vector<std::string> &argv, const std::string &stdin_file)
+ProcessResult run_process(const std::vector<std::string> &argv, const ProcessOptions &options)
 {
+  ProcessResult result;
   if (argv.empty())
-    return -1;
+    return result;
   std::vector<char *> args;
   for (const auto &a : argv)
     args.push_back(const_cast<char *>(a.c_str()));
@@ -28,19 +32,42 @@ int run_process(const std::vector<std::string> &argv, const std::string &stdin_f
 
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, stdin_file.empty() ? "/dev/null" : stdin_file.c_str(), O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 0, options.stdin_file.empty() ? "/dev/null" : options.stdin_file.c_str(),
+                                   O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  if (options.stderr_file.empty())
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  else
+    posix_spawn_file_actions_addopen(&actions, 2, options.stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t     pid = 0;
   const int rc  = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0)
-    return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR)
-      return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+  const auto t0     = std::chrono::steady_clock::now();
+  int        status = 0;
+  while (true)
+  {
+    const pid_t w = waitpid(pid, &status, options.timeout_s > 0 ? WNOHANG : 0);
+    if (w == pid)
+      break;
+    if (w < 0 && errno != EINTR)
+      return result;
+    if (options.timeout_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > options.timeout_s)
+    {
+      ::kill(pid, SIGKILL);
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
+        ;
+      result.timed_out = true;
+      return result;
+    }
+    if (options.timeout_s > 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  result.signalled   = WIFSIGNALED(status);
+  result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
 }
 
 bool executable_exists(const std::string &name)

@@ -197,7 +197,7 @@ bool write_plot(const std::string &png_path, const Plot &plot)
   script += "\n";
   const std::string script_path = dir + "/plot.gp";
   std::ofstream(script_path) << script;
-  if (run_process({"gnuplot", script_path}) != 0 || !fs::exists(dir + "/plot.png"))
+  if (run_process({"gnuplot", script_path}).exit_status != 0 || !fs::exists(dir + "/plot.png"))
     return false;
   std::ifstream png(dir + "/plot.png", std::ios::binary);
   std::stringstream bytes;

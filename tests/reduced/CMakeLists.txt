@@ -10,6 +10,6 @@ if(benchmark_FOUND)
 endif()
 
 # mutated scenes against usm-reduced's exit-status contract (issue 12)
-usm_add_test(test_fuzz_scenes SOURCES test_fuzz_scenes.cpp LIBS nlohmann_json::nlohmann_json LABEL unit TIMEOUT 900)
+usm_add_test(test_fuzz_scenes SOURCES test_fuzz_scenes.cpp LIBS usm_common LABEL unit TIMEOUT 900)
 target_compile_definitions(test_fuzz_scenes PRIVATE USM_REDUCED_PROGRAM="$<TARGET_FILE:usm-reduced>")
 add_dependencies(test_fuzz_scenes usm-reduced)

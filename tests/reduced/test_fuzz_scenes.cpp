@@ -11,10 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
+#include <usm/process.hpp>
+
 #include <unistd.h>
 
 #include <chrono>
@@ -23,21 +21,11 @@
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <thread>
-
-extern char **environ;
 
 namespace
 {
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-struct RunResult
-{
-  int         status = -1; ///< exit status; -1 after a signal or a time-out
-  bool        signalled = false, timed_out = false;
-  std::string err;
-};
 
 std::string read_text(const fs::path &p)
 {
@@ -45,45 +33,6 @@ std::string read_text(const fs::path &p)
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-/// Runs a program from an argument vector (no shell), stderr into a file, with a time limit.
-RunResult run(const std::vector<std::string> &argv, const fs::path &err_file, const double seconds)
-{
-  std::vector<char *> args;
-  for (const auto &a : argv)
-    args.push_back(const_cast<char *>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  RunResult r;
-  if (posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ) != 0)
-    return r;
-  posix_spawn_file_actions_destroy(&actions);
-  const auto t0 = std::chrono::steady_clock::now();
-  int status = 0;
-  while (true)
-  {
-    const pid_t w = waitpid(pid, &status, WNOHANG);
-    if (w == pid)
-      break;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds)
-    {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      r.timed_out = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  r.signalled = WIFSIGNALED(status);
-  r.status    = WIFEXITED(status) && !r.timed_out ? WEXITSTATUS(status) : -1;
-  r.err       = read_text(err_file);
-  return r;
 }
 
 /// Paths "a/b/c" of every leaf below the given sections.
@@ -175,23 +124,25 @@ BOOST_AUTO_TEST_CASE(mutated_scenes_keep_the_exit_contract)
     const fs::path file = dir / ("scene" + std::to_string(i) + ".json");
     const fs::path out  = dir / ("out" + std::to_string(i));
     std::ofstream(file) << text;
-    const RunResult r = run({USM_REDUCED_PROGRAM, file.string(), "--out", out.string(), "--quiet"},
-                            dir / "stderr.txt", 120.0);
-    BOOST_TEST_CONTEXT("scene " << i << ":" << what << "; stderr: " << r.err.substr(0, 400))
+    const fs::path err_file = dir / "stderr.txt";
+    const usm::ProcessResult r = usm::run_process({USM_REDUCED_PROGRAM, file.string(), "--out", out.string(), "--quiet"},
+                                                  {"", err_file.string(), 120.0});
+    const std::string err = read_text(err_file);
+    BOOST_TEST_CONTEXT("scene " << i << ":" << what << "; stderr: " << err.substr(0, 400))
     {
       BOOST_TEST(!r.signalled);
       BOOST_TEST(!r.timed_out);
-      BOOST_TEST((r.status == 0 || r.status == 1 || r.status == 2), "exit status " << r.status);
-      if (r.status >= 0 && r.status <= 3)
-        ++counts[r.status];
-      if (r.status == 1)
-        BOOST_TEST(r.err.find(file.string()) != std::string::npos, "stderr names the scene file");
-      if (r.status == 0 || r.status == 2)
+      BOOST_TEST((r.exit_status == 0 || r.exit_status == 1 || r.exit_status == 2), "exit status " << r.exit_status);
+      if (r.exit_status >= 0 && r.exit_status <= 3)
+        ++counts[r.exit_status];
+      if (r.exit_status == 1)
+        BOOST_TEST(err.find(file.string()) != std::string::npos, "stderr names the scene file");
+      if (r.exit_status == 0 || r.exit_status == 2)
       {
         BOOST_REQUIRE(fs::exists(out / "summary.json"));
         const json s = json::parse(read_text(out / "summary.json"));
-        BOOST_TEST(s["converged"].get<bool>() == (r.status == 0));
-        if (r.status == 0)
+        BOOST_TEST(s["converged"].get<bool>() == (r.exit_status == 0));
+        if (r.exit_status == 0)
         {
           // admissible, judged from the scene itself (not from the model's own checks)
           const json &nc = s["normal_contact"];

@@ -7,10 +7,21 @@
 
 namespace usm
 {
-/// Runs argv[0] (looked up on PATH unless it contains a '/') with the given arguments, its
-/// standard input from `stdin_file` (empty: /dev/null), its output and errors discarded. Returns
-/// the program's exit status, or -1 where it could not be started or ended by a signal.
-int run_process(const std::vector<std::string> &argv, const std::string &stdin_file = "");
+struct ProcessOptions
+{
+  std::string stdin_file;       ///< empty: /dev/null
+  std::string stderr_file;      ///< empty: discarded (stdout always is)
+  double      timeout_s = 0;    ///< > 0: killed (SIGKILL) after this many seconds
+};
+
+struct ProcessResult
+{
+  int  exit_status = -1; ///< the program's exit status; -1 where it could not start, was killed or timed out
+  bool signalled = false, timed_out = false;
+};
+
+/// Runs argv[0] (looked up on PATH unless it contains a '/') with the given arguments.
+ProcessResult run_process(const std::vector<std::string> &argv, const ProcessOptions &options = {});
 
 /// Whether `name` is an executable file on PATH (or, with a '/', at that path).
 bool executable_exists(const std::string &name);

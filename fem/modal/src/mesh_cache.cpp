@@ -71,7 +71,7 @@ std::string generate_mesh(const std::string &geo_name, const std::map<std::strin
   const fs::path tmp = dir / fmt::format(".{}.{}.msh", mesh.filename().string(), ::getpid());
   argv.insert(argv.end(), {geo.string(), "-o", tmp.string()});
   // an argument vector, no shell: a cache folder from USM_MESH_CACHE is never read as shell syntax
-  if (usm::run_process(argv) != 0 || !fs::exists(tmp))
+  if (usm::run_process(argv).exit_status != 0 || !fs::exists(tmp))
   {
     std::error_code ec;
     fs::remove(tmp, ec);
