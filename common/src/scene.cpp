@@ -500,6 +500,7 @@ Scene build(Reader &r, const std::string &file)
       q.resonance_frequency_max_hz = r.number(p + "resonance_frequency_max_hz", 1.0, 1e8);
     if (r.has(p + "resonance_cells_per_wavelength"))
       q.resonance_cells_per_wavelength = r.integer(p + "resonance_cells_per_wavelength", 4, 1 << 16);
+    q.modulus_calibration = r.choice(p + "modulus_calibration", {"none", "free_frequency"}, "none");
     sc.fem = q;
   }
   if (!sc.reduced && !sc.fem)

@@ -117,6 +117,9 @@ struct FemModelSettings
   /// unset: the resonance study's range
   std::optional<double> resonance_frequency_min_hz, resonance_frequency_max_hz;
   std::optional<int>    resonance_cells_per_wavelength; ///< FE resonance trace mesh (unset: cells_per_wavelength)
+  /// "none" | "free_frequency": the FE stator's modulus factor chosen so that the periodic cell's
+  /// free operational frequency equals the Bernoulli-Euler beam's (issue 11)
+  std::string modulus_calibration = "none";
 };
 
 /// Parameters of the studies; a study is run only if the scene names it.
