@@ -483,3 +483,48 @@ BOOST_AUTO_TEST_CASE(modal_study_of_the_reference_scene)
     std::filesystem::remove_all(out);
   }
 }
+
+BOOST_AUTO_TEST_CASE(modulus_calibration_reproduces_the_target_free_frequency)
+{
+  const usm::Scene scene = reference_scene();
+  BOOST_TEST(scene.fem->modulus_calibration == "none"); // the default
+  BOOST_TEST(usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json",
+                             {{"models.fem.modulus_calibration", "free_frequency"}})
+               .fem->modulus_calibration == "free_frequency");
+  BOOST_CHECK_THROW(usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json",
+                                    {{"models.fem.modulus_calibration", "beam"}}),
+                    usm::SceneError);
+
+  // The target of "free_frequency": the Bernoulli-Euler beam on its foundation, written out here.
+  const auto &s = scene.motor.stator;
+  const double k = 2 * M_PI / scene.motor.wavelength_m;
+  const double beam_omega2 = (s.modulus_factor * s.youngs_modulus_pa * s.width_m * std::pow(s.height_m, 3) / 12 *
+                                std::pow(k, 4) + s.foundation_n_m2) / (s.density_kg_m3 * s.width_m * s.height_m);
+  const double beam_hz = beam_free_frequency_hz(scene);
+  BOOST_TEST(beam_hz / (std::sqrt(beam_omega2) / (2 * M_PI)) == 1.0, boost::test_tools::tolerance(1e-12));
+  // ... which is also beam_modulus_factor's inverse
+  BOOST_TEST(beam_modulus_factor(scene, 2 * M_PI * beam_hz) / s.modulus_factor == 1.0,
+             boost::test_tools::tolerance(1e-12));
+  BOOST_CHECK_THROW(calibrate_modulus_factor(scene, 10.0), std::runtime_error); // below the foundation's
+
+  // The scene's own mesh (the modal study's); a calibration takes ~5 cell solves.
+  for (const double target : {beam_hz, 35e3})
+  {
+    ModulusCalibration c{};
+    const usm::Scene calibrated = with_calibrated_modulus(scene, target, &c);
+    BOOST_TEST(calibrated.motor.stator.modulus_factor == c.factor);
+    BOOST_TEST(calibrated.fem->modulus_calibration == "none");
+    BOOST_TEST(c.iterations == int(c.history.size()));
+    BOOST_TEST(c.iterations <= 8);
+    BOOST_TEST(c.history.front()[0] == s.modulus_factor);
+    // An independent solve of the returned scene, shifted off the beam estimate the iteration used.
+    PeriodicCellProblem q = periodic_cell_problem(calibrated, Partner::none);
+    q.solver.target_omega2 = 0.9 * std::pow(2 * M_PI * target, 2);
+    const double f = solve_periodic_cell(q).frequency_symmetric_hz();
+    std::cout << "modulus calibration to " << target << " Hz: factor " << c.factor << " (scene "
+              << s.modulus_factor << ", cell at it " << c.history.front()[1] << " Hz), independent solve "
+              << f << " Hz, " << c.iterations << " cell solves\n";
+    BOOST_TEST(f / target == 1.0, boost::test_tools::tolerance(1e-4));
+    BOOST_TEST(c.achieved_hz / target == 1.0, boost::test_tools::tolerance(1e-6));
+  }
+}

@@ -11,6 +11,8 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 
 namespace usm::fem
 {
@@ -94,12 +96,101 @@ double beam_modulus_factor(const usm::Scene &scene, const double omega)
   return (omega * omega * s.density_kg_m3 * A - s.foundation_n_m2) / (s.youngs_modulus_pa * I * std::pow(k, 4));
 }
 
-nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir, const bool verbose)
+double beam_free_frequency_hz(const usm::Scene &scene)
+{
+  // eq. (24) without load, with the beam section both models share (derive)
+  const Derived d = derive(scene);
+  return std::sqrt((d.EI_s * std::pow(d.k, 4) + scene.motor.stator.foundation_n_m2) / d.rhoA_s) / (2 * M_PI);
+}
+
+ModulusCalibration calibrate_modulus_factor(const usm::Scene &scene, const double target_hz)
+{
+  const StatorData &s = scene.motor.stator;
+  const double target2 = std::pow(2 * M_PI * target_hz, 2);
+  // The foundation's own omega^2 (the beam's at f = 0): no positive factor reaches below it.
+  const double ws2 = s.foundation_n_m2 / (s.density_kg_m3 * s.width_m * s.height_m);
+  if (!(std::isfinite(target_hz) && target2 > ws2))
+    throw std::runtime_error(fmt::format("modulus calibration: target {} Hz is not above the stator foundation's "
+                                         "frequency {:.6g} Hz", target_hz, std::sqrt(ws2) / (2 * M_PI)));
+  constexpr double tolerance = 1e-7; // relative, in frequency
+  constexpr std::size_t max_solves = 20;
+
+  ModulusCalibration c{};
+  c.target_hz = target_hz;
+  PeriodicCellProblem p = periodic_cell_problem(scene, PeriodicCellProblem::Partner::none);
+  // omega^2(f) - target^2; the shift follows the beam estimate at f (solver.target_omega2 unset)
+  auto residual = [&](const double f) {
+    p.stator.youngs_modulus_pa = f * s.youngs_modulus_pa;
+    const double hz = solve_periodic_cell(p).frequency_symmetric_hz();
+    c.history.push_back({{f, hz}});
+    return std::pow(2 * M_PI * hz, 2) - target2;
+  };
+  auto converged = [&] { return std::abs(c.history.back()[1] / target_hz - 1) < tolerance; };
+
+  double f0 = s.modulus_factor, g0 = residual(f0);
+  double f1 = f0;
+  if (!converged())
+  {
+    // First step as if omega^2 = f a + omega_s^2 (the beam's split of the stiffness); secant
+    // steps after it (K = f K_e + K_s: omega^2 is affine in f up to the foundation's share).
+    f1 = f0 * (target2 - ws2) / (g0 + target2 - ws2);
+    if (!(f1 > 0 && std::isfinite(f1)))
+      f1 = f0 * target2 / (g0 + target2);
+    for (;;)
+    {
+      const double g1 = residual(f1);
+      if (converged())
+        break;
+      if (c.history.size() >= max_solves)
+        throw std::runtime_error(fmt::format("modulus calibration: no convergence to {} Hz in {} solves "
+                                             "(last factor {:.9g} gives {:.9g} Hz)",
+                                             target_hz, max_solves, f1, c.history.back()[1]));
+      const double slope = (g1 - g0) / (f1 - f0);
+      double next = f1 - g1 / slope;
+      if (!(next > 0 && std::isfinite(next))) // keep the factor positive
+        next = 0.5 * f1;
+      f0 = f1;
+      g0 = g1;
+      f1 = next;
+    }
+  }
+  c.factor      = f1;
+  c.achieved_hz = c.history.back()[1];
+  c.iterations  = static_cast<int>(c.history.size());
+  return c;
+}
+
+usm::Scene with_calibrated_modulus(const usm::Scene &scene, const double target_hz, ModulusCalibration *out)
+{
+  const ModulusCalibration c = calibrate_modulus_factor(scene, target_hz);
+  usm::Scene calibrated = scene;
+  calibrated.motor.stator.modulus_factor = c.factor;
+  if (calibrated.fem)
+    calibrated.fem->modulus_calibration = "none"; // calibrated already
+  if (out)
+    *out = c;
+  return calibrated;
+}
+
+nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string &out_dir, const bool verbose)
 {
   auto say = [verbose](const std::string &m) { if (verbose) usm::progress(m); };
   using Partner = PeriodicCellProblem::Partner;
   using nlohmann::json;
   dealii::Timer timer;
+
+  // Issue 11: the paper's factor tunes the beam, not the 2D strip; "free_frequency" runs the whole
+  // study with the factor that puts the strip's free mode on the beam's free frequency.
+  std::optional<ModulusCalibration> calibration;
+  const usm::Scene scene = [&] {
+    if (!given_scene.fem || given_scene.fem->modulus_calibration != "free_frequency")
+      return given_scene;
+    say("modal: modulus calibration to the beam's free frequency");
+    ModulusCalibration c;
+    usm::Scene calibrated = with_calibrated_modulus(given_scene, beam_free_frequency_hz(given_scene), &c);
+    calibration = c;
+    return calibrated;
+  }();
   const bool writer = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   auto file = [&](const std::string &name) { return writer ? path_in(out_dir, name) : std::string(); };
 
@@ -304,6 +395,17 @@ nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_d
     {"axisymmetric_harmonic", axi_problem.harmonic}, {"axisymmetric_degree", axi_problem.degree},
     {"axisymmetric_cells", {axi_problem.radial_cells, axi_problem.strip_cells, axi_problem.height_cells}},
     {"axisymmetric_clamped_at_inner_radius", axi_problem.clamp_inner}};
+  if (calibration)
+  {
+    modal["calibrated_modulus_factor"] = calibration->factor;
+    modal["calibration_target_hz"]     = calibration->target_hz;
+    modal["calibration_achieved_hz"]   = calibration->achieved_hz;
+    modal["calibration_iterations"]    = calibration->iterations;
+    json history = json::array(); // the first entry is the uncalibrated cell
+    for (const auto &[factor, hz] : calibration->history)
+      history.push_back({{"modulus_factor", factor}, {"frequency_hz", hz}});
+    modal["calibration_history"] = history;
+  }
   modal["convergence"] = convergence;
   modal["wall_time_s"] = timer.wall_time();
   return modal;

@@ -178,11 +178,39 @@ AxisymmetricProblem axisymmetric_problem(const usm::Scene &scene);
 /// foundation k_s, wave number 2 pi / lambda) have the circular frequency omega.
 double beam_modulus_factor(const usm::Scene &scene, double omega);
 
+/// Free frequency [Hz] of the scene's Bernoulli-Euler stator beam on its foundation at the
+/// scene's modulus factor (the reduced model's): omega^2 rho A = f E I k^4 + k_s.
+double beam_free_frequency_hz(const usm::Scene &scene);
+
+/// A stator modulus factor fitted to a free frequency of the FE periodic cell.
+struct ModulusCalibration
+{
+  double factor;      ///< motor.stator.modulus_factor that gives target_hz
+  double target_hz;
+  double achieved_hz; ///< the cell's free operational frequency at `factor`
+  int    iterations;  ///< periodic-cell solves
+  std::vector<std::array<double, 2>> history; ///< (factor, free frequency [Hz]) of every solve
+};
+
+/// The modulus factor for which the free stator of the scene's periodic cell (Partner::none, one
+/// wavelength, the modal study's mesh) has its operational frequency at target_hz, to a relative
+/// 1e-7 in frequency. Secant iteration on omega^2(f): K = f K_e + K_s makes it affine in f but
+/// for the foundation. Throws std::runtime_error if the target is below the foundation's own
+/// frequency or the iteration does not converge.
+ModulusCalibration calibrate_modulus_factor(const usm::Scene &scene, double target_hz);
+
+/// The scene with motor.stator.modulus_factor calibrated to target_hz (and models.fem
+/// modulus_calibration "none", so that it is not calibrated again); the calibration in *out.
+/// resolved_json is left as read.
+usm::Scene with_calibrated_modulus(const usm::Scene &scene, double target_hz, ModulusCalibration *out = nullptr);
+
 /// The modal study: free stator, full contact (rigid and flexible rotor), f(alpha), axisymmetric
 /// stator; returns the `modal` section of summary.json and writes VTU mode shapes and
 /// f_alpha.csv / radial_profile.csv into out_dir (rank 0 only). Runs in every MPI process on
 /// MPI_COMM_SELF (the problems are small). Needs MPI/PETSc/SLEPc initialised (ParallelEnvironment
 /// or deal.II's MPI_InitFinalize).
 /// `verbose`: progress lines on stderr (off under --quiet).
+/// models.fem.modulus_calibration "free_frequency": the whole study runs with the modulus factor
+/// that puts the cell's free frequency on beam_free_frequency_hz (calibration_* keys).
 nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir, bool verbose = true);
 } // namespace usm::fem
