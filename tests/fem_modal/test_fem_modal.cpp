@@ -464,6 +464,7 @@ BOOST_AUTO_TEST_CASE(modal_study_of_the_reference_scene)
     BOOST_TEST(double(m.at("f_alpha").front().at("frequency_hz")) / f_free == 1.0, boost::test_tools::tolerance(1e-9));
     BOOST_TEST(double(m.at("f_alpha").back().at("frequency_hz")) / f_full == 1.0, boost::test_tools::tolerance(1e-9));
     BOOST_TEST(double(m.at("radial_profile_ratio")) >= 1.0);
+    BOOST_TEST(!m.contains("calibrated_modulus_factor")); // modulus_calibration "none"
 
     // The equivalent modulus factor puts the Bernoulli-Euler beam on the axisymmetric frequency.
     const auto &s = scene.motor.stator;
@@ -527,4 +528,34 @@ BOOST_AUTO_TEST_CASE(modulus_calibration_reproduces_the_target_free_frequency)
     BOOST_TEST(f / target == 1.0, boost::test_tools::tolerance(1e-4));
     BOOST_TEST(c.achieved_hz / target == 1.0, boost::test_tools::tolerance(1e-6));
   }
+}
+
+BOOST_AUTO_TEST_CASE(modal_study_runs_with_the_calibrated_modulus)
+{
+  // A coarse mesh (32 cells per wavelength) keeps the whole study short; the calibration uses
+  // whatever mesh the study uses, so the check does not depend on it.
+  const std::vector<usm::Override> coarse = {{"models.fem.cells_per_wavelength", "32"}};
+  const usm::Scene scene = usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json", coarse);
+  std::vector<usm::Override> calibrated = coarse;
+  calibrated.push_back({"models.fem.modulus_calibration", "free_frequency"});
+  const usm::Scene scene_calibrated = usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json", calibrated);
+  const std::string out = (std::filesystem::temp_directory_path() / "usm_test_fem_modal_calibrated").string();
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  const nlohmann::json m = run_modal_study(scene_calibrated, out, false);
+  std::filesystem::remove_all(out);
+
+  const double target = m.at("calibration_target_hz"), factor = m.at("calibrated_modulus_factor");
+  std::cout << "modal study, 32 cells: calibrated modulus factor " << factor << ", target " << target
+            << " Hz, f_free " << double(m.at("f_free_hz")) << " Hz, " << int(m.at("calibration_iterations"))
+            << " cell solves\n";
+  BOOST_TEST(target / beam_free_frequency_hz(scene) == 1.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(double(m.at("calibration_achieved_hz")) / target == 1.0, boost::test_tools::tolerance(1e-6));
+  // the study's own free solve (with its VTU output) is a further independent check
+  BOOST_TEST(double(m.at("f_free_hz")) / target == 1.0, boost::test_tools::tolerance(1e-4));
+  BOOST_TEST(int(m.at("calibration_iterations")) == int(m.at("calibration_history").size()));
+  BOOST_TEST(double(m.at("calibration_history").front().at("modulus_factor")) == scene.motor.stator.modulus_factor);
+  BOOST_TEST(factor > scene.motor.stator.modulus_factor); // the strip is softer than the beam
+  // the axisymmetric stator has the material modulus: calibration leaves it alone
+  BOOST_TEST(m.at("f_axisymmetric_hz").is_number());
 }
