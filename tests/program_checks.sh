@@ -190,6 +190,22 @@ EOF
     expect 0 "" "$bin/usm-regress" flexible/summary.json ref.json
     ;;
 
+  modulus_calibration)
+    # models.fem.modulus_calibration = free_frequency reaches the planar FE studies: the run equals
+    # an uncalibrated run at the factor it reports
+    small=(--study normal_contact --quiet --set models.fem.cells_per_wavelength=64)
+    expect 0 "" "$bin/usm-fem" "$scenes/calibrated.json" "${small[@]}" --out calibrated
+    factor=$(python3 -c "import json; print(repr(json.load(open('calibrated/summary.json'))['modulus_calibration']['calibrated_modulus_factor']))")
+    python3 -c "import sys; f = float(sys.argv[1]); sys.exit(0 if f != 0.3 else 1)" "$factor" || fail "factor not calibrated: $factor"
+    expect 0 "" "$bin/usm-fem" "$scenes/calibrated.json" "${small[@]}" --out plain \
+      --set models.fem.modulus_calibration=none --set motor.stator.modulus_factor="$factor"
+    echo '{"quantities": [{"pointer": "/normal_contact/c_m", "value": 0, "relative_tolerance": 1e-12},
+                          {"pointer": "/normal_contact/moment_amplitude_n", "value": 0, "relative_tolerance": 1e-12}]}' >cal.json
+    expect 0 "" "$bin/usm-regress" plain/summary.json cal.json --update
+    expect 0 "" "$bin/usm-regress" calibrated/summary.json cal.json
+    echo "ok: calibrated factor $factor used by the planar study"
+    ;;
+
   quiet_modal)
     # --quiet: no progress lines on stderr, modal analyses included
     expect 0 "" "$bin/usm-fem" "$reg" --set 'studies.modal={"n_eigenvalues": 2}' --study modal --quiet --out q

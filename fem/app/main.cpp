@@ -51,12 +51,33 @@ int main(int argc, char **argv)
         usm::progress(fmt::format("usm-fem: scene '{}' -> {}; studies: {}; {} MPI process(es)", scene.name, out,
                                   fmt::join(scene.studies.names(), ", "),
                                   dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)));
+      // models.fem.modulus_calibration = free_frequency: every FE study (planar and modal) runs with
+      // the stator modulus factor that puts the 2D strip's free k-mode on the beam's free frequency
+      // (issue 11); the modal study of the original scene calibrates and reports it itself
+      const usm::Scene original = scene;
+      nlohmann::json   calibration;
+#ifdef USM_HAVE_FEM_MODAL
+      if (scene.fem->modulus_calibration == "free_frequency")
+      {
+        if (!cl.quiet)
+          usm::progress("usm-fem: calibrating the stator modulus factor to the beam's free frequency");
+        usm::fem::ModulusCalibration c{};
+        scene = usm::fem::with_calibrated_modulus(scene, usm::fem::beam_free_frequency_hz(scene), &c);
+        calibration = {{"calibrated_modulus_factor", c.factor}, {"scene_modulus_factor", original.motor.stator.modulus_factor},
+                       {"target_hz", c.target_hz}, {"achieved_hz", c.achieved_hz}, {"iterations", c.iterations}};
+      }
+#else
+      if (scene.fem->modulus_calibration != "none")
+        throw usm::SceneError(scene.source_file + ": key 'models.fem.modulus_calibration': needs usm-fem built with fem/modal");
+#endif
       nlohmann::json summary = usm::fem::run_planar_studies(scene, out, !cl.quiet);
+      if (!calibration.is_null())
+        summary["modulus_calibration"] = calibration;
       if (rank == 0)
       {
 #ifdef USM_HAVE_FEM_MODAL
         if (scene.studies.modal)
-          summary["modal"] = usm::fem::run_modal_study(scene, out, !cl.quiet);
+          summary["modal"] = usm::fem::run_modal_study(original, out, !cl.quiet);
 #else
         if (scene.studies.modal)
           summary["not_run"].push_back("modal: usm-fem was built without fem/modal");

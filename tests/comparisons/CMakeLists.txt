@@ -56,7 +56,7 @@ endif()
 # Reliability contract (issue 12): one program-level test per defect class (tests/program_checks.sh).
 set(checks ${CMAKE_SOURCE_DIR}/tests/program_checks.sh)
 set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-foreach(check shell_injection regress_baseline exit_status smaller failed_fem_is_null admissibility output_debris quiet_modal reference_state_definition)
+foreach(check shell_injection regress_baseline exit_status smaller failed_fem_is_null admissibility output_debris quiet_modal reference_state_definition modulus_calibration)
   add_test(NAME program_${check} COMMAND ${checks} ${CMAKE_BINARY_DIR}/bin ${USM_SCENE_DIR} ${out}/checks_${check} ${check})
   set_tests_properties(program_${check} PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "${mpi_env}")
 endforeach()
