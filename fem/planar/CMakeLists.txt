@@ -1,5 +1,11 @@
 # Planar steady contact model (deal.II): stator strip, point or continuum layer, rigid rotor.
-add_library(usm_fem_planar STATIC src/planar_model.cpp src/manufactured.cpp src/studies.cpp)
+# One class PlanarModel (src/planar_model.h) defined in several translation units, one per
+# responsibility; see the list in src/planar_model.h.
+add_library(usm_fem_planar STATIC
+  src/planar_model.cpp src/mesh.cpp src/dofs.cpp src/bulk.cpp src/excitation.cpp src/layer.cpp
+  src/normal_contact.cpp src/tangential.cpp src/newton.cpp src/continuation.cpp src/resonance.cpp
+  src/postprocess.cpp src/output.cpp src/direct_solver.cpp src/polynomials.cpp
+  src/manufactured.cpp src/studies.cpp)
 target_include_directories(usm_fem_planar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usm_fem_planar usm_common) # plain signature: DEAL_II_SETUP_TARGET uses it
 target_compile_options(usm_fem_planar PRIVATE ${USM_WARNINGS})

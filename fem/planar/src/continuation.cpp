@@ -1,0 +1,226 @@
+// Continuation (fem/planar): in the coupling of F_T to the bodies, in the continuum layer's
+// tangential penalty eps_T and in the rotor speed v_r; the speed-force curve F_motor(v_r).
+#include "planar_model.h"
+
+#include <usm/results.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace usm::fem
+{
+namespace planar
+{
+bool PlanarModel::continue_coupling(const double target)
+{
+  double done_s = coupling_scale, ds = target - coupling_scale;
+  Vector<double> last = solution;
+  bool ok = true;
+  while (ok && done_s < target)
+  {
+    coupling_scale = std::min(target, done_s + ds);
+    if (newton(fmt::format("stick/slip, F_T on the bodies x {:.3g}", coupling_scale)))
+      done_s = coupling_scale, last = solution, ds = std::min(target, 2 * ds);
+    else if (ds > target / (continuum() ? 8 : 64)) // the continuum has the eps_T continuation to fall back on
+      solution = last, ds *= 0.5;
+    else
+      ok = false;
+  }
+  return ok;
+}
+
+bool PlanarModel::restart_decoupled(const Vector<double> &start)
+{
+  // With F_T fed back the stick/slip problem need not have a unique solution, and the node states
+  // followed from the last speed may belong to a branch that has ended (Newton then stagnates
+  // with the states frozen). The decoupled problem's states follow from the upwind sweep alone:
+  // restart there from the last converged state and continue in the coupling, as a cold start does.
+  if (!tangential_on || coupling_scale == 0)
+    return false;
+  const double target = coupling_scale;
+  solution = start, coupling_scale = 0.0;
+  if (opts.verbose)
+    std::cerr << fmt::format("  [v_r = {:.5g} m/s] restart from the decoupled problem\n", v_r_now);
+  bool ok = newton("stick/slip, decoupled") && continue_coupling(target);
+  coupling_scale = target;
+  if (!ok)
+    ok = continue_tangential_penalty(start);
+  return ok;
+}
+
+bool PlanarModel::continue_tangential_penalty(const Vector<double> &start)
+{
+  // The continuum layer's tangential penalty eps_T is a numerical parameter (F_motor converges as
+  // eps_T grows, see the tests); the coupled problem is much better conditioned for a soft one.
+  // Solve there (decoupled, then coupled) and raise eps_T to its value from converged states,
+  // rescaling g = F_T / eps_T with it.
+  if (!continuum() || !tangential_on || coupling_scale == 0)
+    return false;
+  const double k_target = k_t, target = coupling_scale;
+  auto set_penalty = [&](double k) { // and rescale the current g to the same F_T
+    for (std::size_t j = 0; j < nodes.size(); ++j)
+      solution(i_g0 + j) *= k_t / k;
+    set_slip_penalty(k);
+  };
+  solution = start; // its g belong to the target penalty
+  set_penalty(k_target / 16);
+  coupling_scale = 0.0;
+  if (opts.verbose)
+    std::cerr << fmt::format("  [v_r = {:.5g} m/s] continuation in eps_T from 1/16 of its value\n", v_r_now);
+  bool ok = newton("stick/slip, soft eps_T, decoupled") && continue_coupling(target);
+  coupling_scale = target;
+  double growth = 2.0, k_last = k_t;
+  Vector<double> last = solution;
+  while (ok && k_t < k_target)
+  {
+    set_penalty(std::min(k_target, k_t * growth));
+    if (newton(fmt::format("stick/slip, eps_T x {:.3g}", k_t / k_target)))
+      last = solution, k_last = k_t, growth = std::min(2.0, growth * growth);
+    else if (growth > 1.05)
+      set_slip_penalty(k_last), solution = last, growth = std::sqrt(growth);
+    else
+      ok = false;
+  }
+  if (!ok) // leave the target penalty in place (the caller restores its own state)
+    set_slip_penalty(k_target);
+  return ok;
+}
+
+bool PlanarModel::solve_at_speed(const double v_r)
+{
+  t_start = std::chrono::steady_clock::now();
+  result  = NormalContactResult{};
+  t_assemble = t_solve = 0;
+  // continuation in v_r: on failure, halve the step from the last converged speed
+  const Vector<double> start = solution;
+  double v_done = v_r_now, step = v_r - v_r_now;
+  Vector<double> last = solution;
+  bool ok = true;
+  while (ok && v_done != v_r)
+  {
+    const double v = std::abs(v_r - v_done) <= std::abs(step) ? v_r : v_done + step;
+    v_r_now = v, v_d_now = v - v_w_now;
+    if (newton(fmt::format("v_r = {:.5g} m/s", v)) || restart_decoupled(last))
+      v_done = v, last = solution, step *= 2; // grow the step again after a retaken one
+    else if (std::abs(step) > 1e-3 * std::abs(v_r - v_done) + 1e-9)
+      solution = last, step *= 0.25;
+    else
+      ok = false;
+  }
+  if (!ok)
+    solution = start, v_r_now = v_done, v_d_now = v_done - v_w_now;
+  finish(ok);
+  return ok;
+}
+} // namespace planar
+
+SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, const double beyond,
+                                   const SolveOptions &options)
+{
+  if (!scene_in.fem)
+    throw std::runtime_error(scene_in.source_file + ": the scene has no models.fem section");
+  const auto t0 = std::chrono::steady_clock::now();
+  SpeedForceResult out;
+  Scene scene = scene_in;
+  scene.operating_point.rotor_speed_m_s = 0.0; // stall
+  SolveOptions o = options;
+  o.tangential   = true;
+  o.vtu_file.clear();
+  try
+  {
+    planar::PlanarModel model(scene, o);
+    auto fail = [&](const std::string &what) {
+      out.converged = false;
+      out.failure   = what + ": " + model.last_result().failure;
+      out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return out;
+    };
+    const NormalContactResult stall = model.run();
+    ++out.solves;
+    if (!stall.converged)
+      return fail("stall (v_r = 0)");
+    const auto stall_state = model.checkpoint();
+    out.stall_force_n      = stall.tangential.motor_force_n;
+    out.drives_at_stall    = out.stall_force_n > 0;
+    double v_nl            = NAN;
+    if (out.drives_at_stall)
+    {
+      // coarse march towards negative v_r (the rotor runs against the wave, Sec. 2) until the
+      // motor force changes sign; then Illinois regula falsi on the bracket
+      const double step = -0.1 * std::max(model.surface_speed_estimate(), 1e-6);
+      double va = 0, fa = out.stall_force_n, vb = NAN, fb = NAN;
+      auto   ca = stall_state;
+      decltype(ca) cb;
+      for (int i = 1; i <= 60 && std::isnan(vb); ++i)
+      {
+        const double v = i * step;
+        if (!model.solve_at_speed(v))
+          return fail(fmt::format("v_r = {:.4g} m/s", v));
+        ++out.solves;
+        const double f = model.last_result().tangential.motor_force_n;
+        if (f > 0)
+          va = v, fa = f, ca = model.checkpoint();
+        else
+          vb = v, fb = f, cb = model.checkpoint();
+        if (options.verbose)
+          progress(fmt::format("fem speed-force: bracketing the no-load speed, v_r = {:.4f} m/s, F = {:.3f} N", v, f));
+      }
+      if (std::isnan(vb))
+        return fail("no sign change of F_motor down to 6x the stator surface speed");
+      int side = 0;
+      for (int it = 0; it < 60; ++it)
+      {
+        const double v = vb - fb * (vb - va) / (fb - fa);
+        model.restore(std::abs(v - va) < std::abs(v - vb) ? ca : cb);
+        if (!model.solve_at_speed(v))
+          return fail(fmt::format("no-load search, v_r = {:.6g} m/s", v));
+        ++out.solves;
+        const double f = model.last_result().tangential.motor_force_n;
+        v_nl           = v;
+        out.no_load    = model.last_result();
+        if (std::abs(f) < 1e-9 * scene.motor.axial_force_n || std::abs(vb - va) < 1e-9 * std::abs(v))
+          break;
+        if (f > 0)
+        {
+          va = v, fa = f, ca = model.checkpoint();
+          if (side == 1)
+            fb *= 0.5;
+          side = 1;
+        }
+        else
+        {
+          vb = v, fb = f, cb = model.checkpoint();
+          if (side == -1)
+            fa *= 0.5;
+          side = -1;
+        }
+      }
+    }
+    out.no_load_speed_m_s = v_nl;
+    // the curve: from stall to `beyond` times the no-load speed (or the surface speed estimate)
+    const double v_end = beyond * (std::isnan(v_nl) ? -model.surface_speed_estimate() : v_nl);
+    model.restore(stall_state);
+    out.points.push_back(stall);
+    for (int i = 1; i < points; ++i)
+    {
+      const double v = v_end * i / (points - 1);
+      if (!model.solve_at_speed(v))
+        return fail(fmt::format("speed-force point v_r = {:.4g} m/s", v));
+      ++out.solves;
+      out.points.push_back(model.last_result());
+      if (options.verbose)
+        progress(fmt::format("fem speed-force: point {}/{}: v_r = {:.4f} m/s, F_motor = {:.3f} N", i + 1, points, v,
+                             model.last_result().tangential.motor_force_n));
+    }
+    out.converged = true;
+  }
+  catch (const dealii::ExceptionBase &e)
+  {
+    throw std::runtime_error(e.what());
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+} // namespace usm::fem

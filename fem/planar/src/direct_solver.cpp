@@ -1,0 +1,91 @@
+// The Newton steps' linear solver (fem/planar): UMFPACK in one process, MUMPS under mpirun.
+#include "direct_solver.h"
+
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/lac/petsc_solver.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <vector>
+
+namespace usm::fem::planar
+{
+using namespace dealii;
+
+unsigned int n_processes()
+{
+  return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) : 1;
+}
+unsigned int process_rank()
+{
+  return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) : 0;
+}
+
+struct DirectSolver::Implementation
+{
+  const unsigned int               n_proc = n_processes(), rank = process_rank();
+  SparseDirectUMFPACK              umfpack;
+  IndexSet                         owned;
+  std::unique_ptr<PETScWrappers::MPI::SparseMatrix> A;
+};
+
+DirectSolver::DirectSolver()
+  : impl(std::make_unique<Implementation>())
+{}
+
+DirectSolver::~DirectSolver() = default;
+
+void DirectSolver::factorize(const SparseMatrix<double> &J)
+{
+  auto &[n_proc, rank, umfpack, owned, A] = *impl;
+  if (n_proc == 1)
+  {
+    umfpack.initialize(J);
+    return;
+  }
+  const types::global_dof_index n = J.m();
+  if (!A || owned.size() != n)
+  {
+    owned = IndexSet(n);
+    owned.add_range(n * rank / n_proc, n * (rank + 1) / n_proc);
+    A = std::make_unique<PETScWrappers::MPI::SparseMatrix>(); // PETSc objects only under MPI
+    A->reinit(owned, owned, J.get_sparsity_pattern(), MPI_COMM_WORLD);
+  }
+  *A = 0;
+  std::vector<PETScWrappers::MatrixBase::size_type> cols;
+  std::vector<PetscScalar>                         vals;
+  for (types::global_dof_index i = 0; i < n; ++i)
+  {
+    cols.clear(), vals.clear();
+    for (auto it = J.begin(i); it != J.end(i); ++it)
+      if (it->value() != 0)
+        cols.push_back(it->column()), vals.push_back(it->value());
+    if (!cols.empty())
+      A->add(i, cols, vals);
+  }
+  A->compress(VectorOperation::add);
+}
+
+void DirectSolver::solve(Vector<double> &x)
+{
+  auto &[n_proc, rank, umfpack, owned, A] = *impl;
+  if (n_proc == 1)
+  {
+    umfpack.solve(x);
+    return;
+  }
+  PETScWrappers::MPI::Vector b(owned, MPI_COMM_WORLD), y(owned, MPI_COMM_WORLD);
+  for (const auto i : owned)
+    b(i) = x(i);
+  b.compress(VectorOperation::insert);
+  SolverControl                     control(1, 0);
+  PETScWrappers::SparseDirectMUMPS mumps(control, MPI_COMM_WORLD);
+  mumps.solve(*A, y, b);
+  x = Vector<double>(y); // gathered on every process
+}
+} // namespace usm::fem::planar

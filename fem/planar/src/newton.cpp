@@ -1,0 +1,141 @@
+// Newton's method (fem/planar): the semi-smooth Newton iteration with a backtracking line search
+// and its per-body convergence measure.
+#include "planar_model.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+
+namespace usm::fem::planar
+{
+// Convergence measure: the residual of each body relative to its own force scale, the preload
+// over a wavelength plus a round-off floor 1e-3 (E b) |u|_max of that body (so the tolerance
+// asks for ~1e-13 of its internal forces; this matters for very stiff stators). The rigid rotor's
+// equilibrium, eq. (26), is checked on its own against p lambda.
+double PlanarModel::residual_measure()
+{
+  double r2[3] = {0, 0, 0}, u_max[3] = {0, 0, 0};
+  for (types::global_dof_index i = 0; i < n_total; ++i)
+  {
+    const int b = i < n_dofs ? body_of_dof[i]
+                  : (i == i_wr || i == i_rx) ? (flexible() ? 2 : 1)
+                  : (!nodes.empty() && i >= i_g0) ? 1 : 0;
+    r2[b] += residual(i) * residual(i);
+    if (i < n_dofs)
+      u_max[b] = std::max(u_max[b], std::abs(solution(i)));
+  }
+  const auto  &m  = scene.motor;
+  const double es = kappa_A, el = m.layer.youngs_modulus_pa * m.contact_width_m,
+               er = m.rotor.youngs_modulus_pa * m.rotor.width_m;
+  residual_scale = preload_total + 1e-3 * es * u_max[0];
+  double rel = std::max({std::sqrt(r2[0]) / residual_scale, std::sqrt(r2[1]) / (preload_total + 1e-3 * el * u_max[1]),
+                         std::sqrt(r2[2]) / (preload_total + 1e-3 * er * u_max[2])});
+  if (contact_on && !flexible())
+    rel = std::max(rel, std::abs(residual(i_wr)) / preload_total);
+  return rel;
+}
+
+bool PlanarModel::newton(const std::string &stage)
+{
+  const int    max_it = scene.fem->max_iterations;
+  const double tol    = scene.fem->tolerance;
+  assemble(true);
+  double r0 = residual.l2_norm();
+  auto measure = [&]() { return residual_measure(); };
+
+  for (int it = 0; it < max_it; ++it)
+  {
+    const double rel = measure();
+    result.residual_history.push_back(rel);
+    if (opts.verbose)
+      std::cerr << fmt::format("  [{}] Newton {:2d}: |R|/R_ref = {:.3e}\n", stage, it, rel);
+    if (std::getenv("USM_STATE_TRACE") && !nodes.empty()) // debugging aid: the node states per iteration
+    {
+      std::string states;
+      for (std::size_t j = 0; j < nodes.size(); ++j)
+        if (node_states[j].state != 0)
+          states += fmt::format("{}{} ", j, ".s+-"[node_states[j].state]);
+      std::cerr << "    states: " << states << "\n";
+    }
+    if (rel < tol)
+      return true;
+    // stagnation with F_T fed back (the states frozen on an ended branch, see restart_decoupled):
+    // give up early, the caller restarts
+    const auto &h = result.residual_history;
+    if (tangential_on && coupling_scale > 0 && it >= 10 && rel > 0.5 * h[h.size() - 9])
+    {
+      if (opts.verbose)
+        std::cerr << fmt::format("  [{}] stagnates (|R| fell by less than 2 in 8 iterations)\n", stage);
+      return false;
+    }
+    ++result.iterations;
+    Vector<double> delta(residual);
+    delta *= -1.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    linear_solver.factorize(jacobian_matrix);
+    linear_solver.solve(delta);
+    t_solve += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    constraints.distribute(delta);
+    // a step at round-off level with a small residual: the floor of double precision
+    double du = 0, u_max = 1e-300;
+    for (types::global_dof_index i = 0; i < n_dofs; ++i)
+      du = std::max(du, std::abs(delta(i))), u_max = std::max(u_max, std::abs(solution(i)));
+    if (du <= 1e-13 * u_max && rel < 1e-6)
+    {
+      if (opts.verbose)
+        std::cerr << fmt::format("  [{}] step at round-off level; accepted at |R|/R_ref = {:.3e}\n", stage, rel);
+      return true;
+    }
+    if (std::getenv("USM_FD_CHECK")) // debugging aid: directional derivative of R vs J delta
+      check_jacobian(delta);
+    // backtracking line search on |R|
+    const Vector<double> u_old = solution;
+    double               step = 1.0, r_new = 0;
+    for (int ls = 0; ls < 12; ++ls)
+    {
+      solution = u_old;
+      solution.add(step, delta);
+      assemble(false);
+      r_new = residual.l2_norm();
+      if (r_new < (1 - 1e-4 * step) * r0 || measure() < tol)
+        break;
+      step *= 0.5;
+    }
+    if (step < 1 && opts.verbose)
+      std::cerr << fmt::format("  [{}]   line search: step {:.3g}\n", stage, step);
+    assemble(true);
+    r0 = residual.l2_norm();
+  }
+  const double rel = measure();
+  result.residual_history.push_back(rel);
+  return rel < tol;
+}
+
+void PlanarModel::check_jacobian(const Vector<double> &delta)
+{
+  Vector<double> Jd(n_total), R0(residual), Rp(n_total);
+  jacobian_matrix.vmult(Jd, delta);
+  constraints.set_zero(Jd); // constrained rows carry only a diagonal
+  const Vector<double> u0 = solution;
+  for (double e : {1e-3, 1e-5, 1e-7})
+  {
+    solution = u0;
+    solution.add(e, delta);
+    assemble(false);
+    Rp = residual;
+    Rp -= R0;
+    Rp /= e;
+    Rp -= Jd;
+    types::global_dof_index imax = 0;
+    for (types::global_dof_index i = 0; i < n_total; ++i)
+      if (std::abs(Rp(i)) > std::abs(Rp(imax)))
+        imax = i;
+    std::cerr << fmt::format("    FD check eps {:.0e}: |dR - J d| / |J d| = {:.3e}, worst row {} of {} ({}), {:.3e} vs Jd {:.3e}\n", e,
+                             Rp.l2_norm() / Jd.l2_norm(), imax, n_total, imax < n_dofs ? (body_of_dof[imax] == 0 ? "stator" : body_of_dof[imax] == 1 ? "layer" : "rotor") : "extra", Rp(imax), Jd(imax));
+  }
+  solution = u0;
+  assemble(true);
+}
+} // namespace usm::fem::planar

@@ -1,0 +1,161 @@
+// Post-processing (fem/planar): the stator's mid-plane harmonic, mean and peak, the flexible
+// rotor's harmonic, the contact zones, the F_N samples and the normal part of the power balance.
+#include "planar_model.h"
+#include "polynomials.h"
+
+#include <deal.II/base/quadrature_lib.h>
+
+#include <algorithm>
+
+namespace usm::fem::planar
+{
+void PlanarModel::postprocess()
+{
+  const double mean = postprocess_stator();
+  // contact zones, F_N samples
+  if (contact_on)
+    postprocess_contact(mean);
+  result.n_dofs  = n_total;
+  result.n_cells = triangulation.n_active_cells();
+}
+
+double PlanarModel::postprocess_stator()
+{
+  const double L = scene.motor.wavelength_m;
+  // mid-plane: mean, harmonic, peak
+  double mean = 0, peak = 0;
+  std::vector<double> xs, ws;
+  for (const auto &cell : mid_cells)
+  {
+    const double x0 = cell->vertex(0)[0], dx = cell->vertex(1)[0] - x0;
+    const auto   c  = cell_trace(cell, tr_mid);
+    for (int k = 0; k < 16; ++k)
+    {
+      const double t = (k + 0.5) / 16;
+      xs.push_back(x0 + t * dx), ws.push_back(poly(c, t));
+    }
+    for (int k = 0; k <= degree; ++k)
+      mean += c[k] / (k + 1) * dx / L;
+  }
+  for (double w : ws)
+    peak = std::max(peak, std::abs(w - mean));
+  result.stator_mean_m      = mean;
+  result.stator_peak_m      = peak;
+  result.stator_A1_m        = A1;
+  result.stator_B1_m        = B1;
+  result.stator_amplitude_m = std::hypot(A1, B1);
+  result.moment_amplitude_n = solution(i_M);
+  result.rotor_mean_m       = solution(i_wr) - mean;
+  if (flexible())
+  { // first harmonic of the rotor bottom's u_z (the upper trace of the contact pairs)
+    double C1 = 0, D1 = 0;
+    const QGauss<1> aq(std::max(8, 2 * degree + 4));
+    for (std::size_t p = 0; p < contact_pairs.size(); ++p)
+    {
+      const auto  &cell = rotor_bottom_cells[p];
+      const double x0 = cell->vertex(0)[0], dx = cell->vertex(1)[0] - x0;
+      const auto   cu = rotor_bottom_trace(p, 1);
+      for (unsigned int q = 0; q < aq.size(); ++q)
+      {
+        const double t = aq.point(q)[0], x = x0 + t * dx, w = aq.weight(q) * dx * 2.0 / L;
+        C1 += poly(cu, t) * std::cos(d.k * x) * w, D1 += poly(cu, t) * std::sin(d.k * x) * w;
+      }
+    }
+    result.rotor_amplitude_m = std::hypot(C1, D1);
+  }
+  return mean;
+}
+
+void PlanarModel::postprocess_contact(const double mean)
+{
+  const double L = scene.motor.wavelength_m;
+  std::vector<ContactZone> segs;
+  double total = 0, force_integral = 0, p_normal = 0, p_damp = 0, p_relax = 0;
+  for (std::size_t p = 0; p < contact_pairs.size(); ++p)
+  {
+    const PairState ps = pair_state(p);
+    const double x0 = ps.x0, dx = ps.dx;
+    const auto &cc = ps.cc, &ff = ps.ff, &cs = ps.cs;
+    std::vector<double> cuts = {0.0, 1.0};
+    for (double t : roots_in_unit_interval(cc))
+      cuts.push_back(t);
+    if (!continuum())
+      for (double t : roots_in_unit_interval(ff))
+        cuts.push_back(t);
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
+    {
+      const double tm = 0.5 * (cuts[s] + cuts[s + 1]);
+      if (poly(cc, tm) > 0 && poly(ff, tm) > 0)
+      {
+        const double a = x0 + cuts[s] * dx, b = x0 + cuts[s + 1] * dx;
+        if (!segs.empty() && std::abs(segs.back().x_end - a) < 1e-12 * L)
+          segs.back().x_end = b;
+        else
+          segs.push_back({a, b});
+        total += b - a;
+        for (int k = 0; k <= degree; ++k) // exact: F is a polynomial on the sub-segment
+          force_integral += ff[k] * (std::pow(cuts[s + 1], k + 1) - std::pow(cuts[s], k + 1)) / (k + 1) * dx;
+        { // power through the contact: F_N times the stator top's velocity -v_w dw_s/dx (any
+          // upper side); into the point layer: the dashpot d_z c_dot^2 and the elastic energy
+          // carried across the ends (c_dot = -v_w c')
+          const QGauss<1> pq(degree + 2);
+          const double    dz_coef = damping_scale * d_z_eff;
+          for (unsigned int q = 0; q < pq.size(); ++q)
+          {
+            const double t = cuts[s] + (cuts[s + 1] - cuts[s]) * pq.point(q)[0];
+            const double w = (cuts[s + 1] - cuts[s]) * pq.weight(q) * dx, v_sz = -v_w_now * dpoly(cs, t) / dx;
+            p_normal += poly(ff, t) * v_sz * w;
+            p_damp += dz_coef * v_sz * v_sz * w;
+          }
+          p_relax += 0.5 * v_w_now * k_z_eff * (std::pow(poly(cc, cuts[s]), 2) - std::pow(poly(cc, cuts[s + 1]), 2));
+        }
+      }
+    }
+    for (int k = 0; k <= 8; ++k)
+    {
+      const double t = k / 8.0;
+      const double c = poly(cc, t), f = poly(ff, t);
+      bool active = c > 0 && f > 0;
+      result.samples.push_back({{x0 + t * dx, active ? f : 0.0, c, poly(cs, t)}});
+    }
+  }
+  // periodic wrap: a zone through x~ = +-lambda/2
+  if (segs.size() > 1 && std::abs(segs.front().x_begin + 0.5 * L) < 1e-12 * L &&
+      std::abs(segs.back().x_end - 0.5 * L) < 1e-12 * L)
+  {
+    segs.front().x_begin = segs.back().x_begin - L;
+    segs.pop_back();
+  }
+  result.zones = segs;
+  result.alpha = total / L;
+  if (!segs.empty())
+  {
+    const auto main = *std::max_element(segs.begin(), segs.end(), [](auto &a, auto &b) {
+      return a.x_end - a.x_begin < b.x_end - b.x_begin;
+    });
+    result.b_m = -main.x_begin;
+    result.c_m = main.x_end;
+    // stator mid-plane u_z at c~, relative to its mean (App. B: w~_s(c~*))
+    for (const auto &cell : mid_cells)
+    {
+      const double x0 = cell->vertex(0)[0], dx = cell->vertex(1)[0] - x0;
+      if (main.x_end >= x0 && main.x_end <= x0 + dx)
+      {
+        result.w_s_at_c_m = poly(cell_trace(cell, tr_mid), (main.x_end - x0) / dx) - mean;
+        break;
+      }
+    }
+  }
+  result.normal_force_integral_n = force_integral;
+  // the stator's balance holds for every upper side (the stator has no loss); the layer's
+  // split into dashpot and relaxation only for the point layer on a rigid rotor
+  result.power.excitation             = excitation_power();
+  result.power.stator_to_layer_normal = p_normal;
+  if (!upper_mesh())
+  {
+    result.power.normal_damping    = p_damp;
+    result.power.normal_relaxation = p_relax;
+  }
+}
+} // namespace usm::fem::planar

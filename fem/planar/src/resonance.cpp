@@ -1,0 +1,262 @@
+// Resonance (fem/planar): pseudo-arclength continuation of the normal contact problem in the
+// excitation frequency at fixed M^ through the turning points; the resonance curve and its folds.
+#include "planar_model.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace usm::fem
+{
+namespace planar
+{
+double PlanarModel::ArclengthNorm::dot(const Vector<double> &a, const double af, const Vector<double> &b,
+                                       const double bf) const
+{
+  double s = 0;
+  for (types::global_dof_index i = 0; i < a.size(); ++i)
+    if (i != i_M)
+      s += a(i) * b(i);
+  return s / u_ref2 + af * bf * w_f;
+}
+
+void PlanarModel::frequency_derivative(const double f, Vector<double> &Rf)
+{
+  const double h = 1e-6 * f;
+  set_frequency(f + h);
+  assemble(false);
+  Rf = residual;
+  set_frequency(f - h);
+  assemble(false);
+  Rf -= residual;
+  Rf /= 2 * h;
+  set_frequency(f);
+}
+
+bool PlanarModel::correct_on_arclength(const ArclengthNorm &norm, const Vector<double> &Xp, const double fp,
+                                       const Vector<double> &tU, const double tf, double &fc)
+{
+  const double   tol = std::max(scene.fem->tolerance, 1e-9);
+  Vector<double> Rf(n_total), z1(n_total), z2(n_total);
+  for (int it = 0; it < 15; ++it)
+  {
+    frequency_derivative(fc, Rf);
+    assemble(true);
+    const double rel = residual_measure();
+    Vector<double> dX = solution;
+    dX -= Xp;
+    const double N = norm.dot(tU, tf, dX, fc - fp);
+    if (rel < tol && std::abs(N) < 1e-10)
+      return true;
+    linear_solver.factorize(jacobian_matrix);
+    z1 = residual;
+    z1 *= -1.0;
+    linear_solver.solve(z1);
+    constraints.distribute(z1);
+    z2 = Rf;
+    z2 *= -1.0;
+    linear_solver.solve(z2);
+    constraints.distribute(z2);
+    const double df = (-N - norm.dot(tU, 0.0, z1, 0.0)) / (norm.dot(tU, 0.0, z2, 0.0) + tf * norm.w_f);
+    solution.add(1.0, z1);
+    solution.add(df, z2);
+    fc += df;
+    set_frequency(fc);
+  }
+  return false;
+}
+
+void PlanarModel::trace_frequency(const int direction, const double f_min, const double f_max, const int max_steps,
+                                  const double step, std::vector<std::array<double, 4>> &points, std::string &end,
+                                  int &steps)
+{
+  // weighted norm: the unknowns relative to the start's stator amplitude (the mean shift -p/k_s
+  // does not move with f; M^ is held), the frequency relative to the start frequency
+  const double        f0 = frequency_hz();
+  const ArclengthNorm norm{double(n_dofs) * std::max(1e-30, A1 * A1 + B1 * B1), 1.0 / (f0 * f0), i_M};
+  // first tangent from J dU/df = -dR/df at the start
+  Vector<double> tU(n_total), Rf(n_total);
+  double         tf = 1.0;
+  {
+    frequency_derivative(f0, Rf);
+    assemble(true);
+    linear_solver.factorize(jacobian_matrix);
+    tU = Rf;
+    tU *= -1.0;
+    linear_solver.solve(tU);
+    constraints.distribute(tU);
+    const double nrm = std::sqrt(norm.dot(tU, tf, tU, tf));
+    tU *= direction / nrm;
+    tf = direction / nrm;
+  }
+  double         ds = step, f = f0;
+  Vector<double> U = solution;
+  const double   amp0 = std::hypot(A1, B1);
+  end = "maximum number of steps";
+  for (int k = 0; k < max_steps; ++k)
+  {
+    // predictor
+    Vector<double> Xp = U;
+    Xp.add(ds, tU);
+    const double fp = f + ds * tf;
+    solution        = Xp;
+    set_frequency(fp);
+    double fc = fp;
+    if (!correct_on_arclength(norm, Xp, fp, tU, tf, fc))
+    {
+      solution = U;
+      set_frequency(f);
+      ds *= 0.5;
+      if (ds < 1e-6 * step)
+      {
+        end = "step size underflow (corrector did not converge)";
+        break;
+      }
+      --k;
+      continue;
+    }
+    // secant tangent, orientation kept
+    Vector<double> dU = solution;
+    dU -= U;
+    const double dfs = fc - f, nrm = std::sqrt(norm.dot(dU, dfs, dU, dfs));
+    // a turning point inside the step (f reverses): retake it with smaller steps, so that the
+    // points are dense around every fold and its refinement is accurate
+    const double amp_new = std::hypot(A1, B1), amp_old = points.empty() ? amp0 : points.back()[1];
+    if ((dfs * tf < 0 || std::abs(amp_new - amp_old) > 0.25 * amp_old) && ds > step / 256)
+    {
+      solution = U;
+      set_frequency(f);
+      ds *= 0.25;
+      --k;
+      continue;
+    }
+    tU = dU;
+    tU /= nrm;
+    tf = dfs / nrm;
+    U  = solution;
+    f  = fc;
+    ++steps;
+    const auto pt = branch_point();
+    points.push_back(pt);
+    if (opts.verbose && steps % 10 == 0)
+      std::cerr << fmt::format("  [resonance] step {}: f = {:.1f} Hz, amplitude {:.4g} um, alpha {:.4f}\n", steps, f,
+                               1e6 * pt[1], pt[2]);
+    if (f < f_min || f > f_max)
+    {
+      end = "frequency range";
+      break;
+    }
+    if (pt[2] < 0.02)
+    {
+      end = "contact shrinks to a line (alpha < 2 %)";
+      break;
+    }
+    if (pt[1] > 10 * amp0)
+    {
+      end = "amplitude diverges (contact damping vanishes as alpha -> 0; undamped stator)";
+      break;
+    }
+    ds = std::min(4 * step, 1.3 * ds);
+  }
+}
+} // namespace planar
+
+ResonanceResult solve_resonance(const Scene &scene, const double f_min, const double f_max, const int max_steps,
+                                const double step, const SolveOptions &options)
+{
+  using planar::PlanarModel;
+  if (!scene.fem)
+    throw std::runtime_error(scene.source_file + ": the scene has no models.fem section");
+  const auto      t0 = std::chrono::steady_clock::now();
+  ResonanceResult out;
+  SolveOptions    o = options;
+  o.tangential      = false;
+  o.vtu_file.clear();
+  try
+  {
+    std::vector<std::array<double, 4>> down, up;
+    {
+      PlanarModel model(scene, o);
+      const NormalContactResult start = model.run();
+      if (!start.converged)
+      {
+        out.failure = "operating point: " + start.failure;
+        return out;
+      }
+      out.moment_amplitude_n = start.moment_amplitude_n;
+      model.hold_moment();
+      const auto cp = model.checkpoint();
+      const auto p0 = model.branch_point();
+      model.trace_frequency(-1, f_min, f_max, max_steps, step, down, out.low_end, out.steps);
+      model.restore(cp);
+      model.hold_moment();
+      model.trace_frequency(+1, f_min, f_max, max_steps, step, up, out.high_end, out.steps);
+      out.points.assign(down.rbegin(), down.rend());
+      out.points.push_back(p0);
+      out.points.insert(out.points.end(), up.begin(), up.end());
+    }
+    out.traces.push_back({"from operating point, down", out.low_end, down});
+    out.traces.push_back({"from operating point, up", out.high_end, up});
+    // the jump frequencies: sweeps at fixed M^ from the ends of the range (the branch through
+    // the operating point need not be the one a sweep follows)
+    for (const int dir : {+1, -1})
+    {
+      Scene s = scene;
+      s.operating_point.frequency_hz       = dir > 0 ? f_min : f_max;
+      s.operating_point.stator_amplitude_m = std::nullopt;
+      s.operating_point.moment_amplitude_n = out.moment_amplitude_n;
+      PlanarModel model(s, o);
+      ResonanceResult::Trace t{dir > 0 ? "sweep up from f_min" : "sweep down from f_max", "", {}};
+      const NormalContactResult start = model.run();
+      if (!start.converged)
+        t.end = "no converged start: " + start.failure;
+      else
+      {
+        model.hold_moment();
+        t.points.push_back(model.branch_point());
+        model.trace_frequency(dir, f_min * (1 - 1e-9), f_max * (1 + 1e-9), max_steps, step, t.points, t.end, out.steps);
+      }
+      out.traces.push_back(t);
+    }
+    // turning points: local extrema of f along each trace, refined by a parabola in arclength
+    for (std::size_t ti = 0; ti < out.traces.size(); ++ti)
+    {
+      const auto &P = ti == 0 ? out.points : out.traces[ti].points; // trace 0: the whole branch
+      if (ti == 1)
+        continue;
+      for (std::size_t i = 1; i + 1 < P.size(); ++i)
+      {
+        const double a = P[i][0] - P[i - 1][0], b = P[i + 1][0] - P[i][0];
+        if (a * b >= 0)
+          continue;
+        auto dist = [&](std::size_t u, std::size_t v) {
+          return std::hypot((P[v][0] - P[u][0]) / P[i][0], (P[v][1] - P[u][1]) / P[i][1]);
+        };
+        const double s0 = -dist(i - 1, i), s2 = dist(i, i + 1);
+        const double f0 = P[i - 1][0], f1 = P[i][0], f2 = P[i + 1][0];
+        const double A0 = P[i - 1][1], A1v = P[i][1], A2 = P[i + 1][1];
+        // f(s) = f1 + c1 s + c2 s^2 through (s0, f0), (0, f1), (s2, f2)
+        const double c2 = ((f2 - f1) / s2 - (f0 - f1) / s0) / (s2 - s0);
+        const double c1 = (f2 - f1) / s2 - c2 * s2;
+        const double s_star = c2 != 0 ? -c1 / (2 * c2) : 0.0;
+        const double f_star = f1 + c1 * s_star + c2 * s_star * s_star;
+        const double d2     = ((A2 - A1v) / s2 - (A0 - A1v) / s0) / (s2 - s0);
+        const double d1     = (A2 - A1v) / s2 - d2 * s2;
+        out.folds.push_back({{f_star, A1v + d1 * s_star + d2 * s_star * s_star}});
+        if (ti == 2 && a > 0 && std::isnan(out.sweep_up_jump_hz))
+          out.sweep_up_jump_hz = f_star;
+        if (ti == 3 && a < 0 && std::isnan(out.sweep_down_jump_hz))
+          out.sweep_down_jump_hz = f_star;
+      }
+    }
+    out.converged = true;
+  }
+  catch (const dealii::ExceptionBase &e)
+  {
+    throw std::runtime_error(e.what());
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+} // namespace usm::fem

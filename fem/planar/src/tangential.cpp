@@ -1,0 +1,477 @@
+// Tangential contact (fem/planar, stage 3, formulation §5): the interface nodes, the stick/slip
+// recurrence of the slip g from the entry C towards the exit B, F_T on the bodies integrated on
+// sub-segments, and the tangential results (F_motor, surface speeds, subzones).
+#include "planar_model.h"
+#include "polynomials.h"
+
+#include <deal.II/base/quadrature_lib.h>
+
+#include <algorithm>
+
+namespace usm::fem::planar
+{
+void PlanarModel::kinematic_rows(const PairState &ps, const double t, std::vector<double> &q,
+                                 std::vector<double> &dq) const
+{
+  // Q = -v_w u_x(stator top) - v_d u_x(layer bottom): int (dQ/dx - v_r) dx is the relative
+  // tangential travel of stator surface and layer surface (formulation §2)
+  const unsigned int nd = fe.n_dofs_per_cell(), n = ps.l.size();
+  std::vector<double> v, dv;
+  q.assign(n, 0.0), dq.assign(n, 0.0);
+  basis_at(trx_top, t, v, dv);
+  for (unsigned int k = 0; k < nd; ++k)
+    q[k] = -v_w_now * v[k], dq[k] = -v_w_now * dv[k] / ps.dx;
+  if (upper_mesh())
+  {
+    basis_at(trx_bottom, t, v, dv);
+    for (unsigned int k = 0; k < nd; ++k)
+      q[nd + k] = -v_d_now * v[k], dq[nd + k] = -v_d_now * dv[k] / ps.dx;
+  }
+}
+
+double PlanarModel::pair_dot(const PairState &ps, const std::vector<double> &row) const
+{
+  double s = 0;
+  for (unsigned int k = 0; k < ps.l.size(); ++k)
+    s += row[k] * solution(ps.l[k]);
+  return s;
+}
+
+void PlanarModel::make_interface_nodes()
+{
+  // Gauss-Lobatto points are FE_Q's support points for every degree (equidistant for p <= 2)
+  const QGaussLobatto<1> gl(degree + 1);
+  std::vector<std::pair<double, double>> tw;
+  for (unsigned int q = 0; q < gl.size(); ++q)
+    tw.emplace_back(gl.point(q)[0], gl.weight(q));
+  std::sort(tw.begin(), tw.end());
+  const unsigned int nd = fe.n_dofs_per_cell();
+  auto local_ux = [&](double t, double eta) {
+    for (unsigned int k = 0; k < nd; ++k)
+      if (fe.system_to_component_index(k).first == 0 &&
+          fe.unit_support_point(k).distance(Point<2>(t, eta)) < 1e-10)
+        return k;
+    throw std::logic_error("usm-fem planar: no u_x support point at an interface node");
+  };
+  const std::size_t np = contact_pairs.size();
+  for (std::size_t p = 0; p < np; ++p)
+  {
+    const auto  &sc = contact_pairs[p].first;
+    const double x0 = sc->vertex(0)[0], dx = sc->vertex(1)[0] - x0;
+    const auto  &prev = contact_pairs[(p + np - 1) % np].first;
+    const double dx_prev = prev->vertex(1)[0] - prev->vertex(0)[0];
+    for (std::size_t q = 0; q + 1 < tw.size(); ++q)
+    {
+      InterfaceNode node;
+      node.pair      = p;
+      node.t         = tw[q].first;
+      node.t_up      = tw[q + 1].first;
+      node.x         = x0 + node.t * dx;
+      node.weight    = tw[q].second * dx + (q == 0 ? tw.back().second * dx_prev : 0.0);
+      node.ux_stator = local_ux(node.t, 1.0);
+      node.ux_layer  = upper_mesh() ? local_ux(node.t, 0.0) : 0;
+      nodes.push_back(node);
+    }
+  }
+  node_states.assign(nodes.size(), NodeState{});
+}
+
+void PlanarModel::assemble_tangential(bool with_jacobian)
+{
+  with_jacobian = with_jacobian && jacobian_here; // replicated terms: the first process adds their Jacobian
+  assemble_node_equations(with_jacobian);
+  assemble_tangential_force(with_jacobian);
+}
+
+void PlanarModel::assemble_node_equations(const bool with_jacobian)
+{
+  const std::size_t  nn = nodes.size();
+  const double       v_r = v_r_now, v_d = v_d_now;
+  std::vector<double> dFN, phi, dphi;
+  for (std::size_t j = 0; j < nn; ++j)
+  {
+    const InterfaceNode &node = nodes[j];
+    const std::size_t    up   = (j + 1) % nn;
+    const PairState      ps   = pair_state(node.pair);
+    const unsigned int   n = ps.l.size(), ig = n, iu = n + 1;
+    std::vector<types::global_dof_index> l = ps.l;
+    l.push_back(i_g0 + j);
+    l.push_back(i_g0 + up);
+    FullMatrix<double> A(n + 2, n + 2);
+    Vector<double>     r(n + 2);
+    NodeState         &st = node_states[j];
+    st = NodeState{};
+    const double g_j = solution(i_g0 + j);
+    double       F_N = 0;
+    const bool   in_contact = contact_on && normal_force_at(ps, node.t, F_N, dFN);
+    st.F_N = F_N;
+    if (!tangential_on || !in_contact)
+    { // the layer enters the contact undeformed, eq. (41)/(44): g = 0 outside
+      r(ig)     = w_g * g_j;
+      A(ig, ig) = w_g;
+    }
+    else
+    {
+      auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) { kinematic_rows(ps, t, q, dq); };
+      auto dot    = [&](const std::vector<double> &row) { return pair_dot(ps, row); };
+      const UpstreamEnd ue = upstream_end(ps, node);
+      const double      t_e = ue.t;
+      const bool        entry = ue.entry;
+      std::vector<double> qj, dqj;
+      q_rows(node.t, qj, dqj);
+      // v_d (g_up - g_j) = int_{x_j}^{x_e} v_rel dx in stick: K = Q(x_e) - Q(x_j) - v_r (x_e - x_j)
+      const double x_e = ps.x0 + t_e * ps.dx, Delta = x_e - node.x;
+      const double K = ue.A - (dot(qj) - v_r * node.x);
+      std::vector<double> dK(n);
+      for (unsigned int k = 0; k < n; ++k)
+        dK[k] = ue.dA[k] - qj[k];
+      const double g_up = entry ? 0.0 : solution(i_g0 + up);
+      const double vrel0 = dot(dqj) - v_r; // v_rel with the layer tip at rest relative to the rotor
+      const double g_tr  = g_up - K / v_d;
+      const double F_tr  = k_t * g_tr + d_t * vrel0;
+      st.margin = mu * F_N - std::abs(F_tr);
+      if (st.margin >= 0)
+      { // stick: v_rel = 0, eq. (48)
+        st.state  = 1;
+        r(ig)     = w_g * (g_j - g_up + K / v_d);
+        A(ig, ig) = w_g;
+        if (!entry)
+          A(ig, iu) = -w_g;
+        for (unsigned int k = 0; k < n; ++k)
+          A(ig, k) = w_g * dK[k] / v_d;
+        st.F_T = k_t * g_j + d_t * vrel0;
+      }
+      else
+      { // slip, F_T = sign mu F_N (eq. 50); g from k_t g + d_t v_d g' = F_T along the material
+        // path s = x_e - x: dg/ds = (F/k_t - g)/ell, ell = |v_d| d_t / k_t (the relaxation length
+        // of eq. 53), integrated exactly with F linear between x_e and x_j
+        const int    s = F_tr > 0 ? 1 : -1;
+        st.state       = s > 0 ? 2 : 3;
+        // slip force at the upstream end (F_N of this element there; at the entry point C the
+        // damped layer starts with F_N = d_z dc/dt > 0, eq. 41)
+        compression_rows(ps, t_e, phi, dphi);
+        const double F0 = std::max(0.0, poly(ps.ff, t_e));
+        const double ell = std::abs(v_d) * d_t / k_t, E = ell > 0 ? std::exp(-Delta / ell) : 0.0;
+        const double beta = ell > 0 ? ell / Delta * (1 - E) : 0.0; // weight of the force slope
+        const double f1 = s * mu * F_N / k_t, f0 = s * mu * F0 / k_t;
+        // g_j = f1 - (f1 - f0) beta + (g_up - f0) E
+        r(ig)     = w_g * (g_j - (f1 - (f1 - f0) * beta + (g_up - f0) * E));
+        A(ig, ig) = w_g;
+        if (!entry)
+          A(ig, iu) = -w_g * E;
+        for (unsigned int k = 0; k < n; ++k)
+        {
+          const double df1 = s * mu * dFN[k] / k_t, df0 = F0 > 0 ? s * mu * force_row(ps, k, phi, dphi) / k_t : 0.0;
+          A(ig, k) = -w_g * (df1 * (1 - beta) + df0 * (beta - E));
+        }
+        st.F_T = s * mu * F_N;
+      }
+      // v_rel on the segment, mean value: zero in stick by construction
+      st.v_rel = (K - v_d * (g_up - g_j)) / Delta;
+      st.sign  = st.state == 2 ? 1 : st.state == 3 ? -1 : 0;
+    }
+    if (with_jacobian)
+      constraints.distribute_local_to_global(A, r, l, jacobian_matrix, residual);
+    else
+      constraints.distribute_local_to_global(r, l, residual);
+  }
+}
+
+std::vector<double> PlanarModel::tangential_cuts(const std::size_t j, const PairState &ps, const Vector<double> &Tc) const
+{
+  const InterfaceNode &node = nodes[j];
+  const std::size_t    up   = (j + 1) % nodes.size();
+  NodeState           &sj   = node_states[j];
+  std::vector<double>  cuts = {node.t, node.t_up};
+  for (double t : roots_in_unit_interval(ps.cc))
+    if (t > node.t && t < node.t_up)
+      cuts.push_back(t);
+  if (!continuum())
+    for (double t : roots_in_unit_interval(ps.ff))
+      if (t > node.t && t < node.t_up)
+        cuts.push_back(t);
+  const unsigned int m = Tc.size();
+  for (int sign : {1, -1})
+  {
+    std::vector<double> c(std::max<std::size_t>(m, ps.ff.size()), 0.0);
+    for (unsigned int k = 0; k < m; ++k)
+      c[k] += Tc(k);
+    for (std::size_t k = 0; k < ps.ff.size(); ++k)
+      c[k] -= sign * mu * ps.ff[k];
+    for (double t : roots_in_unit_interval(c))
+      if (t > node.t && t < node.t_up)
+      {
+        cuts.push_back(t);
+        if (sj.state != 0 && node_states[up].state != 0 && sj.state != node_states[up].state)
+          sj.x_transition = ps.x0 + t * ps.dx;
+      }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  return cuts;
+}
+
+void PlanarModel::assemble_tangential_force(const bool with_jacobian)
+{
+  // F_T(x) on each segment [x_j, x_up], integrated exactly on the sub-segments where F_N > 0 (the
+  // zone boundaries inside an element, as for F_N). F_T is the Coulomb projection of the stick
+  // trial carried from the segment's upstream end, F_T = proj_[-mu F_N, mu F_N] T(x) with
+  // T(x) = k_t (g_e + (Q(x) - v_r x - A_e) / v_d) + d_t (Q'(x) - v_r): in stick the layer tip
+  // follows the stator, in slip F_T = sign mu F_N. The projection agrees with the node equations
+  // at both ends and puts a stick/slip change inside the segment where T meets the bound; so F_T
+  // is continuous in x and in the unknowns (a segment switching state as a whole would make the
+  // discrete Coulomb problem discontinuous; with the continuum layer's stiff tangential penalty the
+  // states would cycle). The kinks are integration cuts; F_T is continuous there, so their motion
+  // adds no Leibniz term to the Jacobian. The stator top receives -F_T e_x, the layer bottom
+  // +F_T e_x (eq. 23).
+  const unsigned int nd = fe.n_dofs_per_cell();
+  const std::size_t  nn = nodes.size();
+  const double       v_r = v_r_now, v_d = v_d_now;
+  const QGauss<1> seg_quad(degree + 2);
+  tangential_integral = tangential_stator_power = 0;
+  std::vector<double> dFN, ux_s, dux_s, ux_l, dux_l, qv, dqv;
+  for (std::size_t j = 0; tangential_on && j < nn; ++j)
+  {
+    const InterfaceNode &node = nodes[j];
+    const std::size_t    up   = (j + 1) % nn;
+    NodeState           &sj   = node_states[j];
+    sj.x_transition           = NAN;
+    if (sj.state == 0 && node_states[up].state == 0)
+      continue;
+    const PairState    ps = pair_state(node.pair);
+    const unsigned int n = ps.l.size(), iu = n + 1;
+    std::vector<types::global_dof_index> l = ps.l;
+    l.push_back(i_g0 + j);
+    l.push_back(i_g0 + up);
+    FullMatrix<double> A(n + 2, n + 2);
+    Vector<double>     r(n + 2);
+    const UpstreamEnd ue  = upstream_end(ps, node);
+    const double      g_e = ue.entry ? 0.0 : solution(i_g0 + up);
+    auto trial = [&](double t) { // T(t); leaves the kinematic rows at t in qv, dqv
+      kinematic_rows(ps, t, qv, dqv);
+      return k_t * (g_e + (pair_dot(ps, qv) - v_r * (ps.x0 + t * ps.dx) - ue.A) / v_d) + d_t * (pair_dot(ps, dqv) - v_r);
+    };
+    // the kinks of F_T are the roots of T -+ mu F_N, polynomials of degree <= p in the cell's
+    // coordinate: T's coefficients by interpolation at p + 1 points
+    const unsigned int m = degree + 1;
+    Vector<double>     Tc(m);
+    {
+      FullMatrix<double> V(m, m);
+      Vector<double>     Tv(m);
+      for (unsigned int i = 0; i < m; ++i)
+      {
+        const double t = (i + 0.5) / m;
+        for (unsigned int k = 0; k < m; ++k)
+          V(i, k) = std::pow(t, k);
+        Tv(i) = trial(t);
+      }
+      V.gauss_jordan();
+      V.vmult(Tc, Tv);
+    }
+    const std::vector<double> cuts = tangential_cuts(j, ps, Tc);
+    std::vector<double> dFT(n + 2);
+    for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
+    {
+      const double ta = cuts[s], tb = cuts[s + 1], tm = 0.5 * (ta + tb);
+      if (tb - ta < 1e-14 || !(poly(ps.cc, tm) > 0 && poly(ps.ff, tm) > 0))
+        continue;
+      double F_N_mid = 0;
+      normal_force_at(ps, tm, F_N_mid, dFN);
+      const double T_mid = trial(tm);
+      const bool   stick = std::abs(T_mid) <= mu * F_N_mid;
+      const int    sign  = T_mid > 0 ? 1 : -1;
+      for (unsigned int q = 0; q < seg_quad.size(); ++q)
+      {
+        const double t = ta + (tb - ta) * seg_quad.point(q)[0], w = (tb - ta) * seg_quad.weight(q) * ps.dx;
+        double       F_T;
+        std::fill(dFT.begin(), dFT.end(), 0.0);
+        if (stick)
+        {
+          F_T = trial(t);
+          if (!ue.entry)
+            dFT[iu] = k_t;
+          for (unsigned int k = 0; k < n; ++k)
+            dFT[k] = k_t * (qv[k] - ue.dA[k]) / v_d + d_t * dqv[k];
+        }
+        else
+        {
+          double F_N;
+          normal_force_at(ps, t, F_N, dFN);
+          F_T = sign * mu * F_N;
+          for (unsigned int k = 0; k < n; ++k)
+            dFT[k] = sign * mu * dFN[k];
+        }
+        tangential_integral += F_T * w;
+        basis_at(trx_top, t, ux_s, dux_s);
+        {
+          double v_sx = 0; // stator top's lab-frame x velocity -v_w du_x/dx
+          for (unsigned int i = 0; i < nd; ++i)
+            v_sx += -v_w_now * dux_s[i] / ps.dx * solution(ps.l[i]);
+          tangential_stator_power += F_T * v_sx * w;
+        }
+        if (coupling_scale == 0)
+          continue;
+        if (upper_mesh())
+          basis_at(trx_bottom, t, ux_l, dux_l);
+        const double c = coupling_scale * w;
+        for (unsigned int i = 0; i < nd; ++i)
+        {
+          r(i) += c * F_T * ux_s[i];
+          if (upper_mesh())
+            r(nd + i) -= c * F_T * ux_l[i];
+          if (with_jacobian)
+            for (unsigned int k = 0; k < n + 2; ++k)
+            {
+              A(i, k) += c * ux_s[i] * dFT[k];
+              if (upper_mesh())
+                A(nd + i, k) -= c * ux_l[i] * dFT[k];
+            }
+        }
+      }
+    }
+    if (coupling_scale == 0)
+      continue;
+    if (with_jacobian)
+      constraints.distribute_local_to_global(A, r, l, jacobian_matrix, residual);
+    else
+      constraints.distribute_local_to_global(r, l, residual);
+  }
+}
+
+PlanarModel::UpstreamEnd PlanarModel::upstream_end(const PairState &ps, const InterfaceNode &node) const
+{
+  UpstreamEnd ue;
+  ue.t = node.t_up;
+  if (poly(ps.cc, node.t_up) <= 0) // the compression's root C inside the segment
+    for (double t : roots_in_unit_interval(ps.cc))
+      if (t > node.t + 1e-12 && t < node.t_up)
+      {
+        ue.t = t, ue.entry = true;
+        break;
+      }
+  std::vector<double> dq;
+  kinematic_rows(ps, ue.t, ue.dA, dq);
+  ue.A = pair_dot(ps, ue.dA) - v_r_now * (ps.x0 + ue.t * ps.dx);
+  if (ue.entry) // dx_e/dU = -dx (dc/dU) / c'(t_e), and dA/dx_e = v_rel of stick at x_e
+  {
+    std::vector<double> phi, dphi;
+    compression_rows(ps, ue.t, phi, dphi);
+    const double slope = dpoly(ps.cc, ue.t), vrel_e = pair_dot(ps, dq) - v_r_now;
+    for (unsigned int k = 0; k < ps.l.size(); ++k)
+      ue.dA[k] += vrel_e * (-ps.dx * phi[k] / slope);
+  }
+  return ue;
+}
+
+void PlanarModel::postprocess_tangential()
+{
+  assemble(false); // node states at the converged solution
+  const auto  &m = scene.motor;
+  const double L = m.wavelength_m;
+  TangentialResult &t = result.tangential;
+  t.solved          = true;
+  t.rotor_speed_m_s = v_r_now;
+  double integral = 0, power = 0;
+  for (std::size_t j = 0; j < nodes.size(); ++j)
+  {
+    const NodeState &s = node_states[j];
+    integral += nodes[j].weight * s.F_T;
+    power += nodes[j].weight * s.F_T * s.v_rel;
+    const double state = s.state == 0 ? NAN : s.state == 1 ? 0.0 : s.state == 2 ? 1.0 : -1.0;
+    t.samples.push_back({{nodes[j].x, s.F_N, s.F_T, solution(i_g0 + j), s.v_rel, state}});
+  }
+  // stator top surface speed -v_w du_x/dx at the nodes, against the beam's (h_s/2) v_w w'' (eq. 12)
+  std::vector<double> v_s(nodes.size());
+  {
+    for (std::size_t j = 0; j < nodes.size(); ++j)
+    {
+      const auto  &node = nodes[j];
+      const double dx   = contact_pairs[node.pair].first->vertex(1)[0] - contact_pairs[node.pair].first->vertex(0)[0];
+      v_s[j] = -v_w_now * dpoly(cell_trace(contact_pairs[node.pair].first, trx_top), node.t) / dx;
+      t.stator_surface_speed_peak_m_s = std::max(t.stator_surface_speed_peak_m_s, v_s[j]);
+      if (flexible())
+      {
+        const double sr = v_d_now * dpoly(rotor_bottom_trace(node.pair, 0), node.t) / dx;
+        t.rotor_surface_speed_peak_m_s = std::max(t.rotor_surface_speed_peak_m_s, std::abs(sr));
+      }
+    }
+    t.beam_surface_speed_peak_m_s = surface_speed_estimate();
+    if (flexible())
+      t.rotor_beam_surface_speed_peak_m_s = (0.5 * m.rotor.height_m + m.layer.height_m) * std::abs(v_d_now) * d.k * d.k *
+                                            result.rotor_amplitude_m;
+  }
+  t.tangential_force_integral_n = tangential_integral;
+  result.power.stator_to_layer_tangential = tangential_stator_power;
+  result.power.output                     = v_r_now * tangential_integral;
+  if (!upper_mesh() && d_t > 0)
+  { // the layer tip's balance, node by node: v_d g' from the tip's force balance
+    // F_T = k_t g + d_t v_d g' (stick: v_d g' = v_s - v_r), v_rel = v_s - v_r - v_d g'
+    PowerBalance &pb = result.power;
+    pb.friction = pb.tangential_damping = pb.tangential_relaxation = 0;
+    for (std::size_t j = 0; j < nodes.size(); ++j)
+    {
+      const NodeState &s = node_states[j];
+      if (s.state == 0)
+        continue;
+      const double g = solution(i_g0 + j), vg = (s.F_T - k_t * g) / d_t, v_rel = v_s[j] - v_r_now - vg;
+      pb.friction += nodes[j].weight * s.F_T * v_rel;
+      pb.tangential_damping += nodes[j].weight * d_t * vg * vg;
+      if (node_states[(j + nodes.size() - 1) % nodes.size()].state == 0) // the material leaves the zone here
+        pb.tangential_relaxation += 0.5 * std::abs(v_d_now) * k_t * g * g;
+    }
+  }
+  t.nodal_force_integral_n      = integral;
+  t.motor_force_n               = -m.n_waves * tangential_integral; // eq. (45), driving force positive
+  t.friction_power_w            = m.n_waves * power;
+  // the mount's x-force on the stator through the mean-u_x multiplier (= int F_T when coupled)
+  t.stator_reaction_n = -kappa_x * solution(i_lx) * m.stator.height_m * L;
+  // the load on the flexible rotor through its mean-u_x multiplier (= -int F_T when coupled)
+  t.rotor_reaction_n = flexible() ? -kappa_xr * solution(i_rx) * m.rotor.height_m * L : 0.0;
+  postprocess_subzones();
+}
+
+void PlanarModel::postprocess_subzones()
+{
+  // subzones of the main zone [-b~, c~] in material order (decreasing x~), transitions where F_T's
+  // projection changes branch inside the segment, else by linear interpolation of the stick margin
+  // mu F_N - |F_T|
+  if (result.zones.empty())
+    return;
+  TangentialResult &t = result.tangential;
+  const double      L = scene.motor.wavelength_m;
+  const double c = result.c_m, b = result.b_m;
+  std::vector<std::size_t> order;
+  for (std::size_t j = 0; j < nodes.size(); ++j)
+  {
+    double x = nodes[j].x;
+    if (x > c)
+      x -= L;
+    if (x >= -b && node_states[j].state != 0)
+      order.push_back(j);
+  }
+  auto xs = [&](std::size_t j) { return nodes[j].x > c ? nodes[j].x - L : nodes[j].x; };
+  std::sort(order.begin(), order.end(), [&](auto a, auto b2) { return xs(a) > xs(b2); });
+  if (order.empty())
+    return;
+  auto state_of = [&](std::size_t j) { return node_states[j].state == 1 ? 0 : node_states[j].state == 2 ? 1 : -1; };
+  t.transition_points_m.push_back(c);
+  Subzone z{c, -b, state_of(order[0])};
+  for (std::size_t k = 1; k < order.size(); ++k)
+  {
+    const std::size_t a = order[k - 1], bb = order[k];
+    if (state_of(a) == state_of(bb))
+      continue;
+    const double ma = node_states[a].margin, mb = node_states[bb].margin;
+    const bool   across_stick = (ma >= 0) != (mb >= 0);
+    const double w = across_stick ? ma / (ma - mb) : 0.5;
+    double       x = xs(a) + (xs(bb) - xs(a)) * w;
+    if (std::isfinite(node_states[bb].x_transition) && (bb + 1) % nodes.size() == a) // found inside the segment
+      x = node_states[bb].x_transition > c ? node_states[bb].x_transition - L : node_states[bb].x_transition;
+    z.x_downstream = x;
+    t.subzones.push_back(z);
+    t.transition_points_m.push_back(x);
+    z = Subzone{x, -b, state_of(bb)};
+  }
+  t.subzones.push_back(z);
+  t.transition_points_m.push_back(-b);
+}
+} // namespace usm::fem::planar
