@@ -3,7 +3,10 @@
 // x and the mean-u_x multiplier. Exact field (periodic in x, smooth in z):
 //   u_x = A sin(kx) g(z), g = 1 + z/H + (z/H)^2;   u_z = B cos(kx) q(z), q = exp(z/H).
 // Body force f = -div sigma + rho v^2 dxx u; tractions sigma n (top) and sigma n + k_s u_z e_z
-// (bottom). Optimal rates: L2 ~ h^(p+1), H1 ~ h^p.
+// (bottom). Optimal rates: L2 ~ h^(p+1), H1 ~ h^p. The cell operator is the model's own
+// (add_bulk_cell_matrix, materials.h); only the loads and the boundary terms are set up here.
+#include "materials.h"
+
 #include <usm/fem/planar.hpp>
 
 #include <deal.II/base/function.h>
@@ -31,6 +34,7 @@ namespace usm::fem
 namespace
 {
 using namespace dealii;
+using planar::add_bulk_cell_matrix;
 
 struct Data
 {
@@ -101,6 +105,8 @@ private:
 ManufacturedErrors run_manufactured(const int degree, const int cells_x, const int cells_z, const bool plane_stress)
 {
   const Data d(plane_stress);
+  // unit width: the model's Elastic with the manufactured solution's constants
+  const planar::Elastic material{d.lambda, d.mu, 1.0, d.rho_v2};
   Triangulation<2> tria;
   GridGenerator::subdivided_hyper_rectangle(tria, {unsigned(cells_x), unsigned(cells_z)},
                                             Point<2>(-0.5 * d.L, -0.5 * d.h), Point<2>(0.5 * d.L, 0.5 * d.h),
@@ -141,20 +147,12 @@ ManufacturedErrors run_manufactured(const int degree, const int cells_x, const i
     FullMatrix<double> A(nd + 1, nd + 1);
     Vector<double>     r(nd + 1);
     fv.reinit(cell);
+    add_bulk_cell_matrix(material, fv, A); // the model's own bulk operator
     for (unsigned int q = 0; q < quad.size(); ++q)
     {
       const auto f = d.body_force(fv.quadrature_point(q));
       for (unsigned int i = 0; i < nd; ++i)
       {
-        const auto ei = fv[disp].symmetric_gradient(i, q);
-        const auto gi = fv[disp].gradient(i, q);
-        for (unsigned int j = 0; j < nd; ++j)
-        {
-          const auto ej = fv[disp].symmetric_gradient(j, q);
-          const auto gj = fv[disp].gradient(j, q);
-          A(i, j) += (d.lambda * trace(ei) * trace(ej) + 2 * d.mu * (ei * ej) -
-                      d.rho_v2 * (gi[0][0] * gj[0][0] + gi[1][0] * gj[1][0])) * fv.JxW(q);
-        }
         A(i, nd) += fv[disp].value(i, q)[0] * fv.JxW(q);
         A(nd, i) += fv[disp].value(i, q)[0] * fv.JxW(q);
         r(i) += f * fv[disp].value(i, q) * fv.JxW(q);
