@@ -1,1 +1,3 @@
-usm_add_test(test_fem_planar SOURCES test_planar.cpp LIBS usm_fem_planar usm_reduced usm_common LABEL fem TIMEOUT 300)
+usm_add_test(test_fem_planar SOURCES test_planar.cpp test_polynomials.cpp LIBS usm_fem_planar usm_reduced usm_common LABEL fem TIMEOUT 300)
+# the unit tests of the model's internal rooms (fem/planar/src/*.h)
+target_include_directories(test_fem_planar PRIVATE ${CMAKE_SOURCE_DIR}/fem/planar/src)

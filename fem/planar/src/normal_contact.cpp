@@ -104,8 +104,8 @@ void PlanarModel::assemble_normal_contact(const bool with_jacobian)
     const unsigned int n = ps.l.size();
     std::vector<double> cuts = {0.0, 1.0};
     std::vector<char>   c_root = {0, 0};
-    for (double t : roots_in_unit_interval(ps.cc))
-      cuts.push_back(t), c_root.push_back(1);
+    for (const Root &x : classified_roots_in_unit_interval(ps.cc)) // a multiple root: a cut, no zone end
+      cuts.push_back(x.t), c_root.push_back(!x.multiple);
     if (!continuum())
       for (double t : roots_in_unit_interval(ps.ff))
         cuts.push_back(t), c_root.push_back(0);

@@ -341,8 +341,8 @@ PlanarModel::UpstreamEnd PlanarModel::upstream_end(const PairState &ps, const In
 {
   UpstreamEnd ue;
   ue.t = node.t_up;
-  if (poly(ps.cc, node.t_up) <= 0) // the compression's root C inside the segment
-    for (double t : roots_in_unit_interval(ps.cc))
+  if (poly(ps.cc, node.t_up) <= 0) // the compression's root C inside the segment (not a touch)
+    for (double t : simple_roots_in_unit_interval(ps.cc))
       if (t > node.t + 1e-12 && t < node.t_up)
       {
         ue.t = t, ue.entry = true;
