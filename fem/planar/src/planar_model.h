@@ -232,9 +232,13 @@ private:
   void assemble_node_equations(bool jacobian);
   /// F_T on the bodies, integrated on the sub-segments of each node's segment
   void assemble_tangential_force(bool jacobian);
+  /// The stick trial T(t) = k_t (g_e + (Q(t) - v_r x - A_e) / v_d) + d_t (Q'(t) - v_r) on a node's
+  /// segment from its upstream end ue (g_e: g there); leaves the kinematic rows at t in q, dq
+  double stick_trial(const PairState &ps, const UpstreamEnd &ue, double g_e, double t, std::vector<double> &q,
+                     std::vector<double> &dq) const;
   /// The integration cuts of node j's segment in (t, t_up): roots of c, of f (point layer) and the
-  /// kinks of F_T (where the trial T of Tc meets +-mu F_N; there the node's x_transition)
-  std::vector<double> tangential_cuts(std::size_t j, const PairState &ps, const Vector<double> &Tc) const;
+  /// kinks of F_T (where T meets +-mu F_N; there the node's x_transition)
+  std::vector<double> tangential_cuts(std::size_t j, const PairState &ps, const UpstreamEnd &ue, double g_e) const;
   bool jacobian_here = true; ///< this process adds the Jacobian of the replicated terms (the first one)
   void postprocess_tangential();
   /// Subzones and transition points of the main zone from the node states

@@ -177,7 +177,15 @@ void PlanarModel::assemble_node_equations(const bool with_jacobian)
   }
 }
 
-std::vector<double> PlanarModel::tangential_cuts(const std::size_t j, const PairState &ps, const Vector<double> &Tc) const
+double PlanarModel::stick_trial(const PairState &ps, const UpstreamEnd &ue, const double g_e, const double t,
+                               std::vector<double> &q, std::vector<double> &dq) const
+{
+  kinematic_rows(ps, t, q, dq);
+  return k_t * (g_e + (pair_dot(ps, q) - v_r_now * (ps.x0 + t * ps.dx) - ue.A) / v_d_now) + d_t * (pair_dot(ps, dq) - v_r_now);
+}
+
+std::vector<double> PlanarModel::tangential_cuts(const std::size_t j, const PairState &ps, const UpstreamEnd &ue,
+                                                 const double g_e) const
 {
   const InterfaceNode &node = nodes[j];
   const std::size_t    up   = (j + 1) % nodes.size();
@@ -190,7 +198,24 @@ std::vector<double> PlanarModel::tangential_cuts(const std::size_t j, const Pair
     for (double t : roots_in_unit_interval(ps.ff))
       if (t > node.t && t < node.t_up)
         cuts.push_back(t);
-  const unsigned int m = Tc.size();
+  // the kinks of F_T are the roots of T -+ mu F_N, polynomials of degree <= p in the cell's
+  // coordinate: T's coefficients by interpolation at p + 1 points
+  const unsigned int m = degree + 1;
+  Vector<double>     Tc(m);
+  {
+    FullMatrix<double>  V(m, m);
+    Vector<double>      Tv(m);
+    std::vector<double> q, dq;
+    for (unsigned int i = 0; i < m; ++i)
+    {
+      const double t = (i + 0.5) / m;
+      for (unsigned int k = 0; k < m; ++k)
+        V(i, k) = std::pow(t, k);
+      Tv(i) = stick_trial(ps, ue, g_e, t, q, dq);
+    }
+    V.gauss_jordan();
+    V.vmult(Tc, Tv);
+  }
   for (int sign : {1, -1})
   {
     std::vector<double> c(std::max<std::size_t>(m, ps.ff.size()), 0.0);
@@ -225,7 +250,7 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
   // +F_T e_x (eq. 23).
   const unsigned int nd = fe.n_dofs_per_cell();
   const std::size_t  nn = nodes.size();
-  const double       v_r = v_r_now, v_d = v_d_now;
+  const double       v_d = v_d_now;
   const QGauss<1> seg_quad(degree + 2);
   tangential_integral = tangential_stator_power = 0;
   std::vector<double> dFN, ux_s, dux_s, ux_l, dux_l, qv, dqv;
@@ -246,28 +271,8 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
     Vector<double>     r(n + 2);
     const UpstreamEnd ue  = upstream_end(ps, node);
     const double      g_e = ue.entry ? 0.0 : solution(i_g0 + up);
-    auto trial = [&](double t) { // T(t); leaves the kinematic rows at t in qv, dqv
-      kinematic_rows(ps, t, qv, dqv);
-      return k_t * (g_e + (pair_dot(ps, qv) - v_r * (ps.x0 + t * ps.dx) - ue.A) / v_d) + d_t * (pair_dot(ps, dqv) - v_r);
-    };
-    // the kinks of F_T are the roots of T -+ mu F_N, polynomials of degree <= p in the cell's
-    // coordinate: T's coefficients by interpolation at p + 1 points
-    const unsigned int m = degree + 1;
-    Vector<double>     Tc(m);
-    {
-      FullMatrix<double> V(m, m);
-      Vector<double>     Tv(m);
-      for (unsigned int i = 0; i < m; ++i)
-      {
-        const double t = (i + 0.5) / m;
-        for (unsigned int k = 0; k < m; ++k)
-          V(i, k) = std::pow(t, k);
-        Tv(i) = trial(t);
-      }
-      V.gauss_jordan();
-      V.vmult(Tc, Tv);
-    }
-    const std::vector<double> cuts = tangential_cuts(j, ps, Tc);
+    auto trial = [&](double t) { return stick_trial(ps, ue, g_e, t, qv, dqv); }; // leaves the rows at t in qv, dqv
+    const std::vector<double> cuts = tangential_cuts(j, ps, ue, g_e);
     std::vector<double> dFT(n + 2);
     for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
     {
