@@ -391,7 +391,7 @@ private:
     rows.push_back(row("c* (App. B reference state)", "mm", 3.25, 1e3 * get(r, "/reference_state/c_star_m"),
                        1e3 * get(f, "/reference_state/c_star_m"), "rigid rotor, d = 0, 2 um"));
     rows.push_back(row("w_s(c*)", "um", 1.75, 1e6 * get(r, "/reference_state/w_s_at_c_star_m"),
-                       1e6 * get(f, "/reference_state/w_s_at_c_star_m"), "FE: stator top surface"));
+                       1e6 * get(f, "/reference_state/w_s_at_c_star_m"), "FE: stator mid-plane, as the beam's neutral axis"));
     rows.push_back(row("[v_r] by eq. (B1)", "m/s", 0.47, get(r, "/reference_state/v_r_ref_m_s"), NAN));
     rows.push_back(row("pure-stick no-load speed (derived)", "m/s", 0.47, get(r, "/reference_state/v_r_pure_stick_m_s"), NAN,
                        "eq. (B1) re-derived: h_s v_w |w_s'(c)| / (2c)"));

@@ -5,8 +5,7 @@
 
 #include <deal.II/numerics/data_out.h>
 
-#include <cstdio>
-#include <fstream>
+#include <sstream>
 
 namespace usm::fem::planar
 {
@@ -27,12 +26,10 @@ void PlanarModel::output_results() const
   data_out.add_data_vector(u, std::vector<std::string>(2, "displacement"), DataOut<2>::type_dof_data, interp);
   data_out.add_data_vector(material, "material");
   data_out.build_patches(degree);
-  const std::string tmp = opts.vtu_file + ".tmp";
-  {
-    std::ofstream out(tmp);
-    data_out.write_vtu(out);
-    require(out.good(), ("cannot write " + tmp));
-  }
-  std::rename(tmp.c_str(), opts.vtu_file.c_str());
+  // through write_atomically: no .tmp left on failure, and a study that fails after this solve
+  // takes the VTU back with its other files (discard_outputs_since)
+  std::ostringstream out;
+  data_out.write_vtu(out);
+  write_atomically(opts.vtu_file, out.str());
 }
 } // namespace usm::fem::planar

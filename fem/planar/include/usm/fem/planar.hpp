@@ -82,7 +82,7 @@ struct NormalContactResult
   double rotor_amplitude_m = 0;          ///< flexible rotor: |first harmonic| of its bottom surface u_z
   double moment_amplitude_n = 0;         ///< M^ (given or solved for)
   double normal_force_integral_n = 0;    ///< int F_N dx~ over one wavelength (= p lambda)
-  double w_s_at_c_m = 0;                 ///< stator top u_z at x~ = c~ relative to the stator mean
+  double w_s_at_c_m = 0;                 ///< stator mid-plane u_z at x~ = c~ relative to its mean (the beam's w~_s(c~), App. B)
 
   /// F_N(x~) samples: x, F_N [N/m], layer compression [m], stator top u_z [m]
   std::vector<std::array<double, 4>> samples;
