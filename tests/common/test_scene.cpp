@@ -4,9 +4,13 @@
 #include <boost/test/unit_test.hpp>
 
 #include <usm/derived.hpp>
+#include <usm/results.hpp>
 #include <usm/scene.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -115,4 +119,26 @@ BOOST_AUTO_TEST_CASE(study_restriction)
   usm::restrict_to_study(s, "speed_force");
   BOOST_TEST(s.studies.names() == std::vector<std::string>{"speed_force"});
   BOOST_CHECK_THROW(usm::restrict_to_study(s, "resonance"), usm::SceneError);
+}
+
+// write_atomically leaves no temporary behind when the rename fails (the target is a folder), and a
+// study's files are taken back by discard_outputs_since (issue 12, item 7).
+BOOST_AUTO_TEST_CASE(atomic_writes_leave_no_debris)
+{
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("usm-atomic-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "summary.json"); // a folder where the file should go
+  BOOST_CHECK_THROW(usm::write_atomically((dir / "summary.json").string(), "{}"), usm::IOError);
+  for (const auto &e : fs::directory_iterator(dir))
+    BOOST_TEST(e.path().filename().string().find("tmp") == std::string::npos, e.path());
+
+  const std::size_t mark = usm::output_mark();
+  usm::write_atomically((dir / "a.csv").string(), "x\n1\n");
+  usm::write_atomically((dir / "b.csv").string(), "x\n2\n");
+  BOOST_TEST(fs::exists(dir / "a.csv"));
+  usm::discard_outputs_since(mark);
+  BOOST_TEST(!fs::exists(dir / "a.csv"));
+  BOOST_TEST(!fs::exists(dir / "b.csv"));
+  fs::remove_all(dir);
 }
