@@ -374,10 +374,14 @@ StudySettings read_studies(Reader &r)
     s.modal = StudySettings::Modal{r.integer(st + "modal.n_eigenvalues", 1, 1000, 4)};
   s.assumption_audit = r.section(st + "assumption_audit");
   s.stability        = r.section(st + "stability");
+  s.error_estimates  = r.section(st + "error_estimates");
   if (r.section(st + "fem_convergence"))
     s.fem_convergence = StudySettings::FemConvergence{
-      r.integers(st + "fem_convergence.cells_per_wavelength", 4, 1 << 16, {32, 64, 128, 256, 512}),
-      r.integers(st + "fem_convergence.degrees", 1, 6, {1, 2}),
+      r.integer(st + "fem_convergence.coarsest_cells_per_wavelength", 4, 1 << 12, 16),
+      r.integer(st + "fem_convergence.coarsest_stator_cells", 1, 1 << 10, 4),
+      r.integer(st + "fem_convergence.levels", 3, 8, 4),
+      r.integers(st + "fem_convergence.degrees", 1, 4, {1, 2, 3}),
+      r.integer(st + "fem_convergence.max_dofs", 1000, 1 << 26, 120000),
       r.numbers(st + "fem_convergence.penalty_factors", 1e-3, 1e12, {10, 100, 1e3, 1e4, 1e5, 1e6})};
   return s;
 }
@@ -538,6 +542,7 @@ std::vector<std::string> StudySettings::names() const
   if (modal) n.push_back("modal");
   if (assumption_audit) n.push_back("assumption_audit");
   if (stability) n.push_back("stability");
+  if (error_estimates) n.push_back("error_estimates");
   if (fem_convergence) n.push_back("fem_convergence");
   return n;
 }
@@ -622,6 +627,7 @@ void restrict_to_study(Scene &scene, const std::string &study)
   if (study == "modal") only.modal = s.modal;
   if (study == "assumption_audit") only.assumption_audit = true;
   if (study == "stability") only.stability = true;
+  if (study == "error_estimates") only.error_estimates = true;
   if (study == "fem_convergence") only.fem_convergence = s.fem_convergence;
   scene.studies = only;
 }

@@ -1,3 +1,5 @@
+#include <usm/compare/error_estimates.hpp>
+#include <usm/compare/fem_convergence.hpp>
 #include <usm/compare/harness.hpp>
 #include <usm/reduced/studies.hpp>
 #include <usm/results.hpp>
@@ -44,17 +46,43 @@ Scene with(const Scene &base, const std::function<void(Scene &)> &change)
   return s;
 }
 
-/// One row of the summary table: quantity | paper | reduced | FE.
-json row(const std::string &quantity, const std::string &unit, double paper, double reduced, double fem,
+/// A compared value with its estimated discretisation error (NaN: no estimate).
+struct Value
+{
+  double v = NAN, e = NAN;
+  Value(double value = NAN, double error = NAN) : v(value), e(error) {}
+};
+
+/// The value at a JSON pointer of a model summary, scaled, with its "<key>_error_estimate".
+Value value(const json &model, const std::string &pointer, double scale = 1.0)
+{
+  return {scale * get(model, pointer), std::abs(scale) * get(model, pointer + "_error_estimate")};
+}
+
+/// One row of the summary table: quantity | paper | reduced | FE, each model's value with its
+/// error bar. The FE-vs-reduced verdict uses the bars: a difference within the combined
+/// discretisation error is "agrees within discretisation error" whatever its size.
+json row(const std::string &quantity, const std::string &unit, double paper, Value reduced, Value fem,
          const std::string &note = "")
 {
-  json r{{"quantity", quantity}, {"unit", unit}, {"paper", num(paper)}, {"reduced", num(reduced)}, {"fem", num(fem)}, {"note", note}};
-  const double d_red = rel(reduced, paper), d_fem = rel(fem, std::isfinite(reduced) ? reduced : paper);
+  json r{{"quantity", quantity}, {"unit", unit}, {"paper", num(paper)}, {"reduced", num(reduced.v)}, {"fem", num(fem.v)},
+         {"reduced_error_estimate", num(reduced.e)}, {"fem_error_estimate", num(fem.e)}, {"note", note}};
+  const double d_red = rel(reduced.v, paper), d_fem = rel(fem.v, std::isfinite(reduced.v) ? reduced.v : paper);
   r["reduced_vs_paper"] = num(d_red);
-  r["fem_vs_reduced"]   = num(std::isfinite(reduced) ? d_fem : NAN);
-  r["fem_vs_paper"]     = num(std::isfinite(reduced) ? rel(fem, paper) : d_fem);
+  r["fem_vs_reduced"]   = num(std::isfinite(reduced.v) ? d_fem : NAN);
+  r["fem_vs_paper"]     = num(std::isfinite(reduced.v) ? rel(fem.v, paper) : d_fem);
   r["verdict_reduced_vs_paper"] = std::isfinite(d_red) ? json(verdict(d_red)) : json(nullptr);
-  r["verdict_fem_vs_reduced"]   = std::isfinite(reduced) && std::isfinite(d_fem) ? json(verdict(d_fem)) : json(nullptr);
+  if (std::isfinite(reduced.v) && std::isfinite(d_fem))
+  {
+    const double bar = (std::isfinite(reduced.e) ? reduced.e : 0.0) + (std::isfinite(fem.e) ? fem.e : 0.0);
+    const bool   has_bar = std::isfinite(reduced.e) || std::isfinite(fem.e);
+    r["combined_error_estimate"] = has_bar ? json(bar) : json(nullptr);
+    r["verdict_fem_vs_reduced"]  = has_bar && std::abs(fem.v - reduced.v) <= bar ? std::string("agrees within discretisation error")
+                                   : has_bar ? verdict(d_fem) + " (beyond the error bars)"
+                                             : verdict(d_fem) + " (no error bar)";
+  }
+  else
+    r["verdict_fem_vs_reduced"] = nullptr;
   return r;
 }
 
@@ -151,7 +179,7 @@ fem::NormalContactResult fem_normal(const Scene &scene, const std::string &vtu =
 class SceneRun
 {
 public:
-  SceneRun(const Scene &scene, const Options &o) : scene_(scene), o_(o) {}
+  SceneRun(const Scene &scene, const Options &o) : scene_(scene), fem_scene_(scene), o_(o) {}
 
   json run()
   {
@@ -168,9 +196,52 @@ public:
     }
     if (scene_.fem)
     {
+#ifdef USM_HAVE_FEM_MODAL
+      // models.fem.modulus_calibration = free_frequency: every FE study runs with the calibrated
+      // factor (as in usm-fem); the modal study reports the calibration itself
+      if (scene_.fem->modulus_calibration == "free_frequency")
+      {
+        say("FE: calibrating the stator modulus factor to the beam's free frequency");
+        fem::ModulusCalibration c;
+        fem_scene_ = fem::with_calibrated_modulus(scene_, fem::beam_free_frequency_hz(scene_), &c);
+        fem_scene_.fem->modulus_calibration = "none";
+        calibration_ = {{"calibrated_modulus_factor", c.factor}, {"scene_modulus_factor", scene_.motor.stator.modulus_factor},
+                        {"target_hz", c.target_hz}, {"achieved_hz", c.achieved_hz}};
+      }
+#endif
       fem_ = run_fem();
-      models["fem"] = fem_;
+      if (!calibration_.is_null())
+        fem_["modulus_calibration"] = calibration_;
     }
+    if (scene_.studies.error_estimates)
+    {
+      // error bars of every compared value (issue 11): written beside the values as
+      // "<key>_error_estimate", the families in error_estimates
+      json est;
+      if (scene_.reduced && !reduced_.is_null())
+      {
+        say("error estimates: reduced model, N, 2N, 4N");
+        est["reduced"] = reduced_error_estimates(scene_, reduced_, [&](const std::string &m) { say(m); });
+        attach_error_estimates(reduced_, est["reduced"]);
+        models["reduced"] = reduced_;
+      }
+      if (scene_.fem && !fem_.is_null())
+      {
+        say("error estimates: FE, the scene's mesh coarsened and refined by 2 in every direction");
+        try
+        {
+          est["fem"] = fem_error_estimates(fem_scene_, fem_, [&](const std::string &m) { say(m); });
+          attach_error_estimates(fem_, est["fem"]);
+        }
+        catch (const std::exception &e)
+        {
+          est["fem"] = {{"error", e.what()}};
+        }
+      }
+      out["error_estimates"] = est;
+    }
+    if (scene_.fem)
+      models["fem"] = fem_;
     out["models"] = models;
     out["comparison"] = comparison_rows();
     if (scene_.studies.assumption_audit)
@@ -199,11 +270,11 @@ private:
   {
     json f{{"model", "fem"}, {"converged", true}};
     std::filesystem::create_directories(o_.out_dir + "/fem");
-    if (scene_.studies.normal_contact)
+    if (fem_scene_.studies.normal_contact)
     {
 #ifdef USM_HAVE_FEM_PLANAR
       say("FE planar model: normal contact");
-      const auto r = fem_normal(scene_, o_.out_dir + "/fem/normal_contact.vtu");
+      const auto r = fem_normal(fem_scene_, o_.out_dir + "/fem/normal_contact.vtu");
       f["normal_contact"] = fem_normal_json(r);
       f["converged"] = r.converged;
       if (r.converged)
@@ -218,7 +289,7 @@ private:
       f["normal_contact"] = {{"converged", false}, {"error", "this build has no FE planar model"}};
 #endif
     }
-    if (scene_.studies.modal)
+    if (fem_scene_.studies.modal)
     {
 #ifdef USM_HAVE_FEM_MODAL
       say("FE modal analyses (periodic cell, axisymmetric)");
@@ -235,11 +306,11 @@ private:
       f["modal"] = {{"converged", false}, {"error", "this build has no FE modal model"}};
 #endif
     }
-    if (scene_.studies.reference_state)
+    if (fem_scene_.studies.reference_state)
     {
 #ifdef USM_HAVE_FEM_PLANAR
       // App. B reference state (one definition for every model): rigid rotor, elastic layer, f_ref
-      const Scene s = reference_state_scene(scene_);
+      const Scene s = reference_state_scene(fem_scene_);
       say("FE planar model: reference state (App. B)");
       const auto r = fem_normal(s);
       f["reference_state"] = {{"converged", r.converged}, {"c_star_m", num(r.converged ? r.c_m : NAN)},
@@ -247,19 +318,19 @@ private:
                               {"w_s_at_c_star_m", num(r.converged ? r.w_s_at_c_m : NAN)}};
 #endif
     }
-    if (scene_.studies.speed_force)
+    if (fem_scene_.studies.speed_force)
     {
 #ifdef USM_HAVE_FEM_PLANAR
       // stick/slip on the interface nodes, F_T fed back to the stator; continuation in v_r
-      const int    points = scene_.fem->speed_force_points;
-      const double beyond = scene_.studies.speed_force->beyond_no_load;
+      const int    points = fem_scene_.fem->speed_force_points;
+      const double beyond = fem_scene_.studies.speed_force->beyond_no_load;
       say(fmt::format("FE planar model: speed-force curve ({} points, stick/slip)", points));
       fem::SolveOptions o;
       o.verbose = false;
-      auto sf = fem::solve_speed_force(scene_, points, beyond, o);
-      fem::check_admissibility(scene_, sf);
+      auto sf = fem::solve_speed_force(fem_scene_, points, beyond, o);
+      fem::check_admissibility(fem_scene_, sf);
       json s{{"converged", sf.converged}, {"solves", sf.solves}, {"wall_time_s", sf.wall_time_s},
-             {"tangential_coupling", scene_.fem->tangential_coupling}};
+             {"tangential_coupling", fem_scene_.fem->tangential_coupling}};
       if (sf.converged)
       {
         s["stall_force_n"]     = sf.stall_force_n;
@@ -278,9 +349,9 @@ private:
         s["beam_surface_speed_peak_m_s"]   = sf.points.front().tangential.beam_surface_speed_peak_m_s;
         write_csv(o_.out_dir + "/fem/speed_force.csv", fem_speed_force_);
         // the paper's decoupling (F_T not fed back to the stator), measured by the FE itself
-        if (scene_.studies.coupling)
+        if (fem_scene_.studies.coupling)
         {
-          Scene dec = scene_;
+          Scene dec = fem_scene_;
           dec.fem->tangential_coupling = false;
           const auto d = fem::solve_speed_force(dec, 2, 1.0, o);
           s["decoupled"] = {{"converged", d.converged}, {"stall_force_n", num(d.converged ? d.stall_force_n : NAN)},
@@ -288,7 +359,7 @@ private:
         }
         // the rotor model switched (rigid <-> flexible strip), measured by the FE itself (assumption 11)
         {
-          Scene sw             = scene_;
+          Scene sw             = fem_scene_;
           sw.motor.rotor.rigid = !sw.motor.rotor.rigid;
           say(fmt::format("FE planar model: stall and no-load speed with a {} rotor", sw.motor.rotor.rigid ? "rigid" : "flexible"));
           json w{{"rigid", sw.motor.rotor.rigid}};
@@ -327,14 +398,14 @@ private:
       f["speed_force"] = s;
 #endif
     }
-    if (scene_.studies.resonance)
+    if (fem_scene_.studies.resonance)
     {
 #ifdef USM_HAVE_FEM_PLANAR
-      const auto  &q = *scene_.studies.resonance;
-      Scene        rs = scene_;
-      rs.fem->cells_per_wavelength = scene_.fem->resonance_cells_per_wavelength.value_or(scene_.fem->cells_per_wavelength);
-      const double f_min = scene_.fem->resonance_frequency_min_hz.value_or(q.frequency_min_hz);
-      const double f_max = scene_.fem->resonance_frequency_max_hz.value_or(q.frequency_max_hz);
+      const auto  &q = *fem_scene_.studies.resonance;
+      Scene        rs = fem_scene_;
+      rs.fem->cells_per_wavelength = fem_scene_.fem->resonance_cells_per_wavelength.value_or(fem_scene_.fem->cells_per_wavelength);
+      const double f_min = fem_scene_.fem->resonance_frequency_min_hz.value_or(q.frequency_min_hz);
+      const double f_max = fem_scene_.fem->resonance_frequency_max_hz.value_or(q.frequency_max_hz);
       say(fmt::format("FE planar model: resonance at fixed M^ by pseudo-arclength, {:.0f}..{:.0f} Hz, {} cells/lambda", f_min,
                       f_max, rs.fem->cells_per_wavelength));
       fem::SolveOptions o;
@@ -388,52 +459,52 @@ private:
     const json &r = reduced_;
     const json &f = fem_;
     const double lambda = scene_.motor.wavelength_m;
-    rows.push_back(row("c* (App. B reference state)", "mm", 3.25, 1e3 * get(r, "/reference_state/c_star_m"),
-                       1e3 * get(f, "/reference_state/c_star_m"), "rigid rotor, d = 0, 2 um"));
-    rows.push_back(row("w_s(c*)", "um", 1.75, 1e6 * get(r, "/reference_state/w_s_at_c_star_m"),
-                       1e6 * get(f, "/reference_state/w_s_at_c_star_m"), "FE: stator mid-plane, as the beam's neutral axis"));
-    rows.push_back(row("[v_r] by eq. (B1)", "m/s", 0.47, get(r, "/reference_state/v_r_ref_m_s"), NAN));
-    rows.push_back(row("pure-stick no-load speed (derived)", "m/s", 0.47, get(r, "/reference_state/v_r_pure_stick_m_s"), NAN,
+    rows.push_back(row("c* (App. B reference state)", "mm", 3.25, value(r, "/reference_state/c_star_m", 1e3),
+                       value(f, "/reference_state/c_star_m", 1e3), "rigid rotor, d = 0, 2 um"));
+    rows.push_back(row("w_s(c*)", "um", 1.75, value(r, "/reference_state/w_s_at_c_star_m", 1e6),
+                       value(f, "/reference_state/w_s_at_c_star_m", 1e6), "FE: stator mid-plane, as the beam's neutral axis"));
+    rows.push_back(row("[v_r] by eq. (B1)", "m/s", 0.47, value(r, "/reference_state/v_r_ref_m_s"), NAN));
+    rows.push_back(row("pure-stick no-load speed (derived)", "m/s", 0.47, value(r, "/reference_state/v_r_pure_stick_m_s"), NAN,
                        "eq. (B1) re-derived: h_s v_w |w_s'(c)| / (2c)"));
     rows.push_back(row("stall force (reference state)", "N", 0.1 * scene_.motor.axial_force_n,
-                       get(r, "/reference_state/stall_force_n"), NAN));
-    rows.push_back(row("f(alpha = 0), free stator", "kHz", 42.0, 1e-3 * get(r, "/reference_state/f_free_hz"),
-                       1e-3 * get(f, "/modal/f_free_hz"), "reduced: beam; FE: periodic cell, 2D continuum"));
+                       value(r, "/reference_state/stall_force_n"), NAN));
+    rows.push_back(row("f(alpha = 0), free stator", "kHz", 42.0, value(r, "/reference_state/f_free_hz", 1e-3),
+                       value(f, "/modal/f_free_hz", 1e-3), "reduced: beam; FE: periodic cell, 2D continuum"));
     rows.push_back(row("f(alpha = 1), full contact, rigid rotor", "kHz", 48.0,
-                       1e-3 * get(r, "/reference_state/f_full_contact_rigid_hz"), 1e-3 * get(f, "/modal/f_full_contact_hz")));
+                       value(r, "/reference_state/f_full_contact_rigid_hz", 1e-3), value(f, "/modal/f_full_contact_hz", 1e-3)));
     rows.push_back(row("f(alpha = 1), full contact, flexible rotor", "kHz", 48.0,
-                       1e-3 * get(r, "/reference_state/f_full_contact_flexible_hz/0"),
-                       1e-3 * get(f, "/modal/f_full_contact_flexible_hz")));
-    rows.push_back(row("f axisymmetric stator, n = n_w", "kHz", 42.0, NAN, 1e-3 * get(f, "/modal/f_axisymmetric_hz"),
+                       value(r, "/reference_state/f_full_contact_flexible_hz/0", 1e-3),
+                       value(f, "/modal/f_full_contact_flexible_hz", 1e-3)));
+    rows.push_back(row("f axisymmetric stator, n = n_w", "kHz", 42.0, NAN, value(f, "/modal/f_axisymmetric_hz", 1e-3),
                        "real radii, clamped at r_i"));
-    rows.push_back(row("contact fraction alpha (operating point)", "-", NAN, get(r, "/normal_contact/alpha"),
-                       get(f, "/normal_contact/alpha")));
-    rows.push_back(row("contact end b", "mm", NAN, 1e3 * get(r, "/normal_contact/b_m"), 1e3 * get(f, "/normal_contact/b_m")));
-    rows.push_back(row("contact begin c", "mm", NAN, 1e3 * get(r, "/normal_contact/c_m"), 1e3 * get(f, "/normal_contact/c_m")));
+    rows.push_back(row("contact fraction alpha (operating point)", "-", NAN, value(r, "/normal_contact/alpha"),
+                       value(f, "/normal_contact/alpha")));
+    rows.push_back(row("contact end b", "mm", NAN, value(r, "/normal_contact/b_m", 1e3), value(f, "/normal_contact/b_m", 1e3)));
+    rows.push_back(row("contact begin c", "mm", NAN, value(r, "/normal_contact/c_m", 1e3), value(f, "/normal_contact/c_m", 1e3)));
     rows.push_back(row("stator peak deflection / first-harmonic amplitude", "-", NAN,
                        get(r, "/normal_contact/stator_peak_m") / get(r, "/normal_contact/stator_amplitude_m"),
-                       get(f, "/normal_contact/stator_peak_m") / get(f, "/normal_contact/stator_amplitude_m"),
+                       value(f, "/normal_contact/stator_peak_m", 1.0 / get(f, "/normal_contact/stator_amplitude_m")),
                        "higher harmonics of the stator shape (contact-force harmonics near a dispersion branch)"));
-    rows.push_back(row("moment amplitude for the target amplitude", "N m", NAN, get(r, "/normal_contact/moment_amplitude_n"),
-                       get(f, "/normal_contact/moment_amplitude_n"), "distance from the stator resonance"));
-    rows.push_back(row("stall force (operating point)", "N", 0.1 * scene_.motor.axial_force_n, get(r, "/speed_force/stall_force_n"),
-                       get(f, "/speed_force/stall_force_n"), "FE: stick/slip with F_T fed back to the stator"));
-    rows.push_back(row("no-load speed (operating point)", "m/s", -0.47, get(r, "/speed_force/no_load_speed_m_s"),
-                       get(f, "/speed_force/no_load_speed_m_s"),
+    rows.push_back(row("moment amplitude for the target amplitude", "N m", NAN, value(r, "/normal_contact/moment_amplitude_n"),
+                       value(f, "/normal_contact/moment_amplitude_n"), "distance from the stator resonance"));
+    rows.push_back(row("stall force (operating point)", "N", 0.1 * scene_.motor.axial_force_n, value(r, "/speed_force/stall_force_n"),
+                       value(f, "/speed_force/stall_force_n"), "FE: stick/slip with F_T fed back to the stator"));
+    rows.push_back(row("no-load speed (operating point)", "m/s", -0.47, value(r, "/speed_force/no_load_speed_m_s"),
+                       value(f, "/speed_force/no_load_speed_m_s"),
                        "paper: v_r/[v_r] ~ -1 at no load; FE: 2D stator surface speed"));
-    rows.push_back(row("peak stator surface speed", "m/s", NAN, get(f, "/speed_force/beam_surface_speed_peak_m_s"),
-                       get(f, "/speed_force/stator_surface_speed_peak_m_s"),
+    rows.push_back(row("peak stator surface speed", "m/s", NAN, value(f, "/speed_force/beam_surface_speed_peak_m_s"),
+                       value(f, "/speed_force/stator_surface_speed_peak_m_s"),
                        "reduced column: beam (h_s/2) v_w k^2 w^ at the FE's amplitude; FE: -v_w du_x/dx on the 2D stator top"));
     rows.push_back(row("no-load speed, F_T not fed back (paper's decoupling)", "m/s", NAN, NAN,
-                       get(f, "/speed_force/decoupled/no_load_speed_m_s"), "FE with tangential_coupling = false"));
-    rows.push_back(row("sweep-down jump frequency", "kHz", 42.0, 1e-3 * get(r, "/resonance/sweep_down_jump_hz"),
-                       1e-3 * get(f, "/resonance/sweep_down_jump_hz"),
+                       value(f, "/speed_force/decoupled/no_load_speed_m_s"), "FE with tangential_coupling = false"));
+    rows.push_back(row("sweep-down jump frequency", "kHz", 42.0, value(r, "/resonance/sweep_down_jump_hz", 1e-3),
+                       value(f, "/resonance/sweep_down_jump_hz", 1e-3),
                        (r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_down_end", std::string()) : std::string()) +
                          (f.contains("resonance") && f["resonance"].contains("traces")
                             ? "; FE traces end: " + trace_ends(f["resonance"]["traces"]) + " (FE range from models.fem)"
                             : std::string())));
-    rows.push_back(row("sweep-up jump frequency", "kHz", NAN, 1e-3 * get(r, "/resonance/sweep_up_jump_hz"),
-                       1e-3 * get(f, "/resonance/sweep_up_jump_hz"),
+    rows.push_back(row("sweep-up jump frequency", "kHz", NAN, value(r, "/resonance/sweep_up_jump_hz", 1e-3),
+                       value(f, "/resonance/sweep_up_jump_hz", 1e-3),
                        r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_up_end", std::string()) : ""));
     // drop rows that no model filled
     json kept = json::array();
@@ -664,124 +735,18 @@ private:
 #ifdef USM_HAVE_FEM_PLANAR
     if (scene_.fem)
     {
-      say("FE convergence in h and p");
-      struct Run
-      {
-        int    cells, degree;
-        double alpha, c, time, dofs;
-        bool   ok;
-        double motor_force = NAN, time_tangential = NAN; ///< stick/slip at the probe speed
-      };
+      say("FE convergence in h and p, every direction refined together");
       // F_motor is probed at half the FE no-load speed (at stall it is mu F_axial on every mesh)
       const double nl    = get(fem_, "/speed_force/no_load_speed_m_s");
-      const double probe = std::isfinite(nl) ? 0.5 * nl : -0.2;
-      std::vector<Run> runs;
-      for (int p : q.degrees)
-        for (int cpw : q.cells_per_wavelength)
-        {
-          Scene s = scene_;
-          s.fem->degree = p;
-          s.fem->cells_per_wavelength = cpw;
-          const auto t0 = Clock::now();
-          const auto r  = fem_normal(s);
-          runs.push_back({cpw, p, r.alpha, r.c_m, seconds_since(t0), double(r.n_dofs), r.converged});
-          if (scene_.studies.speed_force)
-          {
-            s.operating_point.rotor_speed_m_s = probe;
-            fem::SolveOptions o;
-            o.verbose    = false;
-            o.tangential = true;
-            const auto t1 = Clock::now();
-            const auto rt = fem::solve_normal_contact(s, o);
-            if (rt.converged)
-              runs.back().motor_force = rt.tangential.motor_force_n, runs.back().time_tangential = seconds_since(t1);
-          }
-          say(fmt::format("  FE p = {}, {} cells/wavelength: alpha = {:.6f} ({:.2f} s), F_motor at {:.3f} m/s = {:.5f} N ({:.2f} s)",
-                          p, cpw, r.alpha, runs.back().time, probe, runs.back().motor_force, runs.back().time_tangential));
-        }
-      // reference: the finest run of the highest degree
-      const Run &ref = runs.back();
-      Table t({"degree", "cells_per_wavelength", "dofs", "wall_time_s", "alpha", "error_alpha", "error_c",
-               "wall_time_tangential_s", "motor_force_n", "error_motor_force"});
-      json pts = json::array(), fpts = json::array();
-      auto alpha_error = [&](const Run &r) { return std::abs(r.alpha - ref.alpha) / ref.alpha; };
-      auto force_error = [&](const Run &r) { return std::abs(r.motor_force - ref.motor_force) / std::abs(ref.motor_force); };
-      for (const auto &r : runs)
-      {
-        const double ea = alpha_error(r), ec = std::abs(r.c - ref.c) / std::abs(ref.c);
-        t.add({double(r.degree), double(r.cells), r.dofs, r.time, r.alpha, ea, ec, r.time_tangential, r.motor_force, force_error(r)});
-        pts.push_back({{"resolution", fmt::format("p{}-h{}", r.degree, r.cells)}, {"degree", r.degree}, {"cells_per_wavelength", r.cells},
-                       {"dofs", r.dofs}, {"error", num(&r == &ref ? NAN : ea)}, {"wall_time_s", r.time}, {"converged", r.ok}});
-        fpts.push_back({{"resolution", fmt::format("p{}-h{}", r.degree, r.cells)}, {"motor_force_n", num(r.motor_force)},
-                        {"error", num(&r == &ref ? NAN : force_error(r))}, {"wall_time_s", num(r.time_tangential)}});
-      }
-      write_csv(o_.out_dir + "/fem_convergence.csv", t);
-      // observed orders in h per degree (error of alpha vs cells), excluding the reference
-      json orders;
-      for (int p : q.degrees)
-      {
-        double sx = 0, sy = 0, sxx = 0, sxy = 0;
-        int    m = 0;
-        for (const auto &r : runs)
-          if (r.degree == p && &r != &ref)
-          {
-            const double e = alpha_error(r);
-            if (e <= 1e-13)
-              continue;
-            const double x = std::log(r.cells), y = std::log(e);
-            sx += x; sy += y; sxx += x * x; sxy += x * y; ++m;
-          }
-        orders[fmt::format("p{}", p)] = m >= 2 ? num(-(m * sxy - sx * sy) / (m * sxx - sx * sx)) : json(nullptr);
-      }
-      // cheapest settings reaching 1 % and 0.1 %
-      auto cheapest = [&](double tol) {
-        const Run *best = nullptr;
-        for (const auto &r : runs)
-          if (&r != &ref && alpha_error(r) <= tol && (!best || r.time < best->time))
-            best = &r;
-        return best ? json{{"degree", best->degree}, {"cells_per_wavelength", best->cells}, {"wall_time_s", best->time}} : json(nullptr);
-      };
-      out["fem"] = {{"quantity", "alpha"}, {"reference", fmt::format("p{} with {} cells per wavelength", ref.degree, ref.cells)},
-                    {"points", pts}, {"observed_order_in_h", orders}, {"cheapest_1_percent", cheapest(0.01)},
-                    {"cheapest_0_1_percent", cheapest(0.001)},
-                    {"motor_force", {{"rotor_speed_m_s", probe}, {"points", fpts}}}};
-      // work-precision: error against wall time for each degree, and the reduced model in N
-      std::vector<Table> by_degree;
-      for (int p : q.degrees)
-      {
-        Table d({"wall_time_s", "error_alpha", "dofs", "wall_time_tangential_s", "error_motor_force"});
-        for (const auto &r : runs)
-          if (r.degree == p && &r != &ref)
-            d.add({r.time, std::max(alpha_error(r), 1e-16), r.dofs, r.time_tangential,
-                   std::isfinite(r.motor_force) ? std::max(force_error(r), 1e-16) : NAN});
-        by_degree.push_back(d);
-      }
-      Table red({"wall_time_s", "error"});
-      if (out.contains("reduced"))
-        for (const auto &e : out["reduced"]["c_m"])
-          red.add({e["wall_time_s"].get<double>(), std::max(e["error"].get<double>(), 1e-16)});
-      Plot wp{"Work-precision: relative error of the contact length and of F_motor vs wall time", "wall time [s]",
-              "relative error", {}, "set logscale xy"};
-      Plot dp{"FE convergence: relative error of alpha vs unknowns", "unknowns", "relative error", {}, "set logscale xy"};
-      for (std::size_t i = 0; i < q.degrees.size(); ++i)
-      {
-        wp.curves.push_back({&by_degree[i], "wall_time_s", "error_alpha", fmt::format("FE p = {} (alpha)", q.degrees[i]), 1, 1, "linespoints"});
-        if (scene_.studies.speed_force)
-          wp.curves.push_back({&by_degree[i], "wall_time_tangential_s", "error_motor_force",
-                               fmt::format("FE p = {} (F_motor, stick/slip)", q.degrees[i]), 1, 1, "linespoints"});
-        dp.curves.push_back({&by_degree[i], "dofs", "error_alpha", fmt::format("FE p = {}", q.degrees[i]), 1, 1, "linespoints"});
-      }
-      if (!red.rows.empty())
-        wp.curves.push_back({&red, "wall_time_s", "error", "reduced, N (c)", 1, 1, "linespoints"});
-      write_plot(o_.out_dir + "/work_precision.png", wp);
-      write_plot(o_.out_dir + "/fem_convergence.png", dp);
+      const double probe = !scene_.studies.speed_force ? NAN : std::isfinite(nl) ? 0.5 * nl : -0.2;
+      out["fem"] = fem_convergence_study(fem_scene_, q, probe, o_.out_dir, [&](const std::string &m) { say(m); });
 
       // penalty study (continuum layer: the penalty enforces contact; foundation: no penalty)
       say("FE penalty study (continuum layer, elastic)");
       json pen = json::array();
       for (double pf : q.penalty_factors)
       {
-        Scene s = scene_;
+        Scene s = fem_scene_;
         s.fem->layer_model = "continuum";
         s.motor.layer.loss_tangent = 0.0; // no Kelvin-Voigt damping in the FE continuum layer yet
         s.fem->normal_penalty_factor = pf;
@@ -872,6 +837,8 @@ private:
   }
 
   Scene   scene_;
+  Scene   fem_scene_; ///< the scene as the FE runs it (modulus calibrated if the scene asks)
+  json    calibration_;
   Options o_;
   json    reduced_;
   json    fem_;

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -33,6 +34,62 @@ std::string image(const std::string &dir, const std::string &file, const std::st
   return fmt::format("![{}]({})\n\n", caption, file);
 }
 
+/// "value ± error" with the error to two significant digits and the value to the same place.
+std::string with_error(const json &v, const json &e)
+{
+  if (!v.is_number())
+    return "—";
+  const double x = v.get<double>();
+  if (!e.is_number() || !(e.get<double>() > 0))
+    return fmt::format("{:.5g}", x);
+  const double err    = e.get<double>();
+  if (err < 1e-9 * std::abs(x)) // converged to round-off: no bar worth printing
+    return fmt::format("{:.5g}", x);
+  const int    digits = std::clamp(1 - int(std::floor(std::log10(err))), 0, 12);
+  const int    value_digits = std::clamp(digits + int(std::floor(std::log10(std::max(std::abs(x), err)))) + 1, 1, 15);
+  if (std::abs(x) >= 1e-3 && std::abs(x) < 1e6)
+    return fmt::format("{:.{}f} ± {:.2g}", x, digits, err);
+  return fmt::format("{:.{}e} ± {:.2g}", x, std::max(value_digits - 1, 0), err);
+}
+
+/// The families behind the error bars: values, behaviour, observed order, estimate.
+std::string error_bars_section(const json &r)
+{
+  if (!r.contains("error_estimates"))
+    return "";
+  std::string md = "### Error bars\n\nRichardson extrapolation with Roache's grid convergence index from three members of a "
+                   "family: FE, the scene's mesh between its coarsening and its refinement by 2 in every direction (the bar is "
+                   "the middle member's); the axisymmetric stator, its mesh and two global refinements (the bar is the coarsest's); "
+                   "reduced model, N, 2N and 4N harmonics (the bar is N's). Safety factor 1.25 where the observed order is "
+                   "within half of the formal order, 3 otherwise; an oscillating family gets 3 times its largest change.\n\n"
+                   "| model | quantity | family | values (coarsest first) | behaviour | observed order | relative error estimate |\n"
+                   "|---|---|---|---|---|---|---|\n";
+  for (const auto &[model, e] : r["error_estimates"].items())
+  {
+    if (e.contains("error"))
+    {
+      md += fmt::format("| {} | — | — | — | not computed: {} | — | — |\n", model, e["error"].get<std::string>());
+      continue;
+    }
+    if (!e.contains("quantities"))
+      continue;
+    for (const auto &[key, q] : e["quantities"].items())
+    {
+      std::string values;
+      for (const auto &v : q["values"])
+        values += (values.empty() ? "" : ", ") + cell(v, "{:.7g}");
+      const json  &x = q["values"][q["reported_member"].get<std::size_t>()];
+      const double rel_err = q["error_estimate"].is_number() && x.is_number() && x.get<double>() != 0
+                               ? q["error_estimate"].get<double>() / std::abs(x.get<double>())
+                               : NAN;
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", model, key, q["family"].get<std::string>(), values,
+                        q["behaviour"].get<std::string>(), cell(q["observed_order"], "{:.2f}"),
+                        std::isfinite(rel_err) ? fmt::format("{:.1e}", rel_err) : std::string("—"));
+    }
+  }
+  return md + "\n";
+}
+
 /// "—" in a table means "not computed": list every study section of every model that failed, with its reason.
 std::string not_computed(const json &r)
 {
@@ -58,6 +115,8 @@ std::string scene_section(const json &r, const std::string &top)
   std::string md = fmt::format("## Scene `{}`\n\nSource: `{}`. Wall time {:.1f} s. All model runs converged: **{}**.\n\n", name,
                                r.value("source", std::string()), r.value("wall_time_s", 0.0), r.value("converged", false) ? "yes" : "no");
   md += "### Summary: paper, reduced model, FE model\n\n"
+        "Each model value with its estimated discretisation error (± , see *Error bars* below; none shown: no "
+        "estimate).\n\n"
         "| quantity | unit | paper | reduced | FE | reduced vs paper | FE vs reduced | verdict | note |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto &row : r["comparison"])
@@ -68,10 +127,14 @@ std::string scene_section(const json &r, const std::string &top)
     else if (row["verdict_reduced_vs_paper"].is_string())
       v = "reduced/paper " + row["verdict_reduced_vs_paper"].get<std::string>();
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", row["quantity"].get<std::string>(), row["unit"].get<std::string>(),
-                      cell(row["paper"]), cell(row["reduced"], "{:.5g}"), cell(row["fem"], "{:.5g}"), pct(row["reduced_vs_paper"]),
+                      cell(row["paper"]), with_error(row["reduced"], row.value("reduced_error_estimate", json(nullptr))),
+                      with_error(row["fem"], row.value("fem_error_estimate", json(nullptr))), pct(row["reduced_vs_paper"]),
                       pct(row["fem_vs_reduced"]), v, row["note"].get<std::string>());
   }
-  md += "\nVerdicts: agrees < 2 %, close < 10 %, differs otherwise. Paper values are Table 1, Sec. 4 and App. B.\n\n";
+  md += "\nVerdicts: a FE-reduced difference within the sum of the two error bars \"agrees within discretisation "
+        "error\"; otherwise agrees < 2 %, close < 10 %, differs, marked \"beyond the error bars\" (or \"no error bar\" "
+        "where neither value has one). Paper values are Table 1, Sec. 4 and App. B.\n\n";
+  md += error_bars_section(r);
   md += not_computed(r);
   const std::string red = name + "/reduced/";
   md += image(top, name + "/normal_force_overlay.png", "F_N overlay");
@@ -113,27 +176,61 @@ std::string scene_section(const json &r, const std::string &top)
                           cell(c["reduced"]["c_m"][i]["wall_time_s"], "{:.2e}"));
       md += "\nObserved orders in N: " + c["reduced"]["observed_order"].dump() + "\n\n";
     }
-    if (c.contains("fem"))
+    if (c.contains("fem") && c["fem"].contains("points"))
     {
-      const json  &mf = c["fem"].contains("motor_force") ? c["fem"]["motor_force"] : json::object();
-      const bool   with_force = mf.contains("points");
-      md += "FE model, relative errors against " + c["fem"]["reference"].get<std::string>() + ": alpha (normal contact)" +
-            (with_force ? fmt::format(" and F_motor (stick/slip, F_T fed back, at v_r = {:.4f} m/s, half the FE no-load speed)",
-                                      mf["rotor_speed_m_s"].get<double>())
-                        : std::string()) +
-            ":\n\n| setting | unknowns | error of alpha | wall time [s] | F_motor [N] | error of F_motor | wall time [s] |\n"
-            "|---|---|---|---|---|---|---|\n";
-      for (std::size_t i = 0; i < c["fem"]["points"].size(); ++i)
+      const json &f = c["fem"];
+      md += "FE model, refined in " + f["refinement"].get<std::string>() +
+            " (same cell aspect ratio at every level). Errors are relative, against the reference below (the "
+            "Richardson value of the degree with the smallest error estimate), beside each run's own estimate (GCI "
+            "from its degree's finest three levels; — for a level outside them). F_motor: stick/slip, F_T fed back, at v_r = " +
+            cell(f["probe_rotor_speed_m_s"], "{:.4f}") + " m/s (half the FE no-load speed).\n\n"
+            "| p | cells (x × stator height) | unknowns | wall time [s] | alpha | error (est.) | c [mm] | error (est.) | "
+            "F_motor [N] | error (est.) | f_free [kHz] | error (est.) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      auto ee = [](const json &p, const char *k) {
+        return fmt::format("{} ({})", cell(p["relative_error"].value(k, json(nullptr)), "{:.1e}"),
+                           cell(p["relative_error_estimate"].value(k, json(nullptr)), "{:.1e}"));
+      };
+      for (const auto &p : f["points"])
       {
-        const json &p = c["fem"]["points"][i];
-        const json  f = with_force ? mf["points"][i] : json::object();
-        md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", p["resolution"].get<std::string>(), cell(p["dofs"], "{:.0f}"),
-                          cell(p["error"], "{:.2e}"), cell(p["wall_time_s"], "{:.3f}"),
-                          cell(f.value("motor_force_n", json(nullptr)), "{:.5f}"), cell(f.value("error", json(nullptr)), "{:.2e}"),
-                          cell(f.value("wall_time_s", json(nullptr)), "{:.3f}"));
+        const json &v = p["values"];
+        md += fmt::format("| {} | {} × {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", p["degree"].get<int>(),
+                          p["cells_per_wavelength"].get<int>(), p["stator_cells_through_height"].get<int>(), cell(p["dofs"], "{:.0f}"),
+                          cell(p["wall_time_s"], "{:.2f}"), cell(v.value("alpha", json(nullptr)), "{:.7f}"), ee(p, "alpha"),
+                          cell(v.value("c_m", json(nullptr)).is_number() ? json(1e3 * v["c_m"].get<double>()) : json(nullptr), "{:.6f}"),
+                          ee(p, "c_m"), cell(v.value("motor_force_n", json(nullptr)), "{:.6f}"), ee(p, "motor_force_n"),
+                          cell(v.value("f_free_hz", json(nullptr)).is_number() ? json(1e-3 * v["f_free_hz"].get<double>()) : json(nullptr), "{:.5f}"),
+                          ee(p, "f_free_hz"));
       }
-      md += "\nObserved orders in h: " + c["fem"]["observed_order_in_h"].dump() + ". Cheapest setting within 1 %: " +
-            c["fem"]["cheapest_1_percent"].dump() + "; within 0.1 %: " + c["fem"]["cheapest_0_1_percent"].dump() + ".\n\n";
+      md += "\nObserved orders (finest three levels of each degree; formal: 2 for the contact quantities, limited by the "
+            "kink of F_N at the zone ends, 2p for the frequencies) and the reference values:\n\n| quantity |";
+      std::vector<std::string> degrees;
+      for (const auto &[p, d] : f["by_degree"].items())
+        degrees.push_back(p), md += " " + p + " order (behaviour) |";
+      md += " reference | its error estimate |\n|---|";
+      for (std::size_t i = 0; i < degrees.size(); ++i)
+        md += "---|";
+      md += "---|---|\n";
+      for (const auto &[k, ref] : f["reference"].items())
+      {
+        md += "| " + k + " |";
+        for (const auto &p : degrees)
+        {
+          const json &d = f["by_degree"][p];
+          md += d.contains(k) ? fmt::format(" {} ({}) |", cell(d[k]["observed_order"], "{:.2f}"), d[k]["behaviour"].get<std::string>())
+                              : std::string(" — |");
+        }
+        md += fmt::format(" {} | {} ({}) |\n", cell(ref["value"], "{:.8g}"), cell(ref["error_estimate"], "{:.1e}"),
+                          ref["from"].get<std::string>());
+      }
+      md += fmt::format("\nThe estimates held (true error within the estimate plus the reference's own bar) in {} of {} "
+                        "cases. Cheapest run with every quantity's estimated error below 1e-3: {}.\n\n",
+                        f["estimates_checked"].get<int>() > 0 ? f["estimates_holding"].get<int>() : 0, f["estimates_checked"].get<int>(),
+                        f["cheapest_all_below_1e-3"].is_null() ? std::string("none")
+                                                               : fmt::format("p{} with {} × {} cells ({:.2f} s)",
+                                                                             f["cheapest_all_below_1e-3"]["degree"].get<int>(),
+                                                                             f["cheapest_all_below_1e-3"]["cells_per_wavelength"].get<int>(),
+                                                                             f["cheapest_all_below_1e-3"]["stator_cells_through_height"].get<int>(),
+                                                                             f["cheapest_all_below_1e-3"]["wall_time_s"].get<double>()));
       md += image(top, name + "/work_precision.png", "work-precision") + image(top, name + "/fem_convergence.png", "FE convergence");
     }
     if (c.contains("fem_penalty"))

@@ -1,3 +1,4 @@
+#include <usm/roots.hpp>
 #include <usm/reduced/studies.hpp>
 
 #include <boost/math/tools/roots.hpp>
@@ -56,11 +57,7 @@ double no_load_speed(const std::function<double(double)> &force_at_speed, const 
     const double v = speed_estimate * 0.1 * i, f = force_at_speed(v);
     if (f <= 0)
     {
-      boost::uintmax_t it = 200;
-      const auto r = boost::math::tools::toms748_solve(
-        force_at_speed, v, v_prev, f, f_prev,
-        [scale = std::abs(speed_estimate)](double a, double b) { return std::abs(a - b) < 1e-13 * scale; }, it);
-      return 0.5 * (r.first + r.second);
+      return bracketed_root(force_at_speed, v, f, v_prev, f_prev, 1e-13 * std::abs(speed_estimate));
     }
     v_prev = v;
     f_prev = f;

@@ -53,6 +53,10 @@ if(TARGET usm-fem)
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()
 
+if(TARGET usm_fem_planar AND TARGET usm_fem_modal)
+  usm_add_test(test_error_estimates SOURCES test_error_estimates.cpp LIBS usm_compare LABEL fem TIMEOUT 600)
+endif()
+
 # Reliability contract (issue 12): one program-level test per defect class (tests/program_checks.sh).
 set(checks ${CMAKE_SOURCE_DIR}/tests/program_checks.sh)
 set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")

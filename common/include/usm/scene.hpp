@@ -167,11 +167,16 @@ struct StudySettings
   {
     int n_eigenvalues;
   };
-  /// Harness only: FE convergence in h and p, and in the penalty parameter.
+  /// Harness only: FE convergence in h and p (every direction refined together: level l has
+  /// 2^l times the coarsest cell counts along the wavelength and through every body), and in the
+  /// penalty parameter.
   struct FemConvergence
   {
-    std::vector<int>    cells_per_wavelength;
+    int                 coarsest_cells_per_wavelength;
+    int                 coarsest_stator_cells; ///< through the stator's height at level 0
+    int                 levels;
     std::vector<int>    degrees;
+    int                 max_dofs; ///< a level above this is not run (its degree stops there)
     std::vector<double> penalty_factors;
   };
 
@@ -189,6 +194,9 @@ struct StudySettings
   bool                              assumption_audit = false; ///< harness: formulation §7
   bool                              stability = false;        ///< harness: stiff and extreme cases
   std::optional<FemConvergence>     fem_convergence;          ///< harness
+  /// harness: every compared value with its discretisation-error estimate (FE: the scene's mesh
+  /// and two coarsenings by 2 in every direction; reduced: N, 2N, 4N harmonics)
+  bool                              error_estimates = false;
 
   std::vector<std::string> names() const;
 };

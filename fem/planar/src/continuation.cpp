@@ -1,5 +1,6 @@
 // Continuation (fem/planar): in the coupling of F_T to the bodies, in the continuum layer's
 // tangential penalty eps_T and in the rotor speed v_r; the speed-force curve F_motor(v_r).
+#include <usm/roots.hpp>
 #include "planar_model.h"
 
 #include <usm/results.hpp>
@@ -148,7 +149,7 @@ SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, cons
     if (out.drives_at_stall)
     {
       // coarse march towards negative v_r (the rotor runs against the wave, Sec. 2) until the
-      // motor force changes sign; then Illinois regula falsi on the bracket
+      // motor force changes sign; then TOMS 748 on the bracket
       const double step = -0.1 * std::max(model.surface_speed_estimate(), 1e-6);
       double va = 0, fa = out.stall_force_n, vb = NAN, fb = NAN;
       auto   ca = stall_state;
@@ -169,33 +170,40 @@ SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, cons
       }
       if (std::isnan(vb))
         return fail("no sign change of F_motor down to 6x the stator surface speed");
-      int side = 0;
-      for (int it = 0; it < 60; ++it)
+      // the root by TOMS 748 (usm/roots.hpp, as the reduced model), every solve started from the
+      // converged state nearest in v_r; the state at the root is solved once more for out.no_load
+      std::vector<std::pair<double, decltype(ca)>> states{{va, ca}, {vb, cb}};
+      struct SolveFailed
       {
-        const double v = vb - fb * (vb - va) / (fb - fa);
-        model.restore(std::abs(v - va) < std::abs(v - vb) ? ca : cb);
+        double v;
+      };
+      auto force_at = [&](double v) {
+        const auto nearest = std::min_element(states.begin(), states.end(), [v](const auto &x, const auto &y) {
+          return std::abs(x.first - v) < std::abs(y.first - v);
+        });
+        model.restore(nearest->second);
         if (!model.solve_at_speed(v))
-          return fail(fmt::format("no-load search, v_r = {:.6g} m/s", v));
+          throw SolveFailed{v};
         ++out.solves;
-        const double f = model.last_result().tangential.motor_force_n;
-        v_nl           = v;
-        out.no_load    = model.last_result();
-        if (std::abs(f) < 1e-9 * scene.motor.axial_force_n || std::abs(vb - va) < 1e-9 * std::abs(v))
-          break;
-        if (f > 0)
-        {
-          va = v, fa = f, ca = model.checkpoint();
-          if (side == 1)
-            fb *= 0.5;
-          side = 1;
-        }
-        else
-        {
-          vb = v, fb = f, cb = model.checkpoint();
-          if (side == -1)
-            fa *= 0.5;
-          side = -1;
-        }
+        states.emplace_back(v, model.checkpoint());
+        return model.last_result().tangential.motor_force_n;
+      };
+      try
+      {
+        v_nl = bracketed_root(force_at, vb, fb, va, fa, 1e-9 * std::abs(vb), 60);
+        force_at(v_nl);
+        out.no_load = model.last_result();
+      }
+      catch (const SolveFailed &e)
+      {
+        return fail(fmt::format("no-load search, v_r = {:.6g} m/s", e.v));
+      }
+      catch (const std::runtime_error &e)
+      {
+        out.converged   = false;
+        out.failure     = std::string("no-load search: ") + e.what();
+        out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return out;
       }
     }
     out.no_load_speed_m_s = v_nl;

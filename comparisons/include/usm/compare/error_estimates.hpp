@@ -1,0 +1,44 @@
+// Discretisation-error estimates of the values the summary table compares (issue 11): the FE
+// values on the scene's mesh from the family {mesh coarsened by 2, the mesh, refined by 2} in
+// every direction (the scene's value is the middle member); the reduced values at N harmonics
+// from N, 2N and 4N. Richardson / GCI (usm/convergence.hpp).
+#pragma once
+
+#include <usm/convergence.hpp>
+#include <usm/scene.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+
+namespace usm::compare
+{
+using ProgressFn = std::function<void(const std::string &)>;
+
+/// The scene with every FE cell count divided by 2^level: along the wavelength and through the
+/// stator, layer and rotor (never below one cell). Level 0 is the scene. Throws SceneError when
+/// the wavelength would have fewer than 4 cells or a count is not divisible (the family would
+/// not be a refinement by 2 in every direction).
+Scene coarsened_fem_mesh(const Scene &scene, int level);
+
+/// The scene with every FE cell count multiplied by 2^level (the refinement family of the
+/// convergence study).
+Scene refined_fem_mesh(const Scene &scene, int level);
+
+/// One estimated quantity: the values of the family (coarsest first), the estimate and which
+/// member of the family the summary reports.
+nlohmann::json estimate_json(const std::vector<double> &values, const std::string &family, std::size_t reported,
+                             const ConvergenceEstimateSettings &settings = {});
+
+/// FE: `fem` is the harness's FE summary of the scene (models.fem); its values are the middle
+/// members. Returns {quantities: {"<section>/<key>": estimate_json}, wall_time_s}.
+nlohmann::json fem_error_estimates(const Scene &scene, const nlohmann::json &fem, const ProgressFn &progress);
+
+/// Reduced model: `reduced` is models.reduced; its values (N = models.reduced.harmonics) are the
+/// coarsest members of N, 2N, 4N.
+nlohmann::json reduced_error_estimates(const Scene &scene, const nlohmann::json &reduced, const ProgressFn &progress);
+
+/// Writes "<key>_error_estimate" beside every estimated value of a model summary.
+void attach_error_estimates(nlohmann::json &model_summary, const nlohmann::json &estimates);
+} // namespace usm::compare

@@ -1,0 +1,276 @@
+// Error bars of the compared values (see error_estimates.hpp). The FE family is the scene's mesh
+// between its coarsening and its refinement by 2 in every direction (a coarsening alone would put
+// a pre-asymptotic mesh into the family of a cheap default); the reduced family is N, 2N, 4N, so
+// the estimate is that of its coarsest member, N.
+#include <usm/compare/error_estimates.hpp>
+#include <usm/derived.hpp>
+#include <usm/reduced/normal_contact.hpp>
+#include <usm/reduced/studies.hpp>
+
+#ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/planar.hpp>
+#endif
+#ifdef USM_HAVE_FEM_MODAL
+#include <usm/fem/modal.hpp>
+#endif
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+
+namespace usm::compare
+{
+using nlohmann::json;
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+json   num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+double value_at(const json &j, const std::string &pointer)
+{
+  const json::json_pointer p(pointer);
+  return j.contains(p) && j[p].is_number() ? j[p].get<double>() : NAN;
+}
+
+int scaled_count(const Scene &scene, const std::string &key, int count, int level, bool refine)
+{
+  const int f = 1 << level;
+  if (refine)
+    return count * f;
+  if (count % f != 0 && count >= f)
+    throw SceneError(fmt::format("{}: key 'models.fem.{}' = {} is not divisible by {}: the error estimate needs the "
+                                 "mesh coarsened by 2 in every direction",
+                                 scene.source_file, key, count, f));
+  return std::max(1, count / f);
+}
+
+Scene scaled_fem_mesh(const Scene &scene, int level, bool refine)
+{
+  Scene s = scene;
+  if (!s.fem || level == 0)
+    return s;
+  auto &f                       = *s.fem;
+  f.cells_per_wavelength        = scaled_count(scene, "cells_per_wavelength", f.cells_per_wavelength, level, refine);
+  f.stator_cells_through_height = scaled_count(scene, "stator_cells_through_height", f.stator_cells_through_height, level, refine);
+  if (f.layer_model == "continuum")
+    f.layer_cells_through_height = scaled_count(scene, "layer_cells_through_height", f.layer_cells_through_height, level, refine);
+  if (!s.motor.rotor.rigid)
+    f.rotor_cells_through_height = scaled_count(scene, "rotor_cells_through_height", f.rotor_cells_through_height, level, refine);
+  if (f.cells_per_wavelength < 4)
+    throw SceneError(fmt::format("{}: key 'models.fem.cells_per_wavelength' = {} is too coarse to be coarsened {} times",
+                                 scene.source_file, scene.fem->cells_per_wavelength, level));
+  return s;
+}
+
+std::string mesh_name(const Scene &s)
+{
+  return fmt::format("p{} {}x{}", s.fem->degree, s.fem->cells_per_wavelength, s.fem->stator_cells_through_height);
+}
+} // namespace
+
+Scene coarsened_fem_mesh(const Scene &scene, const int level) { return scaled_fem_mesh(scene, level, false); }
+Scene refined_fem_mesh(const Scene &scene, const int level) { return scaled_fem_mesh(scene, level, true); }
+
+json estimate_json(const std::vector<double> &values, const std::string &family, const std::size_t reported,
+                   const ConvergenceEstimateSettings &settings)
+{
+  const ConvergenceEstimate e = estimate_discretisation_error(values, 2.0, settings);
+  json v                      = json::array();
+  for (double x : values)
+    v.push_back(num(x));
+  return json{{"values", v},
+              {"family", family},
+              {"reported_member", reported},
+              {"behaviour", e.behaviour},
+              {"observed_order", num(e.observed_order)},
+              {"order_used", num(e.order_used)},
+              {"safety_factor", num(e.safety_factor)},
+              {"extrapolated", num(e.extrapolated)},
+              {"error_estimate", num(reported < e.error.size() ? e.error[reported] : NAN)}};
+}
+
+void attach_error_estimates(json &model_summary, const json &estimates)
+{
+  if (!estimates.contains("quantities"))
+    return;
+  for (const auto &[key, q] : estimates["quantities"].items())
+  {
+    const auto slash = key.rfind('/');
+    const json::json_pointer section("/" + key.substr(0, slash));
+    if (model_summary.contains(section) && model_summary[section].is_object())
+      model_summary[section][key.substr(slash + 1) + "_error_estimate"] = q["error_estimate"];
+  }
+}
+
+json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &progress)
+{
+  const auto t0 = Clock::now();
+  json       quantities = json::object();
+  if (!scene.fem)
+    return json{{"quantities", quantities}};
+  // values per quantity, coarsest first: the mesh coarsened by 2, the scene's own (its values
+  // from `fem`), the mesh refined by 2
+  std::map<std::string, std::vector<double>> family;
+  std::string                                meshes;
+  auto add = [&](const std::string &key, double v) { family[key].push_back(v); };
+  auto take_finest = [&](const std::string &key) { add(key, value_at(fem, "/" + key)); };
+  const bool normal = fem.contains("normal_contact"), speed = fem.contains("speed_force"),
+             reference = fem.contains("reference_state"), modal = fem.contains("modal");
+  std::vector<std::string> names;
+  for (const int level : {-1, 1})
+  {
+    const Scene s = level < 0 ? coarsened_fem_mesh(scene, 1) : refined_fem_mesh(scene, 1);
+    names.push_back(mesh_name(s));
+    // the scene's own values go between the coarse and the fine member
+    if (level > 0)
+    {
+      for (const char *k : {"normal_contact/c_m", "normal_contact/b_m", "normal_contact/alpha", "normal_contact/moment_amplitude_n",
+                            "normal_contact/stator_peak_m"})
+        if (normal)
+          take_finest(k);
+      for (const char *k : {"speed_force/stall_force_n", "speed_force/no_load_speed_m_s", "speed_force/stator_surface_speed_peak_m_s"})
+        if (speed)
+          take_finest(k);
+      for (const char *k : {"reference_state/c_star_m", "reference_state/w_s_at_c_star_m"})
+        if (reference)
+          take_finest(k);
+      for (const char *k : {"modal/f_free_hz", "modal/f_full_contact_hz"})
+        if (modal)
+          take_finest(k);
+    }
+    if (progress)
+      progress(fmt::format("error estimate: FE on the mesh {} by 2 in every direction ({})", level < 0 ? "coarsened" : "refined",
+                           mesh_name(s)));
+#ifdef USM_HAVE_FEM_PLANAR
+    fem::SolveOptions o;
+    o.verbose = false;
+    if (normal)
+    {
+      auto r = fem::solve_normal_contact(s, o);
+      fem::check_admissibility(s, r);
+      const bool ok = r.converged;
+      add("normal_contact/c_m", ok ? r.c_m : NAN);
+      add("normal_contact/b_m", ok ? r.b_m : NAN);
+      add("normal_contact/alpha", ok ? r.alpha : NAN);
+      add("normal_contact/moment_amplitude_n", ok ? r.moment_amplitude_n : NAN);
+      add("normal_contact/stator_peak_m", ok ? r.stator_peak_m : NAN);
+    }
+    if (reference)
+    {
+      auto r = fem::solve_normal_contact(reference_state_scene(s), o);
+      fem::check_admissibility(s, r);
+      add("reference_state/c_star_m", r.converged ? r.c_m : NAN);
+      add("reference_state/w_s_at_c_star_m", r.converged ? r.w_s_at_c_m : NAN);
+    }
+    if (speed)
+    {
+      auto d = fem::solve_speed_force(s, 2, 1.0, o);
+      fem::check_admissibility(s, d);
+      const bool ok = d.converged;
+      add("speed_force/stall_force_n", ok ? d.stall_force_n : NAN);
+      add("speed_force/no_load_speed_m_s", ok && d.drives_at_stall ? d.no_load_speed_m_s : NAN);
+      add("speed_force/stator_surface_speed_peak_m_s", ok ? d.points.front().tangential.stator_surface_speed_peak_m_s : NAN);
+    }
+#endif
+#ifdef USM_HAVE_FEM_MODAL
+    if (modal)
+    {
+      using Partner = fem::PeriodicCellProblem::Partner;
+      try
+      {
+        add("modal/f_free_hz", fem::solve_periodic_cell(fem::periodic_cell_problem(s, Partner::none)).frequency_symmetric_hz());
+        add("modal/f_full_contact_hz",
+            fem::solve_periodic_cell(fem::periodic_cell_problem(s, s.motor.rotor.rigid ? Partner::rigid : Partner::flexible))
+              .frequency_symmetric_hz());
+      }
+      catch (const std::exception &)
+      {
+        add("modal/f_free_hz", NAN);
+        add("modal/f_full_contact_hz", NAN);
+      }
+    }
+#endif
+  }
+  meshes = fmt::format("{}, {} (reported), {}", names[0], mesh_name(scene), names[1]);
+  for (const auto &[key, values] : family)
+    quantities[key] = estimate_json(values, meshes, 1);
+#ifdef USM_HAVE_FEM_MODAL
+  if (modal)
+  {
+    // the axisymmetric stator has a mesh of its own: the reported value (no refinement) and two
+    // global refinements
+    std::vector<double> f;
+    for (unsigned int r = 0; r <= 2; ++r)
+    {
+      auto p        = fem::axisymmetric_problem(scene);
+      p.refinements = r;
+      try
+      {
+        f.push_back(fem::solve_axisymmetric(p).frequency_hz());
+      }
+      catch (const std::exception &)
+      {
+        f.push_back(NAN);
+      }
+    }
+    quantities["modal/f_axisymmetric_hz"] = estimate_json(f, "axisymmetric mesh, 0, 1, 2 global refinements", 0);
+  }
+#endif
+  return json{{"quantities", quantities}, {"meshes", meshes}, {"wall_time_s", seconds_since(t0)}};
+}
+
+json reduced_error_estimates(const Scene &scene, const json &reduced, const ProgressFn &progress)
+{
+  const auto t0 = Clock::now();
+  json       quantities = json::object();
+  if (!scene.reduced)
+    return json{{"quantities", quantities}};
+  const int  N = scene.reduced->harmonics;
+  std::map<std::string, std::vector<double>> family;
+  const bool normal = reduced.contains("normal_contact"), speed = reduced.contains("speed_force");
+  for (const char *k : {"normal_contact/c_m", "normal_contact/b_m", "normal_contact/alpha", "normal_contact/moment_amplitude_n"})
+    if (normal)
+      family[k].push_back(value_at(reduced, std::string("/") + k));
+  for (const char *k : {"speed_force/stall_force_n", "speed_force/no_load_speed_m_s"})
+    if (speed)
+      family[k].push_back(value_at(reduced, std::string("/") + k));
+  for (int level = 1; level <= 2; ++level)
+  {
+    const int n = N << level;
+    if (progress)
+      progress(fmt::format("error estimate: reduced model with N = {}", n));
+    try
+    {
+      if (normal)
+      {
+        const reduced::NormalContactModel m(scene, n);
+        const reduced::NormalSolution     s = m.solve();
+        family["normal_contact/c_m"].push_back(s.c);
+        family["normal_contact/b_m"].push_back(s.b);
+        family["normal_contact/alpha"].push_back(s.alpha(scene.motor.wavelength_m));
+        family["normal_contact/moment_amplitude_n"].push_back(s.moment_amplitude);
+      }
+      if (speed)
+      {
+        const auto c = reduced::speed_force_curve(scene, n, 5, 1.0);
+        family["speed_force/stall_force_n"].push_back(c.stall_force_n);
+        family["speed_force/no_load_speed_m_s"].push_back(c.drives_at_stall ? c.no_load_speed_m_s : NAN);
+      }
+    }
+    catch (const std::exception &)
+    {
+      for (auto &[k, v] : family)
+        if (int(v.size()) == level)
+          v.push_back(NAN);
+    }
+  }
+  // Fourier truncation: the contact force has kinks at the zone ends, its coefficients decay
+  // like n^-2, and the zone ends converge like N^-2 (formal order 2)
+  for (const auto &[key, values] : family)
+    quantities[key] = estimate_json(values, fmt::format("N = {}, {}, {}", N, 2 * N, 4 * N), 0);
+  return json{{"quantities", quantities}, {"wall_time_s", seconds_since(t0)}};
+}
+} // namespace usm::compare

@@ -1,0 +1,100 @@
+// Richardson extrapolation / grid convergence index on sequences whose limit is known.
+#define BOOST_TEST_MODULE convergence
+#include <usm/convergence.hpp>
+
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <random>
+
+using usm::estimate_discretisation_error;
+
+namespace
+{
+std::vector<double> sequence(double limit, double c, double p, int levels, double higher = 0.0)
+{
+  std::vector<double> v;
+  for (int i = 0; i < levels; ++i)
+  {
+    const double h = std::pow(0.5, i);
+    v.push_back(limit + c * std::pow(h, p) + higher * std::pow(h, p + 1));
+  }
+  return v;
+}
+} // namespace
+
+BOOST_AUTO_TEST_CASE(pure_power_law_is_extrapolated_exactly)
+{
+  const auto e = estimate_discretisation_error(sequence(3.0, 0.4, 2.0, 4), 2.0);
+  BOOST_TEST(e.behaviour == "monotone");
+  BOOST_TEST(e.reliable());
+  BOOST_TEST(e.observed_order == 2.0, boost::test_tools::tolerance(1e-10));
+  BOOST_TEST(e.extrapolated == 3.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(e.safety_factor == 1.25);
+  // finest: 1.25 times its true error
+  BOOST_TEST(e.error.back() == 1.25 * 0.4 / 64.0, boost::test_tools::tolerance(1e-9));
+}
+
+BOOST_AUTO_TEST_CASE(error_bars_bracket_the_true_error_of_perturbed_power_laws)
+{
+  std::mt19937                           gen(7);
+  std::uniform_real_distribution<double> order(1.0, 3.0), coeff(-1.0, 1.0), higher(-0.3, 0.3);
+  for (int trial = 0; trial < 200; ++trial)
+  {
+    const double p = order(gen), c = coeff(gen);
+    const auto   v = sequence(1.0, c, p, 3 + trial % 3, higher(gen) * c);
+    usm::ConvergenceEstimateSettings s;
+    s.formal_order = p;
+    const auto e   = estimate_discretisation_error(v, 2.0, s);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      BOOST_TEST(std::abs(v[i] - 1.0) <= e.error[i] * (1 + 1e-12), "trial " << trial << " level " << i);
+    // and not absurdly wide for the finest value
+    BOOST_TEST(e.error.back() <= 10.0 * std::abs(v.back() - 1.0) + 1e-14, "trial " << trial);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(slow_order_is_not_trusted_and_gets_the_large_safety_factor)
+{
+  // order 0.45, formal 2: monotone, but the order is far from formal -> F_s = 3, p clamped to 0.5
+  const auto e = estimate_discretisation_error(sequence(2.0, 0.01, 0.45, 3), 2.0);
+  BOOST_TEST(e.behaviour == "monotone");
+  BOOST_TEST(!e.reliable());
+  BOOST_TEST(e.observed_order == 0.45, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(e.order_used == 0.5);
+  BOOST_TEST(e.safety_factor == 3.0);
+  BOOST_TEST(std::abs(e.extrapolated - 2.0) > 0); // not the true limit, but:
+  for (std::size_t i = 0; i < 3; ++i)
+    BOOST_TEST(std::abs(sequence(2.0, 0.01, 0.45, 3)[i] - 2.0) <= e.error[i]);
+}
+
+BOOST_AUTO_TEST_CASE(oscillating_sequence_has_no_order_and_a_wide_band)
+{
+  const std::vector<double> v{1.0 + 4e-3, 1.0 - 1e-3, 1.0 + 3e-4};
+  const auto                e = estimate_discretisation_error(v, 2.0);
+  BOOST_TEST(e.behaviour == "oscillatory");
+  BOOST_TEST(std::isnan(e.observed_order));
+  BOOST_TEST(e.extrapolated == v.back());
+  BOOST_TEST(e.error.back() == 3.0 * 5e-3, boost::test_tools::tolerance(1e-9)); // the larger of the last two changes
+  BOOST_TEST(e.error.front() == 3.7e-3 + 3.0 * 5e-3, boost::test_tools::tolerance(1e-9));
+}
+
+BOOST_AUTO_TEST_CASE(two_levels_use_the_formal_order_with_the_large_factor)
+{
+  const auto e = estimate_discretisation_error({1.1, 1.025}, 2.0);
+  BOOST_TEST(e.behaviour == "two_levels");
+  BOOST_TEST(e.extrapolated == 1.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(e.error.back() == 3.0 * 0.025, boost::test_tools::tolerance(1e-9));
+}
+
+BOOST_AUTO_TEST_CASE(round_off_and_bad_input)
+{
+  const auto r = estimate_discretisation_error({5.0, 5.0, 5.0}, 2.0);
+  BOOST_TEST(r.behaviour == "round_off");
+  BOOST_TEST(r.error.back() <= 1e-10);
+  const auto n = estimate_discretisation_error({1.0, NAN, 1.0}, 2.0);
+  BOOST_TEST(n.behaviour == "not_finite");
+  BOOST_TEST(std::isnan(n.error.back()));
+  const auto one = estimate_discretisation_error({1.0}, 2.0);
+  BOOST_TEST(one.behaviour == "one_level");
+  BOOST_TEST(std::isnan(one.error.front()));
+}

@@ -1,0 +1,112 @@
+// The FE error bars (issue 11): isotropic refinement shows the order the method should have, and
+// the estimate of a coarse mesh covers its error against a much finer mesh (an answer the
+// estimate did not use).
+#define BOOST_TEST_MODULE error_estimates
+#include <usm/compare/error_estimates.hpp>
+#include <usm/compare/fem_convergence.hpp>
+#include <usm/fem/modal.hpp>
+#include <usm/fem/planar.hpp>
+
+#include <boost/test/unit_test.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+using nlohmann::json;
+
+namespace
+{
+struct Environment
+{
+  Environment()
+  {
+    auto &suite = boost::unit_test::framework::master_test_suite();
+    env         = std::make_unique<usm::fem::ParallelEnvironment>(suite.argc, suite.argv);
+  }
+  std::unique_ptr<usm::fem::ParallelEnvironment> env;
+};
+
+/// The reference scene, first-harmonic excitation, point layer, rigid rotor, plane stress.
+usm::Scene cheap_scene(int cells, int stator_cells, int degree = 2)
+{
+  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
+  BOOST_REQUIRE(in.good());
+  json j;
+  in >> j;
+  j["models"].erase("reduced");
+  j["models"]["fem"] = {{"degree", degree},
+                        {"cells_per_wavelength", cells},
+                        {"stator_cells_through_height", stator_cells},
+                        {"plane_condition", "stress"},
+                        {"layer_model", "foundation"}};
+  j["operating_point"]["excitation"] = "first_harmonic";
+  j["studies"]                       = {{"normal_contact", json::object()}};
+  return usm::parse_scene(j.dump(), "test-scene.json");
+}
+
+double contact_begin(const usm::Scene &s)
+{
+  usm::fem::SolveOptions o;
+  o.verbose    = false;
+  const auto r = usm::fem::solve_normal_contact(s, o);
+  BOOST_REQUIRE_MESSAGE(r.converged, r.failure);
+  return r.c_m;
+}
+} // namespace
+
+BOOST_TEST_GLOBAL_FIXTURE(Environment);
+
+BOOST_AUTO_TEST_CASE(coarsening_and_refining_keep_the_aspect_ratio)
+{
+  const usm::Scene s = cheap_scene(64, 16);
+  const usm::Scene c = usm::compare::coarsened_fem_mesh(s, 2);
+  BOOST_TEST(c.fem->cells_per_wavelength == 16);
+  BOOST_TEST(c.fem->stator_cells_through_height == 4);
+  const usm::Scene f = usm::compare::refined_fem_mesh(c, 2);
+  BOOST_TEST(f.fem->cells_per_wavelength == 64);
+  BOOST_TEST(f.fem->stator_cells_through_height == 16);
+  // a count that 2^level does not divide cannot be coarsened by 2 in every direction
+  BOOST_CHECK_THROW(usm::compare::coarsened_fem_mesh(cheap_scene(64, 6), 2), usm::SceneError);
+}
+
+BOOST_AUTO_TEST_CASE(isotropic_refinement_gives_order_two_for_c_with_q2)
+{
+  // 16x4, 32x8, 64x16 cells: the contact force has a kink at the zone ends, so c converges
+  // like h^2 whatever the degree (formulation §5)
+  std::vector<double> c;
+  for (int level = 0; level < 3; ++level)
+    c.push_back(contact_begin(cheap_scene(16 << level, 4 << level)));
+  const auto e = usm::estimate_discretisation_error(c, 2.0);
+  BOOST_TEST_MESSAGE("c: " << c[0] << " " << c[1] << " " << c[2] << ", observed order " << e.observed_order);
+  BOOST_TEST(e.behaviour == "monotone");
+  BOOST_TEST(e.observed_order > 1.5);
+  BOOST_TEST(e.observed_order < 3.5);
+}
+
+BOOST_AUTO_TEST_CASE(coarse_error_estimate_covers_the_error_against_a_much_finer_mesh)
+{
+  // estimate for 32x8 from 8x2, 16x4, 32x8; truth from 128x32 (16 times the cells of 32x8)
+  std::vector<double> c;
+  for (int level = 0; level < 3; ++level)
+    c.push_back(contact_begin(cheap_scene(8 << level, 2 << level)));
+  const double fine     = contact_begin(cheap_scene(128, 32));
+  const auto   e        = usm::estimate_discretisation_error(c, 2.0);
+  const double true_err = std::abs(c.back() - fine);
+  BOOST_TEST_MESSAGE("estimate " << e.error.back() << " true error " << true_err << " (" << e.behaviour << ", order "
+                                 << e.observed_order << ")");
+  BOOST_TEST(true_err <= e.error.back());
+  // and it is an estimate, not a blanket: within a factor 10 of the truth
+  BOOST_TEST(e.error.back() <= 10 * true_err);
+}
+
+BOOST_AUTO_TEST_CASE(fem_estimates_are_written_beside_the_values)
+{
+  json summary{{"normal_contact", {{"c_m", 1.0}}}};
+  json est{{"quantities", {{"normal_contact/c_m", usm::compare::estimate_json({1.1, 1.025, 1.00625}, "test", 2)}}}};
+  usm::compare::attach_error_estimates(summary, est);
+  BOOST_TEST(summary["normal_contact"].contains("c_m_error_estimate"));
+  BOOST_TEST(summary["normal_contact"]["c_m_error_estimate"].get<double>() == 1.25 * 0.01875 / 3.0, // GCI: F_s |f_3 - f_2| / (r^p - 1)
+             boost::test_tools::tolerance(1e-9));
+}
