@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -242,6 +243,18 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
                        {"beam_estimate_hz", beam_hz}});
   }
 
+  // Issue 11: distance of every contact-force harmonic from the dispersion branches of the
+  // reduced model's beam (the scene's modulus factor) and of this study's strip (its factor,
+  // calibrated or not). The cell of harmonic n has ~n h_s / lambda times as many cells through the
+  // height as along it, so the cost grows like N^2: at most 32 harmonics here.
+  say("modal: dispersion diagnostics");
+  const unsigned int harmonics_requested = given_scene.reduced ? given_scene.reduced->harmonics : 16;
+  DispersionSettings dispersion_settings;
+  dispersion_settings.strip_modulus_factor = scene.motor.stator.modulus_factor;
+  json dispersion =
+    dispersion_json(dispersion_diagnostics(given_scene, std::min(harmonics_requested, 32u), dispersion_settings));
+  dispersion["harmonics_requested"] = harmonics_requested;
+
   say("modal: axisymmetric stator");
   const AxisymmetricProblem axi_problem = axisymmetric_problem(scene);
   const AxisymmetricResult  axi = solve_axisymmetric(axi_problem, file("mode_axisymmetric.vtu"));
@@ -406,6 +419,7 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
       history.push_back({{"modulus_factor", factor}, {"frequency_hz", hz}});
     modal["calibration_history"] = history;
   }
+  modal["dispersion"]  = dispersion;
   modal["convergence"] = convergence;
   modal["wall_time_s"] = timer.wall_time();
   return modal;

@@ -62,6 +62,23 @@ struct ModeInfo
   double bending_score; ///< (0..1] share of a first-harmonic, through-height-uniform u_z in the stator
   double cos_share;     ///< |<u_z, cos kx>|^2 / (|<u_z, cos kx>|^2 + |<u_z, sin kx>|^2), stator
   double residual;      ///< |K phi - omega^2 M phi| / |K phi|
+  /// Periodic cell: share of the stator's |u|^2 (both components) in the cell's fundamental
+  /// x-harmonic, wave number 2 pi / wavelength_m: 1 for a branch mode at that wave number, 0 for
+  /// one uniform in x or at twice, three times, ... the wave number. NaN: not computed.
+  double fundamental_share = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Receptance of the free periodic cell's stator top to a travelling unit pressure
+/// p = cos(kappa x - omega t), kappa = 2 pi / wavelength_m, pressing on the top (the stator receives
+/// -F_N e_z, eq. 23): the fundamental harmonic of the top's deflection into the stator, -u_z, per
+/// unit pressure [m/Pa], from the direct solve (K - omega^2 M) u = f for the cos and the sin part.
+/// Positive: in phase with the pressure (below the first branch), negative: in antiphase.
+struct SurfaceReceptance
+{
+  double omega;    ///< [1/s]
+  double cos_load; ///< (2/L) int -u_z cos(kappa x) dx for p = cos(kappa x)
+  double sin_load; ///< (2/L) int -u_z sin(kappa x) dx for p = sin(kappa x)
+  double cross;    ///< max of the cross projections (cos load on sin and back), relative: 0 by symmetry
 };
 
 /// One wavelength of the stator strip (x periodic), optionally with the contact layer and the rotor.
@@ -105,11 +122,18 @@ struct PeriodicCellProblem
   unsigned int refinements          = 0;   ///< global refinements of the gmsh mesh
 
   EigenSolverSettings solver;
+  /// false: no operational bending pair is sought (for cells whose modes near the target are not
+  /// beam-like, e.g. short dispersion cells); symmetric = antisymmetric = 0, m_orthogonality NaN.
+  bool operational_pair = true;
+  /// Circular frequencies [1/s] at which the stator top's SurfaceReceptance is computed (free
+  /// stator only, Partner::none); 0 is the static receptance.
+  std::vector<double> receptance_omegas;
 };
 
 struct PeriodicCellResult
 {
   std::vector<ModeInfo> modes;     ///< all converged eigenpairs, ascending
+  std::vector<SurfaceReceptance> receptances; ///< one per problem.receptance_omegas
   unsigned int symmetric  = 0;     ///< index of the operational mode with the crest at x = 0
   unsigned int antisymmetric = 0;  ///< index of its partner (node at x = 0)
   double       m_orthogonality = 0; ///< |phi_a^T M phi_b| / sqrt(phi_a^T M phi_a phi_b^T M phi_b)
@@ -204,6 +228,76 @@ ModulusCalibration calibrate_modulus_factor(const usm::Scene &scene, double targ
 /// resolved_json is left as read.
 usm::Scene with_calibrated_modulus(const usm::Scene &scene, double target_hz, ModulusCalibration *out = nullptr);
 
+/// Dispersion diagnostics (issue 11, formulation.md §3): in the wave frame the contact force's
+/// harmonic n loads the stator at wave number n k and circular frequency n Omega. How near each
+/// harmonic lies to a branch of the stator's dispersion relation, for the reduced model's beam and
+/// for the FE strip.
+struct DispersionSettings
+{
+  /// FE cell of length lambda / n: degree, cells along it, and cells through the height chosen for
+  /// an aspect ratio ~1 (at least min_cells_through_height), uniform through the height.
+  unsigned int degree                   = 2;
+  unsigned int cells_per_wavelength     = 16;
+  unsigned int min_cells_through_height = 4;
+  unsigned int n_eigenpairs             = 12; ///< first request; doubled until the nearest branch is certain
+  /// A harmonic is flagged when |n Omega - omega_branch| / omega_branch <= flag_distance.
+  double flag_distance = 0.1;
+  /// A mode belongs to a branch at wave number n k if its fundamental_share exceeds this.
+  double branch_share = 0.9;
+  /// The strip's modulus factor; NaN: the scene's, calibrated first if models.fem
+  /// modulus_calibration = "free_frequency". The beam always has the scene's (the reduced model's).
+  double strip_modulus_factor = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct DispersionHarmonic
+{
+  unsigned int n;
+  double wavenumber_1_m;    ///< n k
+  double frequency_hz;      ///< n f
+  double excitation_weight; ///< |Fourier coefficient| of the moment's shape: 4/(n pi) for odd n (square wave), 1 at n = 1 (first harmonic), else 0
+  double beam_branch_hz;    ///< omega_b(n k): omega_b^2 rho A = f E I (n k)^4 + k_s
+  double beam_distance;     ///< (n Omega - omega_b) / omega_b
+  double beam_dynamic_stiffness_ratio; ///< K_dyn / K_static = 1 - (n Omega)^2 / omega_b^2
+  double strip_branch_hz;   ///< the strip's branch at n k nearest n Omega (fundamental-harmonic modes only)
+  double strip_distance;    ///< (n Omega - omega_branch) / omega_branch
+  /// C(0) / C(n Omega), C the top's receptance to the travelling pressure (SurfaceReceptance),
+  /// sign kept: > 0 below the lowest branch, -> 0 at a branch, < 0 just above it.
+  double strip_dynamic_stiffness_ratio;
+  double strip_static_receptance_m_per_pa;
+  double strip_dynamic_receptance_m_per_pa;
+  double strip_branch_share;   ///< fundamental_share of the branch's mode
+  double strip_receptance_asymmetry; ///< |C_sin / C_cos - 1| at n Omega (0: a travelling response)
+  unsigned int strip_cells_x, strip_cells_z, strip_dofs;
+  bool beam_flagged, strip_flagged, flagged;
+};
+
+struct DispersionDiagnostics
+{
+  std::vector<DispersionHarmonic> harmonics; ///< n = 1..N
+  std::vector<unsigned int> flagged;          ///< n of every flagged harmonic
+  DispersionSettings settings;                ///< as used (strip_modulus_factor resolved)
+  double beam_modulus_factor = 0;
+  bool   plane_stress        = true;
+  std::string excitation;                     ///< "square_wave" | "first_harmonic"
+  std::string modulus_calibration;            ///< the scene's models.fem.modulus_calibration
+  double wall_time_s = 0;
+};
+
+/// The FE periodic cell of harmonic n: the scene's free stator (periodic_cell_problem with
+/// Partner::none: plane condition, modulus factor, widths, foundation) on a cell of length
+/// lambda / n with the mesh of `settings`, shifted to (n Omega)^2, with the static and the
+/// n Omega receptances requested.
+PeriodicCellProblem dispersion_cell_problem(const usm::Scene &scene, unsigned int n,
+                                            const DispersionSettings &settings = {});
+
+/// Beam and strip against harmonics n = 1..harmonics of the scene's operating point. Needs
+/// MPI/PETSc/SLEPc initialised. Throws EigenSolverError if no branch at n k is found.
+DispersionDiagnostics dispersion_diagnostics(const usm::Scene &scene, unsigned int harmonics,
+                                             const DispersionSettings &settings = {});
+
+/// The `dispersion` section of the modal summary.
+nlohmann::json dispersion_json(const DispersionDiagnostics &diagnostics);
+
 /// The modal study: free stator, full contact (rigid and flexible rotor), f(alpha), axisymmetric
 /// stator; returns the `modal` section of summary.json and writes VTU mode shapes and
 /// f_alpha.csv / radial_profile.csv into out_dir (rank 0 only). Runs in every MPI process on
@@ -212,5 +306,7 @@ usm::Scene with_calibrated_modulus(const usm::Scene &scene, double target_hz, Mo
 /// `verbose`: progress lines on stderr (off under --quiet).
 /// models.fem.modulus_calibration "free_frequency": the whole study runs with the modulus factor
 /// that puts the cell's free frequency on beam_free_frequency_hz (calibration_* keys).
+/// `dispersion`: dispersion_diagnostics for N = models.reduced.harmonics (16 without a reduced
+/// section, at most 32), the strip at the study's (calibrated) factor, the beam at the scene's.
 nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir, bool verbose = true);
 } // namespace usm::fem
