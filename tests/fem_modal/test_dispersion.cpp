@@ -5,8 +5,11 @@
 #define BOOST_TEST_MODULE fem_dispersion
 #include <boost/test/unit_test.hpp>
 
+#include <usm/compare/report_dispersion.hpp>
 #include <usm/fem/modal.hpp>
 #include <usm/scene.hpp>
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -272,3 +275,24 @@ BOOST_AUTO_TEST_CASE(dynamic_stiffness_ratio_tends_to_one_and_changes_sign_acros
   }
 }
 
+
+BOOST_AUTO_TEST_CASE(markdown_table_has_a_row_per_harmonic)
+{
+  const DispersionDiagnostics d = dispersion_diagnostics(scene_with(), 3);
+  nlohmann::json modal = {{"f_free_hz", 1.0}, {"dispersion", dispersion_json(d)}};
+  modal["dispersion"]["harmonics_requested"] = 16;
+  const std::string md = usm::compare::dispersion_markdown(modal);
+  std::cout << md;
+  BOOST_TEST(md.find("| n | nk [1/m] | n f [kHz] | excitation weight | beam branch [kHz] | distance | "
+                     "beam K_dyn/K_static | strip branch [kHz] | distance | strip ratio | flag |") != std::string::npos);
+  for (const DispersionHarmonic &h : d.harmonics)
+    BOOST_TEST(md.find(fmt::format("| {} | {:.1f} |", h.n, h.wavenumber_1_m)) != std::string::npos);
+  std::string flagged;
+  for (const unsigned int n : d.flagged)
+    flagged += (flagged.empty() ? "" : ", ") + std::to_string(n);
+  BOOST_TEST(md.find("Flagged harmonics: " + (flagged.empty() ? std::string("none") : flagged) + ".") != std::string::npos);
+  BOOST_TEST(md.find("Computed up to n = 3 of the N = 16 harmonics.") != std::string::npos);
+  BOOST_TEST(usm::compare::dispersion_markdown(nlohmann::json{{"f_free_hz", 1.0}}).empty());
+  const std::string failed = usm::compare::dispersion_markdown({{"converged", false}, {"error", "SLEPc gave up"}});
+  BOOST_TEST(failed.find("not computed (—): SLEPc gave up") != std::string::npos);
+}

@@ -465,6 +465,15 @@ BOOST_AUTO_TEST_CASE(modal_study_of_the_reference_scene)
     BOOST_TEST(double(m.at("f_alpha").back().at("frequency_hz")) / f_full == 1.0, boost::test_tools::tolerance(1e-9));
     BOOST_TEST(double(m.at("radial_profile_ratio")) >= 1.0);
     BOOST_TEST(!m.contains("calibrated_modulus_factor")); // modulus_calibration "none"
+    // issue 11: one dispersion row per harmonic of the reduced model, the flagged list consistent
+    const nlohmann::json &dispersion = m.at("dispersion");
+    BOOST_TEST(dispersion.at("harmonics").size() == std::size_t(scene.reduced->harmonics));
+    BOOST_TEST(int(dispersion.at("harmonics_requested")) == scene.reduced->harmonics);
+    std::size_t n_flagged = 0;
+    for (const auto &h : dispersion.at("harmonics"))
+      n_flagged += h.at("flagged").get<bool>() ? 1 : 0;
+    BOOST_TEST(dispersion.at("flagged").size() == n_flagged);
+    BOOST_TEST(double(dispersion.at("wall_time_s")) < double(m.at("wall_time_s")));
 
     // The equivalent modulus factor puts the Bernoulli-Euler beam on the axisymmetric frequency.
     const auto &s = scene.motor.stator;
@@ -566,4 +575,11 @@ BOOST_AUTO_TEST_CASE(modal_study_runs_with_the_calibrated_modulus)
   BOOST_TEST(factor > scene.motor.stator.modulus_factor); // the strip is softer than the beam
   // the axisymmetric stator has the material modulus: calibration leaves it alone
   BOOST_TEST(m.at("f_axisymmetric_hz").is_number());
+  // dispersion: the strip at the calibrated factor, the beam (the reduced model's) at the scene's;
+  // at n = 1 both branches then coincide up to the dispersion cell's mesh error
+  const nlohmann::json &dispersion = m.at("dispersion");
+  BOOST_TEST(double(dispersion.at("parameters").at("strip_modulus_factor")) == factor);
+  BOOST_TEST(double(dispersion.at("parameters").at("beam_modulus_factor")) == scene.motor.stator.modulus_factor);
+  const nlohmann::json &h1 = dispersion.at("harmonics").at(0);
+  BOOST_TEST(double(h1.at("strip_branch_hz")) / double(h1.at("beam_branch_hz")) == 1.0, boost::test_tools::tolerance(1e-3));
 }

@@ -1,0 +1,89 @@
+// The report's dispersion table (issue 11, formulation.md §3): see report_dispersion.hpp.
+#include <usm/compare/report_dispersion.hpp>
+
+#include <fmt/format.h>
+
+namespace usm::compare
+{
+using nlohmann::json;
+namespace
+{
+std::string number(const json &v, const char *format)
+{
+  if (!v.is_number())
+    return "—";
+  return fmt::format(fmt::runtime(format), v.get<double>());
+}
+
+std::string percent(const json &v)
+{
+  if (!v.is_number())
+    return "—";
+  return fmt::format("{:+.2f} %", 100 * v.get<double>());
+}
+
+std::string kilohertz(const json &v)
+{
+  return v.is_number() ? fmt::format("{:.2f}", 1e-3 * v.get<double>()) : "—";
+}
+
+std::string flag(const json &h)
+{
+  const bool beam = h.value("beam_flagged", false), strip = h.value("strip_flagged", false);
+  if (beam && strip)
+    return "**beam, strip**";
+  if (beam || strip)
+    return beam ? "**beam**" : "**strip**";
+  return h.value("flagged", false) ? "**yes**" : "";
+}
+} // namespace
+
+std::string dispersion_markdown(const json &modal)
+{
+  if (!modal.is_object())
+    return "";
+  if (!modal.contains("dispersion"))
+  {
+    if (modal.contains("converged") && modal["converged"].is_boolean() && !modal["converged"].get<bool>())
+      return fmt::format("Dispersion diagnostics: not computed (—): {}\n\n",
+                         modal.value("error", modal.value("failure", std::string("no reason recorded"))));
+    return "";
+  }
+  const json &d = modal["dispersion"];
+  const json  p = d.value("parameters", json::object());
+  std::string md = "### Dispersion: contact-force harmonics against the stator's branches\n\n";
+  md += fmt::format(
+    "Harmonic n of the wave-frame steady state loads the stator at wave number n k and frequency n f. Distance: "
+    "(n Omega - omega_branch) / omega_branch; flagged within ±{:.0f} %. Beam: the reduced model's Bernoulli-Euler "
+    "stator on k_s, modulus factor {}, omega_b^2 rho A = f E I (n k)^4 + k_s, K_dyn/K_static = 1 - (n Omega)^2 / "
+    "omega_b^2. Strip: the FE free stator (plane {}, modulus factor {}, calibration `{}`) on a periodic cell of length "
+    "lambda / n, {} cells of degree {} along it, square cells through the height; its branch nearest n Omega among the "
+    "modes of the cell's fundamental harmonic (wave number n k), and the ratio of the top's receptances to a "
+    "travelling unit pressure, static over dynamic, with its sign (negative: in antiphase, above a branch). "
+    "Wall time {} s.\n\n",
+    100 * d.value("flag_distance", 0.0), number(p.value("beam_modulus_factor", json()), "{:.4g}"),
+    p.value("plane_condition", std::string("?")), number(p.value("strip_modulus_factor", json()), "{:.4g}"),
+    p.value("modulus_calibration", std::string("none")), number(p.value("cells_per_wavelength", json()), "{:.0f}"),
+    number(p.value("degree", json()), "{:.0f}"), number(d.value("wall_time_s", json()), "{:.1f}"));
+  md += "| n | nk [1/m] | n f [kHz] | excitation weight | beam branch [kHz] | distance | beam K_dyn/K_static | "
+        "strip branch [kHz] | distance | strip ratio | flag |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const json &h : d.value("harmonics", json::array()))
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", number(h.value("n", json()), "{:.0f}"),
+                      number(h.value("wavenumber_1_m", json()), "{:.1f}"), kilohertz(h.value("frequency_hz", json())),
+                      number(h.value("excitation_weight", json()), "{:.4f}"), kilohertz(h.value("beam_branch_hz", json())),
+                      percent(h.value("beam_distance", json())),
+                      number(h.value("beam_dynamic_stiffness_ratio", json()), "{:.4f}"),
+                      kilohertz(h.value("strip_branch_hz", json())), percent(h.value("strip_distance", json())),
+                      number(h.value("strip_dynamic_stiffness_ratio", json()), "{:.4f}"), flag(h));
+  const json flagged = d.value("flagged", json::array());
+  std::string list;
+  for (const json &n : flagged)
+    list += (list.empty() ? "" : ", ") + n.dump();
+  md += "\nFlagged harmonics: " + (list.empty() ? std::string("none") : list) + ".";
+  if (d.contains("harmonics_requested") && d["harmonics_requested"].is_number() &&
+      d["harmonics_requested"].get<std::size_t>() > d.value("harmonics", json::array()).size())
+    md += fmt::format(" Computed up to n = {} of the N = {} harmonics.", d["harmonics"].size(),
+                      d["harmonics_requested"].get<std::size_t>());
+  return md + "\n\n";
+}
+} // namespace usm::compare
