@@ -276,6 +276,32 @@ BOOST_AUTO_TEST_CASE(dynamic_stiffness_ratio_tends_to_one_and_changes_sign_acros
 }
 
 
+BOOST_AUTO_TEST_CASE(receptance_has_the_slender_beam_limit)
+{
+  // h_s = lambda / 40 (k h_s = 0.16): the strip under the top pressure p cos(kx) bends like the
+  // beam on its foundation, w = b p / (E I k^4 + k_s) (plane stress: the beam's E), and its
+  // dynamic ratio approaches the beam's 1 - Omega^2 / omega_b^2; shear and rotary inertia differ
+  // at O((k h)^2 / 12) ~ 2e-3 of the bending part.
+  const double h = 0.0234 / 40;
+  usm::Scene scene = scene_with({{"motor.stator.height_m", std::to_string(h)}});
+  const auto &s = scene.motor.stator;
+  const double k = 2 * M_PI / scene.motor.wavelength_m;
+  const double EI = s.effective_modulus_pa() * s.width_m * std::pow(h, 3) / 12;
+  const double beam_omega2 = (EI * std::pow(k, 4) + s.foundation_n_m2) / (s.density_kg_m3 * s.width_m * h);
+  scene = at_frequency(scene, 0.5 * std::sqrt(beam_omega2) / (2 * M_PI));
+  DispersionSettings fine;
+  fine.cells_per_wavelength = 64;
+  const DispersionHarmonic d = dispersion_diagnostics(scene, 1, fine).harmonics[0];
+  const double beam_receptance = s.width_m / (EI * std::pow(k, 4) + s.foundation_n_m2);
+  std::cout << "slender strip: static receptance " << d.strip_static_receptance_m_per_pa << " m/Pa (beam "
+            << beam_receptance << "), ratio " << d.strip_dynamic_stiffness_ratio << " (beam "
+            << d.beam_dynamic_stiffness_ratio << "), branch " << d.strip_branch_hz << " Hz (beam " << d.beam_branch_hz
+            << ")\n";
+  BOOST_TEST(d.strip_static_receptance_m_per_pa / beam_receptance == 1.0, boost::test_tools::tolerance(5e-3));
+  BOOST_TEST(d.strip_dynamic_stiffness_ratio / d.beam_dynamic_stiffness_ratio == 1.0, boost::test_tools::tolerance(5e-3));
+  BOOST_TEST(d.strip_branch_hz / d.beam_branch_hz == 1.0, boost::test_tools::tolerance(5e-3));
+}
+
 BOOST_AUTO_TEST_CASE(markdown_table_has_a_row_per_harmonic)
 {
   const DispersionDiagnostics d = dispersion_diagnostics(scene_with(), 3);

@@ -1,6 +1,8 @@
 // FE modal analyses of the stator (formulation.md §6): a periodic cell of one wavelength in the
 // lab frame (free, bonded to layer and rotor, partial contact) and the axisymmetric stator annulus
 // with circumferential harmonic n. K phi = omega^2 M phi by SLEPc Krylov-Schur with shift-invert.
+// The dispersion diagnostics (issue 11) put the contact force's harmonics beside the branches of
+// the beam and of the strip.
 // No deal.II types in this header: the implementation lives in fem/modal/src.
 #pragma once
 
