@@ -374,6 +374,7 @@ StudySettings read_studies(Reader &r)
     s.modal = StudySettings::Modal{r.integer(st + "modal.n_eigenvalues", 1, 1000, 4)};
   s.assumption_audit = r.section(st + "assumption_audit");
   s.stability        = r.section(st + "stability");
+  s.decomposition    = r.section(st + "decomposition");
   if (r.section(st + "fem_convergence"))
     s.fem_convergence = StudySettings::FemConvergence{
       r.integers(st + "fem_convergence.cells_per_wavelength", 4, 1 << 16, {32, 64, 128, 256, 512}),
@@ -538,6 +539,7 @@ std::vector<std::string> StudySettings::names() const
   if (modal) n.push_back("modal");
   if (assumption_audit) n.push_back("assumption_audit");
   if (stability) n.push_back("stability");
+  if (decomposition) n.push_back("decomposition");
   if (fem_convergence) n.push_back("fem_convergence");
   return n;
 }
@@ -622,6 +624,7 @@ void restrict_to_study(Scene &scene, const std::string &study)
   if (study == "modal") only.modal = s.modal;
   if (study == "assumption_audit") only.assumption_audit = true;
   if (study == "stability") only.stability = true;
+  if (study == "decomposition") only.decomposition = true;
   if (study == "fem_convergence") only.fem_convergence = s.fem_convergence;
   scene.studies = only;
 }

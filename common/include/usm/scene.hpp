@@ -188,6 +188,7 @@ struct StudySettings
   std::optional<Modal>              modal;
   bool                              assumption_audit = false; ///< harness: formulation §7
   bool                              stability = false;        ///< harness: stiff and extreme cases
+  bool                              decomposition = false;    ///< harness: reduced vs FE, one change at a time (issue 11)
   std::optional<FemConvergence>     fem_convergence;          ///< harness
 
   std::vector<std::string> names() const;
