@@ -1,3 +1,4 @@
+#include <usm/compare/decomposition.hpp>
 #include <usm/compare/harness.hpp>
 #include <usm/reduced/studies.hpp>
 #include <usm/results.hpp>
@@ -179,6 +180,8 @@ public:
       out["convergence_and_cost"] = convergence_and_cost();
     if (scene_.studies.stability)
       out["stability"] = stability();
+    if (scene_.studies.decomposition) // FE rows only where this build has the FE models (decomposition.cpp)
+      out["decomposition"] = run_decomposition(scene_, [this](const std::string &m) { say(m); });
     out["wall_time_s"] = seconds_since(t0);
     out["peak_memory_mib"] = usm::peak_memory_mib();
     bool ok = true;

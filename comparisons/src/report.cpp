@@ -1,4 +1,5 @@
 // The validation report: Markdown beside the PNGs, with the exact inputs of every run.
+#include <usm/compare/decomposition.hpp>
 #include <usm/compare/harness.hpp>
 #include <usm/results.hpp>
 
@@ -98,6 +99,8 @@ std::string scene_section(const json &r, const std::string &top)
                         a["note"].get<std::string>());
     md += "\n";
   }
+  if (r.contains("decomposition"))
+    md += decomposition_markdown(r["decomposition"]);
   if (r.contains("convergence_and_cost"))
   {
     const json &c = r["convergence_and_cost"];

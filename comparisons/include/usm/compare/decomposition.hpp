@@ -1,0 +1,77 @@
+// Causal decomposition of the reduced-vs-FE difference (issue 11 §2): a chain of runs from the
+// reduced model on the scene as given to the FE model in the scene's own configuration, each row
+// changing exactly one thing against the row before, every row computed in this run.
+#pragma once
+
+#include <usm/scene.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace usm::compare
+{
+/// The one setting a row of the chain changes against the row before.
+enum class DecompositionSetting
+{
+  none,                ///< row 0: the scene as given
+  excitation,          ///< operating_point.excitation
+  model,               ///< the reduced beam model -> the FE strip in its configuration closest to the beam
+  modulus,             ///< motor.stator.modulus_factor: calibrated to the beam's free frequency <-> the scene's
+  plane_condition,     ///< models.fem.plane_condition
+  layer_model,         ///< models.fem.layer_model
+  rotor,               ///< motor.rotor.rigid
+  tangential_coupling, ///< models.fem.tangential_coupling
+};
+
+/// One row of the chain: the scene it solves and what it changes.
+struct DecompositionStep
+{
+  std::string          step;   ///< "0", "0b", "1", ..., "7"
+  std::string          change; ///< against the row before; "no change (scene has ...)" where it would change nothing
+  std::string          model;  ///< "reduced" | "fem"
+  DecompositionSetting setting = DecompositionSetting::none;
+  /// false: on this scene the row changes nothing, so it is not solved again and repeats the
+  /// values of row `same_as`
+  bool        recomputed = true;
+  std::string same_as;
+  /// FE rows: the stator modulus factor is calibrated so that the 2D strip's free k-mode lies on
+  /// the beam's free frequency (the factor is then in `scene`)
+  bool        calibrated_modulus = false;
+  std::string unavailable; ///< non-empty: why the row cannot be computed (no such model in the scene or build)
+  Scene       scene;       ///< what the row solves
+};
+
+/// Returns the scene with motor.stator.modulus_factor calibrated to the beam's free frequency
+/// (the harness passes fem::with_calibrated_modulus; a test may pass a stand-in, so that the chain
+/// can be checked without solving). Empty: this build cannot calibrate, the rows that need it are
+/// marked unavailable.
+using ModulusCalibrator = std::function<Scene(const Scene &)>;
+
+/// The chain of rows for a scene, without solving anything but the modulus calibrations:
+///   0  reduced, the scene as given;  0b  reduced, first-harmonic excitation;
+///   1  FE strip closest to the beam's assumptions: modulus calibrated to the beam's free frequency,
+///      first-harmonic excitation, plane stress, point (foundation) layer, rigid rotor, F_T not fed back;
+///   2..7  towards the scene's own FE settings one at a time: excitation, the scene's modulus factor,
+///      plane condition, layer model, rotor model, F_T fed back.
+/// The last row is the scene's own FE configuration (with models.fem.modulus_calibration =
+/// free_frequency: calibrated as usm-fem does). Where the calibration is kept across a change of the
+/// plane condition, the factor is calibrated again for the new condition (the 2D strip's free
+/// frequency depends on it), so that row changes the factor with the plane condition.
+std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const ModulusCalibrator &calibrate);
+
+/// Solves the chain (decomposition_chain) and returns
+///   {rows: [{step, change, model, converged, failure, alpha, b_m, c_m, moment_amplitude_n,
+///            stall_force_n, no_load_speed_m_s, stator_surface_speed_peak_m_s, wall_time_s,
+///            delta: {...}, delta_relative: {...}, ...}], wall_time_s}
+/// Reduced rows as the reduced model's normal_contact and speed_force studies compute them; FE rows
+/// as the harness's FE normal_contact and speed_force studies (fem::solve_normal_contact and
+/// fem::solve_speed_force, each checked for admissibility). A value not computed is null, never 0.
+nlohmann::json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress);
+
+/// The report section: the table, and a paragraph generated from the numbers naming the steps
+/// with the largest change of alpha and of the no-load speed.
+std::string decomposition_markdown(const nlohmann::json &decomposition);
+} // namespace usm::compare

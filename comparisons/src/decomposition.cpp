@@ -1,0 +1,591 @@
+// The reduced-vs-FE difference taken apart one change at a time (issue 11 §2). Every row is solved
+// in this run; the README's hand-computed table is what this study replaces.
+#include <usm/compare/decomposition.hpp>
+#include <usm/exit_status.hpp>
+#include <usm/reduced/studies.hpp>
+
+#ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/planar.hpp>
+#endif
+#ifdef USM_HAVE_FEM_MODAL
+#include <usm/fem/modal.hpp>
+#endif
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <cmath>
+#include <map>
+#include <new>
+
+namespace usm::compare
+{
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace
+{
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Processor time of this process since c0: the cost of a row apart from what other programs on
+/// the machine take from its wall time.
+double cpu_seconds_since(std::clock_t c0) { return double(std::clock() - c0) / CLOCKS_PER_SEC; }
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+/// The quantities of a row, in the order of the table; a row's delta has the same keys.
+const std::vector<std::string> &quantities()
+{
+  static const std::vector<std::string> q{"alpha",         "b_m",          "c_m", "moment_amplitude_n",
+                                          "stall_force_n", "no_load_speed_m_s", "stator_surface_speed_peak_m_s"};
+  return q;
+}
+
+std::string excitation_name(const Excitation e) { return e == Excitation::square_wave ? "square-wave" : "first-harmonic"; }
+
+std::string setting_name(const DecompositionSetting s)
+{
+  switch (s)
+  {
+  case DecompositionSetting::none: return "none";
+  case DecompositionSetting::excitation: return "excitation";
+  case DecompositionSetting::model: return "model";
+  case DecompositionSetting::modulus: return "modulus";
+  case DecompositionSetting::plane_condition: return "plane_condition";
+  case DecompositionSetting::layer_model: return "layer_model";
+  case DecompositionSetting::rotor: return "rotor";
+  case DecompositionSetting::tangential_coupling: return "tangential_coupling";
+  }
+  return "?";
+}
+
+/// The FE settings the chain moves one at a time, from the beam-like row 1 to the scene's own.
+struct FemConfiguration
+{
+  Excitation  excitation;
+  bool        calibrated_modulus;
+  std::string plane_condition, layer_model;
+  bool        rigid_rotor, tangential_coupling;
+};
+
+/// A row that could not be computed, or the start of one: every value absent (null), never 0.
+json blank_row()
+{
+  json r{{"converged", false}, {"failure", ""}};
+  for (const auto &q : quantities())
+    r[q] = nullptr;
+  return r;
+}
+
+/// A failure inside a row is that row's (shown as not computed with the reason), except memory
+/// and I/O, which end the run as everywhere else. A scene the FE refuses for a row (e.g. a
+/// flexible rotor strip where its steady problem is hyperbolic) is the row's reason too.
+bool ends_the_decomposition(const std::exception &e)
+{
+  return dynamic_cast<const std::bad_alloc *>(&e) || dynamic_cast<const IOError *>(&e);
+}
+
+/// As the reduced model's normal_contact and speed_force studies compute them (run_reduced_studies).
+json reduced_row(const Scene &s)
+{
+  json       r  = blank_row();
+  const auto t0 = Clock::now();
+  const auto c0 = std::clock();
+  const int  n  = s.reduced->harmonics;
+  r["harmonics"] = n;
+  std::string part = "normal contact";
+  try
+  {
+    const reduced::NormalContactModel m(s, n);
+    const reduced::NormalSolution     sol = m.solve();
+    r["alpha"]              = sol.alpha(m.wavelength());
+    r["b_m"]                = sol.b;
+    r["c_m"]                = sol.c;
+    r["moment_amplitude_n"] = sol.moment_amplitude;
+    if (!sol.full_contact)
+    {
+      // the beam's surface speed (h_s/2) v_w w_s'' (eq. 12) with all its harmonics; its largest
+      // value over the wavelength, as the FE takes the largest -v_w du_x/dx on the stator top
+      const reduced::TangentialContactModel t(m, sol, 0.0);
+      double peak = -INFINITY;
+      const int samples = 64 * n + 64;
+      for (int i = 0; i < samples; ++i)
+        peak = std::max(peak, t.stator_surface_velocity(m.wavelength() * (double(i) / samples - 0.5)));
+      r["stator_surface_speed_peak_m_s"] = peak;
+    }
+    part = "speed-force";
+    // stall force and no-load root do not depend on the number of curve points (speed_force_curve)
+    const reduced::SpeedForceCurve c = reduced::speed_force_curve(s, n, 2, 1.0);
+    r["stall_force_n"]     = c.stall_force_n;
+    r["no_load_speed_m_s"] = num(c.drives_at_stall ? c.no_load_speed_m_s : NAN);
+    r["drives_at_stall"]   = c.drives_at_stall;
+    r["converged"]         = true;
+  }
+  catch (const std::exception &e)
+  {
+    if (ends_the_decomposition(e))
+      throw;
+    r["failure"] = part + ": " + e.what();
+  }
+  r["wall_time_s"] = seconds_since(t0);
+  r["cpu_time_s"]  = cpu_seconds_since(c0);
+  return r;
+}
+
+#ifdef USM_HAVE_FEM_PLANAR
+/// As the harness's FE normal_contact and speed_force studies compute them (SceneRun::run_fem):
+/// normal contact at the scene's rotor speed, then stall and no-load speed by continuation in v_r.
+json fem_row(const Scene &s)
+{
+  json       r  = blank_row();
+  const auto t0 = Clock::now();
+  const auto c0 = std::clock();
+  r["cells_per_wavelength"] = s.fem->cells_per_wavelength;
+  r["degree"]               = s.fem->degree;
+  std::string part = "normal contact";
+  try
+  {
+    fem::SolveOptions o;
+    o.verbose = false;
+    fem::NormalContactResult n = fem::solve_normal_contact(s, o);
+    fem::check_admissibility(s, n);
+    r["n_dofs"] = n.n_dofs;
+    if (!n.converged)
+      r["failure"] = part + ": " + n.failure;
+    else
+    {
+      r["alpha"]              = n.alpha;
+      r["b_m"]                = n.b_m;
+      r["c_m"]                = n.c_m;
+      r["moment_amplitude_n"] = n.moment_amplitude_n;
+      part                    = "speed-force";
+      // stall and no-load speed do not depend on the number of curve points (solve_speed_force);
+      // two points as the harness's rotor_switched block
+      fem::SpeedForceResult sf = fem::solve_speed_force(s, 2, 1.0, o);
+      fem::check_admissibility(s, sf);
+      r["solves"] = 1 + sf.solves;
+      if (!sf.converged)
+        r["failure"] = part + ": " + sf.failure;
+      else
+      {
+        const auto &stall = sf.points.front(); // v_r = 0
+        r["stall_force_n"]                 = sf.stall_force_n;
+        r["no_load_speed_m_s"]             = num(sf.drives_at_stall ? sf.no_load_speed_m_s : NAN);
+        r["drives_at_stall"]               = sf.drives_at_stall;
+        r["stator_surface_speed_peak_m_s"] = stall.tangential.stator_surface_speed_peak_m_s;
+        r["beam_surface_speed_peak_m_s"]   = stall.tangential.beam_surface_speed_peak_m_s;
+        // with F_T fed back the zone at stall moves off the normal-contact zone above
+        r["alpha_at_stall"] = stall.alpha;
+        r["converged"]      = true;
+      }
+    }
+  }
+  catch (const std::exception &e)
+  {
+    if (ends_the_decomposition(e))
+      throw;
+    r["failure"] = part + ": " + e.what();
+  }
+  r["wall_time_s"] = seconds_since(t0);
+  r["cpu_time_s"]  = cpu_seconds_since(c0);
+  return r;
+}
+#endif
+
+json settings_json(const DecompositionStep &st)
+{
+  const Scene &s = st.scene;
+  json j{{"excitation", excitation_name(s.operating_point.excitation)},
+         {"modulus_factor", s.motor.stator.modulus_factor},
+         {"rigid_rotor", s.motor.rotor.rigid}};
+  if (st.model == "fem" && s.fem)
+  {
+    j["modulus_calibrated"]  = st.calibrated_modulus;
+    j["plane_condition"]     = s.fem->plane_condition;
+    j["layer_model"]         = s.fem->layer_model;
+    j["tangential_coupling"] = s.fem->tangential_coupling;
+  }
+  return j;
+}
+
+/// The change of each quantity against the previous row (absent where either is absent).
+void add_deltas(json &row, const json &previous)
+{
+  json d = json::object(), dr = json::object();
+  for (const auto &q : quantities())
+  {
+    const json &a = row[q], &b = previous[q];
+    if (a.is_number() && b.is_number())
+    {
+      const double x = a.get<double>(), y = b.get<double>();
+      d[q]  = x - y;
+      // (x - y) / y: for a negative no-load speed, + means faster (the magnitude grows)
+      dr[q] = num(y != 0 ? (x - y) / y : NAN);
+    }
+    else
+      d[q] = dr[q] = nullptr;
+  }
+  row["delta"]          = d;
+  row["delta_relative"] = dr;
+}
+} // namespace
+
+std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const ModulusCalibrator &calibrate)
+{
+  std::vector<DecompositionStep> chain;
+  // a "no change" row repeats the last row that was solved
+  auto last_solved = [&] { return chain.back().recomputed ? chain.back().step : chain.back().same_as; };
+
+  // 0, 0b: the reduced model's own sensitivity to the excitation shape
+  {
+    DecompositionStep s;
+    s.step   = "0";
+    s.model  = "reduced";
+    s.scene  = scene;
+    s.change = fmt::format("reduced (beam) model, the scene as given ({} excitation)", excitation_name(scene.operating_point.excitation));
+    if (!scene.reduced)
+      s.unavailable = "the scene names no reduced model (models.reduced)";
+    chain.push_back(s);
+    s.step    = "0b";
+    s.setting = DecompositionSetting::excitation;
+    if (scene.operating_point.excitation == Excitation::first_harmonic)
+    {
+      s.recomputed = false;
+      s.same_as    = last_solved();
+      s.change     = "no change (scene has first-harmonic excitation)";
+    }
+    else
+    {
+      s.scene.operating_point.excitation = Excitation::first_harmonic;
+      s.change = "first-harmonic excitation (M^ cos kx) instead of the square wave";
+    }
+    chain.push_back(s);
+  }
+
+  // 1..7: the FE strip, from the configuration closest to the beam's assumptions to the scene's own
+  const FemConfiguration beam_like{Excitation::first_harmonic, true, "stress", "foundation", true, false};
+  const FemConfiguration own =
+    scene.fem ? FemConfiguration{scene.operating_point.excitation, scene.fem->modulus_calibration == "free_frequency",
+                                 scene.fem->plane_condition,        scene.fem->layer_model,
+                                 scene.motor.rotor.rigid,           scene.fem->tangential_coupling}
+              : beam_like;
+  // The free stator's periodic cell sees the stator, its discretisation and the plane condition;
+  // of the settings the chain moves only the plane condition, so one calibration per condition.
+  std::map<std::string, double> calibrated_factor;
+  std::string                   calibration_failure;
+  auto fem_scene = [&](const FemConfiguration &c) {
+    Scene s = scene;
+    if (!s.fem)
+      return s;
+    s.operating_point.excitation = c.excitation;
+    s.fem->plane_condition       = c.plane_condition;
+    s.fem->layer_model           = c.layer_model;
+    s.motor.rotor.rigid          = c.rigid_rotor;
+    s.fem->tangential_coupling   = c.tangential_coupling;
+    s.fem->modulus_calibration   = "none"; // the row itself says whether the factor is calibrated
+    if (c.calibrated_modulus && calibrate)
+    {
+      if (!calibrated_factor.count(c.plane_condition))
+      {
+        try
+        {
+          calibrated_factor[c.plane_condition] = calibrate(s).motor.stator.modulus_factor;
+        }
+        catch (const std::exception &e)
+        {
+          if (ends_the_decomposition(e))
+            throw;
+          calibration_failure = std::string("modulus calibration: ") + e.what();
+          calibrated_factor[c.plane_condition] = NAN;
+        }
+      }
+      s.motor.stator.modulus_factor = calibrated_factor[c.plane_condition];
+    }
+    return s;
+  };
+  auto fem_step = [&](const std::string &step, const DecompositionSetting setting, const FemConfiguration &c) {
+    DecompositionStep s;
+    s.step               = step;
+    s.model              = "fem";
+    s.setting            = setting;
+    s.calibrated_modulus = c.calibrated_modulus;
+    calibration_failure.clear();
+    s.scene = fem_scene(c);
+#ifndef USM_HAVE_FEM_PLANAR
+    s.unavailable = "this build has no FE planar model";
+#endif
+    if (!scene.fem)
+      s.unavailable = "the scene names no FE model (models.fem)";
+    else if (c.calibrated_modulus && !calibrate)
+      s.unavailable = "this build cannot calibrate the modulus (no FE modal model)";
+    else if (c.calibrated_modulus && !std::isfinite(s.scene.motor.stator.modulus_factor))
+      s.unavailable = calibration_failure.empty() ? "modulus calibration failed (see the row that calibrated it)" : calibration_failure;
+    return s;
+  };
+
+  FemConfiguration c = beam_like;
+  {
+    DecompositionStep s = fem_step("1", DecompositionSetting::model, c);
+    s.change = fmt::format("FE strip instead of the beam, in the configuration closest to the beam's assumptions: "
+                           "stator modulus factor {} calibrated so that the strip's free k-mode lies on the beam's "
+                           "free frequency, first-harmonic excitation, plane stress, point (foundation) layer, "
+                           "rigid rotor{}, F_T not fed back",
+                           std::isfinite(s.scene.motor.stator.modulus_factor) && calibrate
+                             ? fmt::format("{:.4f}", s.scene.motor.stator.modulus_factor)
+                             : std::string("(not calibrated)"),
+                           scene.motor.rotor.rigid ? "" : " (the reduced rows: the scene's flexible rotor)");
+    chain.push_back(s);
+  }
+  // each move sets one FE setting to the scene's value; where it already is, the row is "no change"
+  struct Move
+  {
+    std::string                                       step;
+    DecompositionSetting                              setting;
+    std::function<bool(const FemConfiguration &)>     differs;
+    std::function<void(FemConfiguration &)>           apply;
+    std::function<std::string(const FemConfiguration &)> change, same; ///< of the configuration before the move
+  };
+  const std::vector<Move> moves{
+    {"2", DecompositionSetting::excitation, [&](const FemConfiguration &x) { return x.excitation != own.excitation; },
+     [&](FemConfiguration &x) { x.excitation = own.excitation; },
+     [&](const FemConfiguration &x) {
+       return fmt::format("{} excitation instead of {}", excitation_name(own.excitation), excitation_name(x.excitation));
+     },
+     [&](const FemConfiguration &x) { return fmt::format("no change (scene has {} excitation)", excitation_name(x.excitation)); }},
+    {"3", DecompositionSetting::modulus,
+     [&](const FemConfiguration &x) { return x.calibrated_modulus != own.calibrated_modulus; },
+     [&](FemConfiguration &x) { x.calibrated_modulus = own.calibrated_modulus; },
+     [&](const FemConfiguration &) {
+       return fmt::format("the scene's modulus factor {:g} (uncalibrated) instead of the calibrated {:.4f}",
+                          scene.motor.stator.modulus_factor, chain.back().scene.motor.stator.modulus_factor);
+     },
+     [&](const FemConfiguration &) {
+       return std::string("no change (scene has the modulus calibrated to the beam's free frequency)");
+     }},
+    {"4", DecompositionSetting::plane_condition, [&](const FemConfiguration &x) { return x.plane_condition != own.plane_condition; },
+     [&](FemConfiguration &x) { x.plane_condition = own.plane_condition; },
+     [&](const FemConfiguration &x) {
+       return fmt::format("plane {} instead of plane {}{}", own.plane_condition, x.plane_condition,
+                          x.calibrated_modulus ? " (modulus calibrated again for it)" : "");
+     },
+     [&](const FemConfiguration &x) { return fmt::format("no change (scene has plane {})", x.plane_condition); }},
+    {"5", DecompositionSetting::layer_model, [&](const FemConfiguration &x) { return x.layer_model != own.layer_model; },
+     [&](FemConfiguration &x) { x.layer_model = own.layer_model; },
+     [&](const FemConfiguration &) { return std::string("continuum layer instead of the point (foundation) layer"); },
+     [&](const FemConfiguration &) { return std::string("no change (scene has the point (foundation) layer)"); }},
+    {"6", DecompositionSetting::rotor, [&](const FemConfiguration &x) { return x.rigid_rotor != own.rigid_rotor; },
+     [&](FemConfiguration &x) { x.rigid_rotor = own.rigid_rotor; },
+     [&](const FemConfiguration &) { return std::string("flexible rotor strip instead of the rigid rotor"); },
+     [&](const FemConfiguration &) { return std::string("no change (scene has a rigid rotor)"); }},
+    {"7", DecompositionSetting::tangential_coupling,
+     [&](const FemConfiguration &x) { return x.tangential_coupling != own.tangential_coupling; },
+     [&](FemConfiguration &x) { x.tangential_coupling = own.tangential_coupling; },
+     [&](const FemConfiguration &) { return std::string("F_T fed back to the stator"); },
+     [&](const FemConfiguration &) { return std::string("no change (scene has F_T not fed back, the paper's decoupling)"); }},
+  };
+  for (const auto &m : moves)
+  {
+    if (!scene.fem) // nothing to move towards: every FE row says why it is missing
+    {
+      DecompositionStep s = fem_step(m.step, m.setting, c);
+      s.change = "FE row (no FE model in the scene)";
+      chain.push_back(s);
+      continue;
+    }
+    if (!m.differs(c))
+    {
+      DecompositionStep s = chain.back();
+      s.step       = m.step;
+      s.setting    = m.setting;
+      s.change     = m.same(c);
+      s.same_as    = last_solved();
+      s.recomputed = false;
+      chain.push_back(s);
+      continue;
+    }
+    const std::string change = m.change(c);
+    m.apply(c);
+    DecompositionStep s = fem_step(m.step, m.setting, c);
+    s.change = change;
+    chain.push_back(s);
+  }
+  return chain;
+}
+
+json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress)
+{
+  const auto t0  = Clock::now();
+  const auto c0  = std::clock();
+  auto       say = [&](const std::string &m) {
+    if (progress)
+      progress(m);
+  };
+  json              calibrations = json::array();
+  ModulusCalibrator calibrate;
+#if defined(USM_HAVE_FEM_PLANAR) && defined(USM_HAVE_FEM_MODAL)
+  calibrate = [&](const Scene &s) {
+    const double target = fem::beam_free_frequency_hz(s);
+    say(fmt::format("decomposition: FE stator modulus calibrated to the beam's free frequency {:.2f} kHz (plane {})",
+                    1e-3 * target, s.fem->plane_condition));
+    const auto              tc = Clock::now();
+    fem::ModulusCalibration c{};
+    Scene                   calibrated = fem::with_calibrated_modulus(s, target, &c);
+    calibrations.push_back({{"plane_condition", s.fem->plane_condition}, {"modulus_factor", c.factor}, {"target_hz", c.target_hz},
+                            {"achieved_hz", c.achieved_hz}, {"cell_solves", c.iterations}, {"wall_time_s", seconds_since(tc)}});
+    return calibrated;
+  };
+#endif
+  const std::vector<DecompositionStep> chain = decomposition_chain(scene, calibrate);
+
+  json                        rows = json::array();
+  std::map<std::string, json> solved; // by step, for the "no change" rows
+  for (const auto &st : chain)
+  {
+    json r;
+    if (!st.recomputed)
+    {
+      r                  = solved.at(st.same_as);
+      r["wall_time_s"]   = 0.0;
+      r["cpu_time_s"]    = 0.0;
+      r["same_as"]       = st.same_as;
+      r.erase("solves");
+    }
+    else if (!st.unavailable.empty())
+    {
+      r                = blank_row();
+      r["failure"]     = st.unavailable;
+      r["wall_time_s"] = 0.0;
+      r["cpu_time_s"]  = 0.0;
+    }
+    else
+    {
+      say(fmt::format("decomposition: row {} ({}): {}", st.step, st.model, st.change));
+      if (st.model == "reduced")
+        r = reduced_row(st.scene);
+#ifdef USM_HAVE_FEM_PLANAR
+      else
+        r = fem_row(st.scene);
+#endif
+      if (!r.value("converged", false))
+        say(fmt::format("decomposition: row {} not computed: {}", st.step, r.value("failure", std::string())));
+    }
+    r["step"]       = st.step;
+    r["change"]     = st.change;
+    r["model"]      = st.model;
+    r["setting"]    = setting_name(st.setting);
+    r["recomputed"] = st.recomputed;
+    r["settings"]   = settings_json(st);
+    if (st.recomputed)
+      solved[st.step] = r;
+    if (!rows.empty())
+      add_deltas(r, rows.back());
+    rows.push_back(r);
+  }
+  bool all = true;
+  for (const auto &r : rows)
+    all = all && r.value("converged", false);
+  return json{{"rows", rows}, {"converged", all}, {"modulus_calibrations", calibrations}, {"wall_time_s", seconds_since(t0)},
+              {"cpu_time_s", cpu_seconds_since(c0)}};
+}
+
+namespace
+{
+std::string value(const json &v, const char *format)
+{
+  return v.is_number() ? fmt::format(fmt::runtime(format), v.get<double>()) : "—";
+}
+
+std::string percent(const json &v) { return v.is_number() ? fmt::format("{:+.1f} %", 100 * v.get<double>()) : "—"; }
+
+/// The computed step with the largest relative change of quantity q against its previous row (or nullptr).
+const json *largest_change(const json &rows, const std::string &q)
+{
+  const json *best = nullptr;
+  for (const auto &r : rows)
+    if (r.value("recomputed", false) && r.contains("delta_relative") && r["delta_relative"][q].is_number() &&
+        (!best || std::abs(r["delta_relative"][q].get<double>()) > std::abs((*best)["delta_relative"][q].get<double>())))
+      best = &r;
+  return best;
+}
+} // namespace
+
+std::string decomposition_markdown(const json &d)
+{
+  const json &rows = d.at("rows");
+  std::string md =
+    "### Causal decomposition: reduced model to FE model, one change at a time\n\n"
+    "Each row changes one thing against the row above (row 1: the model itself, the FE strip in its configuration "
+    "closest to the beam's assumptions); from row 1 on the rows move towards the scene's own FE settings, and the "
+    "last row is the FE model as the scene configures it. Every value is solved in this run; a \"no change\" row "
+    "would change nothing on this scene and repeats the row it equals. Δ: relative change (x − x_above)/x_above (for the negative no-load speed, + is faster). "
+    "Peak stator surface speed: reduced, the largest (h_s/2) v_w w_s'' over the wavelength (eq. 12); FE, the largest "
+    "-v_w du_x/dx on the stator top, at stall.\n\n"
+    "| step | change | model | α | Δα | b [mm] | c [mm] | M̂ [N m] | stall [N] | no-load [m/s] | Δ no-load | peak stator surface speed [m/s] | wall time (CPU) [s] |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string failures;
+  for (const auto &r : rows)
+  {
+    const json dr = r.value("delta_relative", json::object());
+    const bool recomputed = r.value("recomputed", true);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r["step"].get<std::string>(),
+                      r["change"].get<std::string>(), r["model"].get<std::string>(), value(r["alpha"], "{:.4f}"),
+                      percent(dr.value("alpha", json(nullptr))), value(r["b_m"].is_number() ? json(1e3 * r["b_m"].get<double>()) : json(), "{:.3f}"),
+                      value(r["c_m"].is_number() ? json(1e3 * r["c_m"].get<double>()) : json(), "{:.3f}"),
+                      value(r["moment_amplitude_n"], "{:.4g}"), value(r["stall_force_n"], "{:.3f}"),
+                      value(r["no_load_speed_m_s"], "{:.4f}"), percent(dr.value("no_load_speed_m_s", json(nullptr))),
+                      value(r["stator_surface_speed_peak_m_s"], "{:.3f}"),
+                      recomputed ? value(r["wall_time_s"], "{:.2f}") + " (" + value(r.value("cpu_time_s", json(nullptr)), "{:.2f}") + ")"
+                                 : "not recomputed (= row " + r.value("same_as", std::string()) + ")");
+    if (recomputed && !r.value("converged", false))
+      failures += fmt::format("- row {}: not computed (—): {}\n", r["step"].get<std::string>(), r.value("failure", std::string()));
+  }
+  md += "\n";
+  if (!failures.empty())
+    md += "Values shown as — were not computed:\n\n" + failures + "\n";
+
+  // the generated reading: which single change moves alpha and the no-load speed most
+  auto describe = [&](const std::string &q, const std::string &name, const char *format) {
+    const json *r = largest_change(rows, q);
+    if (!r)
+      return fmt::format("No step has a computed change of {}. ", name);
+    const double now = (*r)[q].get<double>(), before = now - (*r)["delta"][q].get<double>();
+    return fmt::format("The largest change of {} is at step {} ({}): {} → {} ({}). ", name, (*r)["step"].get<std::string>(),
+                       (*r)["change"].get<std::string>(), fmt::format(fmt::runtime(format), before),
+                       fmt::format(fmt::runtime(format), now), percent((*r)["delta_relative"][q]));
+  };
+  md += describe("alpha", "α", "{:.4f}") + describe("no_load_speed_m_s", "the no-load speed", "{:.4f} m/s");
+  if (!rows.empty() && rows.front()["alpha"].is_number() && rows.back()["alpha"].is_number())
+    md += fmt::format("From row {} to row {}: α {:.4f} → {:.4f}", rows.front()["step"].get<std::string>(),
+                      rows.back()["step"].get<std::string>(), rows.front()["alpha"].get<double>(), rows.back()["alpha"].get<double>()) +
+          (rows.front()["no_load_speed_m_s"].is_number() && rows.back()["no_load_speed_m_s"].is_number()
+             ? fmt::format(", no-load speed {:.4f} → {:.4f} m/s", rows.front()["no_load_speed_m_s"].get<double>(),
+                           rows.back()["no_load_speed_m_s"].get<double>())
+             : std::string()) +
+          ".";
+  md += "\n\n";
+
+  // cost: where the study's time goes
+  double reduced_time = 0, fem_time = 0;
+  const json *slowest = nullptr;
+  for (const auto &r : rows)
+  {
+    const double t = r.value("wall_time_s", 0.0);
+    (r["model"] == "reduced" ? reduced_time : fem_time) += t;
+    if (!slowest || t > (*slowest).value("wall_time_s", 0.0))
+      slowest = &r;
+  }
+  double calibration_time = 0;
+  int    cell_solves      = 0;
+  for (const auto &c : d.value("modulus_calibrations", json::array()))
+    calibration_time += c.value("wall_time_s", 0.0), cell_solves += c.value("cell_solves", 0);
+  md += fmt::format("Cost: {:.1f} s of wall time in all ({:.1f} s CPU); reduced rows {:.2f} s, FE rows {:.1f} s, modulus "
+                    "calibration {:.1f} s ({} periodic-cell solves)",
+                    d.value("wall_time_s", 0.0), d.value("cpu_time_s", 0.0), reduced_time, fem_time, calibration_time, cell_solves);
+  if (slowest)
+    md += fmt::format("; the longest row is {} ({:.1f} s)", (*slowest)["step"].get<std::string>(), slowest->value("wall_time_s", 0.0));
+  md += ".\n\n";
+  return md;
+}
+} // namespace usm::compare
