@@ -1,0 +1,338 @@
+// Tests of the harness study "decomposition" (issue 11 §2): the chain of scenes changes exactly one
+// setting per row, its first row is the plain reduced run and its last row the plain FE run of the
+// scene (the harness's own normal_contact and speed_force studies, solved beside it), and a row that
+// would change nothing is not solved again. A coarse scene keeps it short.
+#define BOOST_TEST_MODULE decomposition
+#include <usm/compare/decomposition.hpp>
+#include <usm/compare/harness.hpp>
+#include <usm/fem/modal.hpp>
+
+#include <boost/test/unit_test.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+
+using nlohmann::json;
+using usm::compare::DecompositionSetting;
+using usm::compare::DecompositionStep;
+
+namespace
+{
+struct Environment // MPI, PETSc and SLEPc for the modulus calibration's periodic-cell solves
+{
+  Environment()
+  {
+    auto &suite = boost::unit_test::framework::master_test_suite();
+    env         = std::make_unique<usm::fem::ParallelEnvironment>(suite.argc, suite.argv);
+  }
+  std::unique_ptr<usm::fem::ParallelEnvironment> env;
+};
+
+/// The reference scene on a coarse FE mesh with few reduced harmonics; only the studies the checks
+/// compare with, and the decomposition.
+json cheap_json()
+{
+  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
+  BOOST_REQUIRE(in.good());
+  json j;
+  in >> j;
+  j["name"]                                    = "decomposition-test";
+  j["models"]["reduced"]["harmonics"]          = 8;
+  j["models"]["fem"]["cells_per_wavelength"]   = 32;
+  j["models"]["fem"]["speed_force_points"]     = 3;
+  j["studies"] = {{"normal_contact", json::object()}, {"speed_force", {{"points", 3}}}, {"decomposition", json::object()}};
+  return j;
+}
+
+usm::Scene scene_from(const json &j) { return usm::parse_scene(j.dump(), "decomposition-test.json"); }
+
+/// Every field of a scene that a model reads, by its scene key: two scenes that agree here are the same run.
+std::map<std::string, std::string> fields(const usm::Scene &s)
+{
+  std::map<std::string, std::string> f;
+  auto put = [&](const std::string &k, const auto &v) { f[k] = json(v).dump(); };
+  const auto &m = s.motor;
+  put("motor.wavelength_m", m.wavelength_m), put("motor.n_waves", m.n_waves), put("motor.contact_width_m", m.contact_width_m);
+  put("motor.axial_force_n", m.axial_force_n), put("motor.friction_coefficient", m.friction_coefficient);
+  put("motor.reference_frequency_hz", m.reference_frequency_hz), put("motor.inner_radius_m", m.inner_radius_m);
+  put("motor.outer_radius_m", m.outer_radius_m);
+  const auto &st = m.stator;
+  put("motor.stator.height_m", st.height_m), put("motor.stator.width_m", st.width_m);
+  put("motor.stator.density_kg_m3", st.density_kg_m3), put("motor.stator.youngs_modulus_pa", st.youngs_modulus_pa);
+  put("motor.stator.modulus_factor", st.modulus_factor), put("motor.stator.poisson_ratio", st.poisson_ratio);
+  put("motor.stator.foundation_n_m2", st.foundation_n_m2), put("motor.stator.loss_factor", st.loss_factor);
+  const auto &r = m.rotor;
+  put("motor.rotor.height_m", r.height_m), put("motor.rotor.width_m", r.width_m), put("motor.rotor.density_kg_m3", r.density_kg_m3);
+  put("motor.rotor.youngs_modulus_pa", r.youngs_modulus_pa), put("motor.rotor.poisson_ratio", r.poisson_ratio);
+  put("motor.rotor.foundation_n_m2", r.foundation_n_m2), put("motor.rotor.rigid", r.rigid);
+  const auto &c = m.layer;
+  put("motor.layer.height_m", c.height_m), put("motor.layer.youngs_modulus_pa", c.youngs_modulus_pa);
+  put("motor.layer.poisson_ratio", c.poisson_ratio), put("motor.layer.loss_tangent", c.loss_tangent);
+  put("motor.layer.density_kg_m3", c.density_kg_m3), put("motor.layer.normal_damping_factor", c.normal_damping_factor);
+  put("motor.layer.tangential_stiffness_factor", c.tangential_stiffness_factor);
+  const auto &op = s.operating_point;
+  put("operating_point.frequency_hz", op.frequency_hz), put("operating_point.rotor_speed_m_s", op.rotor_speed_m_s);
+  put("operating_point.stator_amplitude_m", op.stator_amplitude_m ? json(*op.stator_amplitude_m) : json());
+  put("operating_point.moment_amplitude_n", op.moment_amplitude_n ? json(*op.moment_amplitude_n) : json());
+  put("operating_point.excitation", op.excitation == usm::Excitation::square_wave ? "square_wave" : "first_harmonic");
+  if (s.reduced)
+  {
+    const auto &q = *s.reduced;
+    put("models.reduced.harmonics", q.harmonics), put("models.reduced.coupled", q.coupled);
+    put("models.reduced.normal_at_rotor_speed", q.normal_at_rotor_speed), put("models.reduced.load_vector", q.paper_load_vector);
+    put("models.reduced.tolerance", q.tolerance), put("models.reduced.max_iterations", q.max_iterations);
+  }
+  if (s.fem)
+  {
+    const auto &q = *s.fem;
+    const std::string p = "models.fem.";
+    put(p + "degree", q.degree), put(p + "cells_per_wavelength", q.cells_per_wavelength), put(p + "plane_condition", q.plane_condition);
+    put(p + "layer_model", q.layer_model), put(p + "stator_cells_through_height", q.stator_cells_through_height);
+    put(p + "layer_cells_through_height", q.layer_cells_through_height);
+    put(p + "rotor_cells_through_height", q.rotor_cells_through_height);
+    put(p + "normal_penalty_factor", q.normal_penalty_factor), put(p + "tangential_penalty_factor", q.tangential_penalty_factor);
+    put(p + "tolerance", q.tolerance), put(p + "max_iterations", q.max_iterations), put(p + "layer_inertia", q.layer_inertia);
+    put(p + "tangential_coupling", q.tangential_coupling), put(p + "speed_force_points", q.speed_force_points);
+    put(p + "resonance_frequency_min_hz", q.resonance_frequency_min_hz ? json(*q.resonance_frequency_min_hz) : json());
+    put(p + "resonance_frequency_max_hz", q.resonance_frequency_max_hz ? json(*q.resonance_frequency_max_hz) : json());
+    put(p + "resonance_cells_per_wavelength", q.resonance_cells_per_wavelength ? json(*q.resonance_cells_per_wavelength) : json());
+    put(p + "modulus_calibration", q.modulus_calibration);
+  }
+  put("studies", s.studies.names());
+  return f;
+}
+
+std::set<std::string> differing(const usm::Scene &a, const usm::Scene &b)
+{
+  const auto fa = fields(a), fb = fields(b);
+  BOOST_REQUIRE(fa.size() == fb.size());
+  std::set<std::string> d;
+  for (const auto &[k, v] : fa)
+    if (fb.at(k) != v)
+      d.insert(k);
+  return d;
+}
+
+/// The scene keys each setting of the chain stands for.
+std::set<std::string> keys_of(const DecompositionSetting s)
+{
+  switch (s)
+  {
+  case DecompositionSetting::excitation: return {"operating_point.excitation"};
+  case DecompositionSetting::modulus: return {"motor.stator.modulus_factor"};
+  case DecompositionSetting::plane_condition: return {"models.fem.plane_condition"};
+  case DecompositionSetting::layer_model: return {"models.fem.layer_model"};
+  case DecompositionSetting::rotor: return {"motor.rotor.rigid"};
+  case DecompositionSetting::tangential_coupling: return {"models.fem.tangential_coupling"};
+  default: return {};
+  }
+}
+
+/// A stand-in for the modulus calibration: a factor per plane condition, as the periodic cell's
+/// free frequency depends on it; counts its calls.
+struct FakeCalibration
+{
+  int calls = 0;
+  usm::Scene operator()(const usm::Scene &s)
+  {
+    ++calls;
+    usm::Scene c = s;
+    c.motor.stator.modulus_factor = s.fem->plane_condition == "stress" ? 0.58 : 0.55;
+    c.fem->modulus_calibration    = "none";
+    return c;
+  }
+};
+} // namespace
+
+BOOST_TEST_GLOBAL_FIXTURE(Environment);
+
+// (d) Each computed row differs from the row before in exactly the setting it names; a "no change"
+// row is the row before; the first row is the scene itself and the last its own FE configuration.
+BOOST_AUTO_TEST_CASE(each_row_changes_exactly_the_named_setting)
+{
+  const json base = cheap_json();
+  json       other = base; // every FE setting away from row 1's, and a calibrated modulus
+  other["operating_point"]["excitation"]            = "first_harmonic";
+  other["models"]["fem"]["plane_condition"]         = "strain";
+  other["models"]["fem"]["layer_model"]             = "continuum";
+  other["models"]["fem"]["tangential_coupling"]     = false;
+  other["models"]["fem"]["modulus_calibration"]     = "free_frequency";
+  other["motor"]["rotor"]["rigid"]                  = false;
+  json mixed = base; // calibrated scene with plane strain: the plane step calibrates again
+  mixed["models"]["fem"]["plane_condition"]     = "strain";
+  mixed["models"]["fem"]["modulus_calibration"] = "free_frequency";
+
+  for (const json &j : {base, other, mixed})
+  {
+    const usm::Scene scene = scene_from(j);
+    FakeCalibration  fake;
+    auto             calibrate = [&](const usm::Scene &s) { return fake(s); };
+    const std::vector<DecompositionStep> chain = usm::compare::decomposition_chain(scene, calibrate);
+    BOOST_TEST_CONTEXT("scene " << j["operating_point"]["excitation"] << " " << j["models"]["fem"].dump())
+    {
+      std::vector<std::string> steps;
+      for (const auto &s : chain)
+        steps.push_back(s.step);
+      BOOST_TEST(steps == std::vector<std::string>({"0", "0b", "1", "2", "3", "4", "5", "6", "7"}), boost::test_tools::per_element());
+      BOOST_TEST(differing(chain[0].scene, scene).empty()); // the scene as given
+      BOOST_TEST(chain[0].model == "reduced");
+      BOOST_TEST(chain[1].model == "reduced");
+
+      // row 1: the FE configuration closest to the beam, from the scene with only the FE settings moved
+      const usm::Scene &one = chain[2].scene;
+      BOOST_TEST(chain[2].model == "fem");
+      BOOST_TEST(chain[2].recomputed);
+      BOOST_TEST(chain[2].calibrated_modulus);
+      BOOST_TEST(one.motor.stator.modulus_factor == 0.58);
+      BOOST_TEST((one.operating_point.excitation == usm::Excitation::first_harmonic));
+      BOOST_TEST(one.fem->plane_condition == "stress");
+      BOOST_TEST(one.fem->layer_model == "foundation");
+      BOOST_TEST(one.motor.rotor.rigid);
+      BOOST_TEST(!one.fem->tangential_coupling);
+      BOOST_TEST(one.fem->modulus_calibration == "none");
+      std::set<std::string> moved = differing(one, scene);
+      for (const auto &k : {"operating_point.excitation", "motor.stator.modulus_factor", "models.fem.plane_condition",
+                            "models.fem.layer_model", "motor.rotor.rigid", "models.fem.tangential_coupling",
+                            "models.fem.modulus_calibration"})
+        moved.erase(k);
+      BOOST_TEST(moved.empty()); // nothing else
+
+      for (std::size_t i = 1; i < chain.size(); ++i)
+      {
+        const DecompositionStep &s = chain[i], &before = chain[i - 1];
+        BOOST_TEST_CONTEXT("row " << s.step << ": " << s.change)
+        {
+          BOOST_TEST(s.unavailable.empty());
+          if (s.setting == DecompositionSetting::model)
+            continue; // row 1, checked above
+          if (!s.recomputed)
+          {
+            BOOST_TEST(differing(s.scene, before.scene).empty());
+            BOOST_TEST(s.change.rfind("no change (scene has ", 0) == 0u);
+            BOOST_TEST(s.same_as == (before.recomputed ? before.step : before.same_as));
+            continue;
+          }
+          std::set<std::string> expected = keys_of(s.setting);
+          // with the modulus calibrated, the plane condition's factor comes with it
+          if (s.setting == DecompositionSetting::plane_condition && s.calibrated_modulus)
+            expected.insert("motor.stator.modulus_factor");
+          BOOST_TEST(differing(s.scene, before.scene) == expected, boost::test_tools::per_element());
+        }
+      }
+
+      // the last row: the scene's own FE configuration (calibrated as usm-fem calibrates it)
+      const usm::Scene own = scene.fem->modulus_calibration == "free_frequency" ? fake(scene) : scene;
+      BOOST_TEST(differing(chain.back().scene, own).empty());
+      // one calibration per plane condition the calibrated rows use
+      BOOST_TEST(fake.calls == (scene.fem->modulus_calibration == "free_frequency" && scene.fem->plane_condition == "strain" ? 3 : 1));
+    }
+  }
+  // the reference scene: square wave, plane stress, point layer, rigid rotor, F_T fed back
+  const auto chain = usm::compare::decomposition_chain(scene_from(base), [](const usm::Scene &s) { return FakeCalibration()(s); });
+  std::vector<int> recomputed;
+  for (const auto &s : chain)
+    recomputed.push_back(s.recomputed);
+  BOOST_TEST(recomputed == std::vector<int>({1, 1, 1, 1, 1, 0, 0, 0, 1}), boost::test_tools::per_element());
+  // first-harmonic scene: 0b and 2 change nothing
+  json fh = base;
+  fh["operating_point"]["excitation"] = "first_harmonic";
+  const auto fchain = usm::compare::decomposition_chain(scene_from(fh), [](const usm::Scene &s) { return FakeCalibration()(s); });
+  BOOST_TEST(!fchain[1].recomputed);
+  BOOST_TEST(!fchain[3].recomputed);
+  BOOST_TEST(fchain[3].same_as == "1");
+}
+
+// (a) row 0 is the plain reduced run, (b) the last row the plain FE run, (c) a "no change" row is
+// not solved again: the harness's own studies on the same scene, solved in the same run.
+BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
+{
+  const usm::Scene  scene = scene_from(cheap_json());
+  const std::string out   = (std::filesystem::temp_directory_path() / "usm_test_decomposition").string();
+  std::filesystem::remove_all(out);
+  const json result = usm::compare::compare_scene(scene, {out, false});
+  std::filesystem::remove_all(out);
+
+  BOOST_REQUIRE(result.contains("decomposition"));
+  const json &d    = result["decomposition"];
+  const json &rows = d["rows"];
+  BOOST_REQUIRE(rows.size() == 9u);
+  for (const auto &r : rows)
+    std::cout << "row " << r["step"].get<std::string>() << " (" << r["model"].get<std::string>() << ", " << r["change"].get<std::string>()
+              << "): alpha " << r["alpha"] << ", c " << r["c_m"] << ", stall " << r["stall_force_n"] << ", no-load "
+              << r["no_load_speed_m_s"] << ", " << r["wall_time_s"] << " s\n";
+  std::cout << "decomposition: " << d["wall_time_s"] << " s\n";
+  BOOST_TEST(d["converged"].get<bool>());
+
+  const json &red = result["models"]["reduced"];
+  const json &r0  = rows.front();
+  BOOST_TEST(r0["step"] == "0");
+  for (const char *q : {"alpha", "b_m", "c_m", "moment_amplitude_n"})
+    BOOST_TEST_CONTEXT(q) { BOOST_TEST(r0[q].get<double>() == red["normal_contact"][q].get<double>()); }
+  for (const char *q : {"stall_force_n", "no_load_speed_m_s"})
+    BOOST_TEST_CONTEXT(q) { BOOST_TEST(r0[q].get<double>() == red["speed_force"][q].get<double>()); }
+
+  const json &fem  = result["models"]["fem"];
+  const json &last = rows.back();
+  BOOST_TEST(last["step"] == "7");
+  BOOST_TEST(last["recomputed"].get<bool>());
+  for (const char *q : {"alpha", "b_m", "c_m", "moment_amplitude_n"})
+    BOOST_TEST_CONTEXT(q) { BOOST_TEST(last[q].get<double>() == fem["normal_contact"][q].get<double>()); }
+  for (const char *q : {"stall_force_n", "no_load_speed_m_s", "stator_surface_speed_peak_m_s"})
+    BOOST_TEST_CONTEXT(q) { BOOST_TEST(last[q].get<double>() == fem["speed_force"][q].get<double>()); }
+
+  // (c) the reference scene has plane stress, the point layer and a rigid rotor: rows 4-6 repeat row 3
+  for (const std::size_t i : {5u, 6u, 7u})
+  {
+    const json &r = rows[i];
+    BOOST_TEST_CONTEXT("row " << r["step"])
+    {
+      BOOST_TEST(!r["recomputed"].get<bool>());
+      BOOST_TEST(r["same_as"] == "3");
+      BOOST_TEST(r["change"].get<std::string>().rfind("no change (scene has ", 0) == 0u);
+      BOOST_TEST(r["wall_time_s"].get<double>() == 0.0);
+      BOOST_TEST(!r.contains("solves")); // nothing solved for it
+      for (const char *q : {"alpha", "c_m", "stall_force_n", "no_load_speed_m_s"})
+        BOOST_TEST_CONTEXT(q) { BOOST_TEST(r[q] == rows[4][q]); }
+      BOOST_TEST(r["delta"]["alpha"].get<double>() == 0.0);
+    }
+  }
+  // the solved rows: solves counted, values present (a failure would be null with its reason)
+  for (const std::size_t i : {2u, 3u, 4u, 8u})
+  {
+    BOOST_TEST(rows[i]["solves"].get<int>() > 1);
+    BOOST_TEST(rows[i]["failure"] == "");
+  }
+  // each row's change against the row before is the difference of the two rows
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    BOOST_TEST(rows[i]["delta"]["alpha"].get<double>() == rows[i]["alpha"].get<double>() - rows[i - 1]["alpha"].get<double>());
+  // the calibration is the one the chain used in row 1
+  BOOST_REQUIRE(d["modulus_calibrations"].size() == 1u);
+  BOOST_TEST(rows[2]["settings"]["modulus_factor"] == d["modulus_calibrations"][0]["modulus_factor"]);
+
+  const std::string md = usm::compare::decomposition_markdown(d);
+  BOOST_TEST(md.find("| 7 | F_T fed back to the stator | fem |") != std::string::npos);
+  BOOST_TEST(md.find("The largest change of α is at step ") != std::string::npos);
+  BOOST_TEST(md.find("The largest change of the no-load speed is at step ") != std::string::npos);
+}
+
+// A row that fails is not computed, with its reason: never zeros.
+BOOST_AUTO_TEST_CASE(a_failed_row_is_null_with_its_reason)
+{
+  json j = cheap_json();
+  j["models"]["reduced"]["max_iterations"] = 1; // the reduced Newton cannot converge
+  j["models"].erase("fem");
+  const json d = usm::compare::run_decomposition(scene_from(j), {});
+  const json &rows = d["rows"];
+  BOOST_TEST(!d["converged"].get<bool>());
+  BOOST_TEST(!rows[0]["converged"].get<bool>());
+  BOOST_TEST(rows[0]["alpha"].is_null());
+  BOOST_TEST(rows[0]["failure"].get<std::string>().rfind("normal contact: ", 0) == 0u);
+  BOOST_TEST(rows[2]["failure"] == "the scene names no FE model (models.fem)");
+  BOOST_TEST(rows[2]["no_load_speed_m_s"].is_null());
+  const std::string md = usm::compare::decomposition_markdown(d);
+  BOOST_TEST(md.find("- row 0: not computed (—): normal contact: ") != std::string::npos);
+}
