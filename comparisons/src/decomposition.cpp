@@ -497,7 +497,12 @@ std::string value(const json &v, const char *format)
   return v.is_number() ? fmt::format(fmt::runtime(format), v.get<double>()) : "—";
 }
 
-std::string percent(const json &v) { return v.is_number() ? fmt::format("{:+.1f} %", 100 * v.get<double>()) : "—"; }
+std::string percent(const json &v)
+{
+  if (!v.is_number())
+    return "—";
+  return v.get<double>() == 0 ? "0" : fmt::format("{:+.1f} %", 100 * v.get<double>()); // 0: the same state (no "-0.0 %")
+}
 
 /// The computed step with the largest relative change of quantity q against its previous row (or nullptr).
 const json *largest_change(const json &rows, const std::string &q)
@@ -521,7 +526,8 @@ std::string decomposition_markdown(const json &d)
     "last row is the FE model as the scene configures it. Every value is solved in this run; a \"no change\" row "
     "would change nothing on this scene and repeats the row it equals. Δ: relative change (x − x_above)/x_above (for the negative no-load speed, + is faster). "
     "Peak stator surface speed: reduced, the largest (h_s/2) v_w w_s'' over the wavelength (eq. 12); FE, the largest "
-    "-v_w du_x/dx on the stator top, at stall.\n\n"
+    "-v_w du_x/dx on the stator top, at stall. α, b, c, M̂ are the normal-contact state (as the normal_contact study "
+    "solves it, without friction); with F_T fed back the FE zone at stall is `alpha_at_stall` in summary.json.\n\n"
     "| step | change | model | α | Δα | b [mm] | c [mm] | M̂ [N m] | stall [N] | no-load [m/s] | Δ no-load | peak stator surface speed [m/s] | wall time (CPU) [s] |\n"
     "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string failures;
