@@ -150,6 +150,22 @@ struct FakeCalibration
 
 BOOST_TEST_GLOBAL_FIXTURE(Environment);
 
+// The scene key: a harness study like the others, named and selectable by --study.
+BOOST_AUTO_TEST_CASE(the_scene_key_switches_the_study_on)
+{
+  usm::Scene scene = scene_from(cheap_json());
+  BOOST_TEST(scene.studies.decomposition);
+  BOOST_TEST(scene.studies.names() == std::vector<std::string>({"normal_contact", "speed_force", "decomposition"}),
+             boost::test_tools::per_element());
+  usm::restrict_to_study(scene, "decomposition");
+  BOOST_TEST(scene.studies.names() == std::vector<std::string>({"decomposition"}), boost::test_tools::per_element());
+  json j = cheap_json();
+  j["studies"]["decomposition"] = 1; // a study is switched on by an object
+  BOOST_CHECK_THROW(scene_from(j), usm::SceneError);
+  j["studies"]["decomposition"] = {{"rows", 3}}; // it has no parameters
+  BOOST_CHECK_THROW(scene_from(j), usm::SceneError);
+}
+
 // (d) Each computed row differs from the row before in exactly the setting it names; a "no change"
 // row is the row before; the first row is the scene itself and the last its own FE configuration.
 BOOST_AUTO_TEST_CASE(each_row_changes_exactly_the_named_setting)
