@@ -375,6 +375,7 @@ StudySettings read_studies(Reader &r)
   s.assumption_audit = r.section(st + "assumption_audit");
   s.stability        = r.section(st + "stability");
   s.error_estimates  = r.section(st + "error_estimates");
+  s.decomposition    = r.section(st + "decomposition");
   if (r.section(st + "fem_convergence"))
     s.fem_convergence = StudySettings::FemConvergence{
       r.integer(st + "fem_convergence.coarsest_cells_per_wavelength", 4, 1 << 12, 16),
@@ -543,6 +544,7 @@ std::vector<std::string> StudySettings::names() const
   if (assumption_audit) n.push_back("assumption_audit");
   if (stability) n.push_back("stability");
   if (error_estimates) n.push_back("error_estimates");
+  if (decomposition) n.push_back("decomposition");
   if (fem_convergence) n.push_back("fem_convergence");
   return n;
 }
@@ -628,6 +630,7 @@ void restrict_to_study(Scene &scene, const std::string &study)
   if (study == "assumption_audit") only.assumption_audit = true;
   if (study == "stability") only.stability = true;
   if (study == "error_estimates") only.error_estimates = true;
+  if (study == "decomposition") only.decomposition = true;
   if (study == "fem_convergence") only.fem_convergence = s.fem_convergence;
   scene.studies = only;
 }

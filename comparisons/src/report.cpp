@@ -1,4 +1,6 @@
 // The validation report: Markdown beside the PNGs, with the exact inputs of every run.
+#include <usm/compare/decomposition.hpp>
+#include <usm/compare/report_dispersion.hpp>
 #include <usm/compare/harness.hpp>
 #include <usm/results.hpp>
 
@@ -135,6 +137,8 @@ std::string scene_section(const json &r, const std::string &top)
         "error\"; otherwise agrees < 2 %, close < 10 %, differs, marked \"beyond the error bars\" (or \"no error bar\" "
         "where neither value has one). Paper values are Table 1, Sec. 4 and App. B.\n\n";
   md += error_bars_section(r);
+  if (r.contains("models") && r["models"].contains("fem") && r["models"]["fem"].contains("modal"))
+    md += dispersion_markdown(r["models"]["fem"]["modal"]);
   md += not_computed(r);
   const std::string red = name + "/reduced/";
   md += image(top, name + "/normal_force_overlay.png", "F_N overlay");
@@ -161,6 +165,8 @@ std::string scene_section(const json &r, const std::string &top)
                         a["note"].get<std::string>());
     md += "\n";
   }
+  if (r.contains("decomposition"))
+    md += decomposition_markdown(r["decomposition"]);
   if (r.contains("convergence_and_cost"))
   {
     const json &c = r["convergence_and_cost"];

@@ -193,6 +193,7 @@ struct StudySettings
   std::optional<Modal>              modal;
   bool                              assumption_audit = false; ///< harness: formulation §7
   bool                              stability = false;        ///< harness: stiff and extreme cases
+  bool                              decomposition = false;    ///< harness: reduced vs FE, one change at a time (issue 11)
   std::optional<FemConvergence>     fem_convergence;          ///< harness
   /// harness: every compared value with its discretisation-error estimate (FE: the scene's mesh
   /// and two coarsenings by 2 in every direction; reduced: N, 2N, 4N harmonics)
