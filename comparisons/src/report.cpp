@@ -212,7 +212,7 @@ std::string scene_section(const json &r, const std::string &top)
       std::vector<std::string> degrees;
       for (const auto &[p, d] : f["by_degree"].items())
         degrees.push_back(p), md += " " + p + " order (behaviour) |";
-      md += " reference | its error estimate |\n|---|";
+      md += " reference | its relative error estimate |\n|---|";
       for (std::size_t i = 0; i < degrees.size(); ++i)
         md += "---|";
       md += "---|---|\n";
@@ -225,8 +225,8 @@ std::string scene_section(const json &r, const std::string &top)
           md += d.contains(k) ? fmt::format(" {} ({}) |", cell(d[k]["observed_order"], "{:.2f}"), d[k]["behaviour"].get<std::string>())
                               : std::string(" — |");
         }
-        md += fmt::format(" {} | {} ({}) |\n", cell(ref["value"], "{:.8g}"), cell(ref["error_estimate"], "{:.1e}"),
-                          ref["from"].get<std::string>());
+        const double rel_bar = ref["error_estimate"].get<double>() / std::abs(ref["value"].get<double>());
+        md += fmt::format(" {} | {:.1e} ({}) |\n", cell(ref["value"], "{:.8g}"), rel_bar, ref["from"].get<std::string>());
       }
       md += fmt::format("\nThe estimates held (true error within the estimate plus the reference's own bar) in {} of {} "
                         "cases. Cheapest run with every quantity's estimated error below 1e-3: {}.\n\n",
