@@ -1,6 +1,7 @@
 // The reduced-vs-FE difference taken apart one change at a time (issue 11 §2). Every row is solved
 // in this run; the README's hand-computed table is what this study replaces.
 #include <usm/compare/decomposition.hpp>
+#include "harness_support.h"
 #include <usm/exit_status.hpp>
 #include <usm/reduced/studies.hpp>
 
@@ -23,17 +24,16 @@
 namespace usm::compare
 {
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
+using support::Clock;
+using support::seconds_since;
 
 namespace
 {
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using support::num;
 
 /// Processor time of this process since c0: the cost of a row apart from what other programs on
 /// the machine take from its wall time.
 double cpu_seconds_since(std::clock_t c0) { return double(std::clock() - c0) / CLOCKS_PER_SEC; }
-
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 /// The quantities of a row, in the order of the table; a row's delta has the same keys.
 const std::vector<std::string> &quantities()

@@ -3,6 +3,7 @@
 // a pre-asymptotic mesh into the family of a cheap default); the reduced family is N, 2N, 4N, so
 // the estimate is that of its coarsest member, N.
 #include <usm/compare/error_estimates.hpp>
+#include "harness_support.h"
 #include <usm/derived.hpp>
 #include <usm/reduced/normal_contact.hpp>
 #include <usm/reduced/studies.hpp>
@@ -25,15 +26,10 @@ namespace usm::compare
 using nlohmann::json;
 namespace
 {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-json   num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-double value_at(const json &j, const std::string &pointer)
-{
-  const json::json_pointer p(pointer);
-  return j.contains(p) && j[p].is_number() ? j[p].get<double>() : NAN;
-}
+using support::Clock;
+using support::num;
+using support::seconds_since;
+double value_at(const json &j, const std::string &pointer) { return support::number_at(j, pointer); }
 
 int scaled_count(const Scene &scene, const std::string &key, int count, int level, bool refine)
 {

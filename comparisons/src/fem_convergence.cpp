@@ -1,5 +1,6 @@
 // FE convergence study with every direction refined together (see fem_convergence.hpp).
 #include <usm/compare/fem_convergence.hpp>
+#include "harness_support.h"
 #include <usm/convergence.hpp>
 #include <usm/results.hpp>
 
@@ -22,9 +23,9 @@ namespace usm::compare
 using nlohmann::json;
 namespace
 {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-json   num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+using support::Clock;
+using support::num;
+using support::seconds_since;
 
 /// The quantities of the study and the order the method should show for each: the contact
 /// quantities are limited by the kink of F_N at the zone ends (2 for every degree), eigenvalues

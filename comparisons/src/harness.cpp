@@ -2,6 +2,7 @@
 #include <usm/compare/fem_convergence.hpp>
 #include <usm/compare/decomposition.hpp>
 #include <usm/compare/harness.hpp>
+#include "harness_support.h"
 #include <usm/reduced/studies.hpp>
 #include <usm/results.hpp>
 
@@ -22,21 +23,13 @@
 namespace usm::compare
 {
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
+using support::Clock;
+using support::num;
+using support::seconds_since;
 
 namespace
 {
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-double get(const json &j, const std::string &pointer)
-{
-  const json::json_pointer p(pointer);
-  if (!j.contains(p) || !j.at(p).is_number())
-    return NAN;
-  return j.at(p).get<double>();
-}
-
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+double get(const json &j, const std::string &pointer) { return support::number_at(j, pointer); }
 
 double rel(double a, double b) { return (std::isfinite(a) && std::isfinite(b) && b != 0) ? (a - b) / std::abs(b) : NAN; }
 
@@ -242,7 +235,27 @@ public:
       out["error_estimates"] = est;
     }
     if (scene_.fem)
+    {
+      // contracts.md: `dispersion: [{harmonic, dynamic_over_static_stiffness,
+      // nearest_branch_distance}]` per model, from the modal study's diagnostics (beam: the
+      // reduced model's stator; strip: the FE's)
+      const json::json_pointer h("/modal/dispersion/harmonics");
+      if (fem_.contains(h))
+      {
+        json beam = json::array(), strip = json::array();
+        for (const auto &x : fem_[h])
+        {
+          beam.push_back({{"harmonic", x.value("n", 0)}, {"dynamic_over_static_stiffness", x.value("beam_dynamic_stiffness_ratio", json(nullptr))},
+                          {"nearest_branch_distance", x.value("beam_distance", json(nullptr))}});
+          strip.push_back({{"harmonic", x.value("n", 0)}, {"dynamic_over_static_stiffness", x.value("strip_dynamic_stiffness_ratio", json(nullptr))},
+                           {"nearest_branch_distance", x.value("strip_distance", json(nullptr))}});
+        }
+        fem_["dispersion"] = strip;
+        if (models.contains("reduced"))
+          models["reduced"]["dispersion"] = beam;
+      }
       models["fem"] = fem_;
+    }
     out["models"] = models;
     out["comparison"] = comparison_rows();
     if (scene_.studies.assumption_audit)
@@ -252,7 +265,13 @@ public:
     if (scene_.studies.stability)
       out["stability"] = stability();
     if (scene_.studies.decomposition) // FE rows only where this build has the FE models (decomposition.cpp)
-      out["decomposition"] = run_decomposition(scene_, [this](const std::string &m) { say(m); });
+    {
+      // contracts.md: `decomposition` is the array of rows; the study's other facts beside it
+      json d                   = run_decomposition(scene_, [this](const std::string &m) { say(m); });
+      out["decomposition"]     = d["rows"];
+      d.erase("rows");
+      out["decomposition_study"] = d;
+    }
     out["wall_time_s"] = seconds_since(t0);
     out["peak_memory_mib"] = usm::peak_memory_mib();
     bool ok = true;

@@ -165,8 +165,12 @@ std::string scene_section(const json &r, const std::string &top)
                         a["note"].get<std::string>());
     md += "\n";
   }
-  if (r.contains("decomposition"))
-    md += decomposition_markdown(r["decomposition"]);
+  if (r.contains("decomposition") && r["decomposition"].is_array())
+  {
+    json d    = r.value("decomposition_study", json::object());
+    d["rows"] = r["decomposition"];
+    md += decomposition_markdown(d);
+  }
   if (r.contains("convergence_and_cost"))
   {
     const json &c = r["convergence_and_cost"];

@@ -272,9 +272,12 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
   const json result = usm::compare::compare_scene(scene, {out, false});
   std::filesystem::remove_all(out);
 
+  // contracts.md: the summary's `decomposition` is the array of rows; the rest beside it
   BOOST_REQUIRE(result.contains("decomposition"));
-  const json &d    = result["decomposition"];
-  const json &rows = d["rows"];
+  BOOST_REQUIRE(result["decomposition"].is_array());
+  BOOST_REQUIRE(result.contains("decomposition_study"));
+  const json &d    = result["decomposition_study"];
+  const json &rows = result["decomposition"];
   BOOST_REQUIRE(rows.size() == 9u);
   for (const auto &r : rows)
     std::cout << "row " << r["step"].get<std::string>() << " (" << r["model"].get<std::string>() << ", " << r["change"].get<std::string>()
@@ -329,7 +332,9 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
   BOOST_REQUIRE(d["modulus_calibrations"].size() == 1u);
   BOOST_TEST(rows[2]["settings"]["modulus_factor"] == d["modulus_calibrations"][0]["modulus_factor"]);
 
-  const std::string md = usm::compare::decomposition_markdown(d);
+  json study    = d;
+  study["rows"] = rows; // the report puts them back together as the study returned them
+  const std::string md = usm::compare::decomposition_markdown(study);
   BOOST_TEST(md.find("| 7 | F_T fed back to the stator | fem |") != std::string::npos);
   BOOST_TEST(md.find("The largest change of α is at step ") != std::string::npos);
   BOOST_TEST(md.find("The largest change of the no-load speed is at step ") != std::string::npos);
