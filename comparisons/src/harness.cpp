@@ -606,7 +606,12 @@ private:
       v.alpha = get(f, "/normal_contact/alpha");
       effect("1. Bernoulli-Euler stator and rotor (k h_s = " + fmt::format("{:.2f}", derive(scene_).k * scene_.motor.stator.height_m) + ")",
              "FE 2D stator (same layer model) vs reduced beam; FE periodic-cell frequency vs beam", v,
-             rel(get(f, "/modal/f_free_hz"), f_beam), std::isfinite(v.alpha) ? "" : "FE normal contact not run");
+             rel(get(f, "/modal/f_free_hz"), f_beam),
+             std::isfinite(v.alpha)
+               ? "confounded: this difference contains the dispersion mismatch of the modulus factor and the "
+                 "excitation's harmonics besides the kinematics; the causal decomposition separates them (row 1 against "
+                 "0b: the FE at the beam's free frequency; row 3: the modulus factor)"
+               : "FE normal contact not run");
     }
     // 2. point foundation vs continuum layer
     {
