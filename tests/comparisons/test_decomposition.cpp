@@ -7,6 +7,8 @@
 #include <usm/compare/harness.hpp>
 #include <usm/fem/modal.hpp>
 
+#include "../support/parallel_fixture.hpp"
+
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 
@@ -22,15 +24,6 @@ using usm::compare::DecompositionStep;
 
 namespace
 {
-struct Environment // MPI, PETSc and SLEPc for the modulus calibration's periodic-cell solves
-{
-  Environment()
-  {
-    auto &suite = boost::unit_test::framework::master_test_suite();
-    env         = std::make_unique<usm::fem::ParallelEnvironment>(suite.argc, suite.argv);
-  }
-  std::unique_ptr<usm::fem::ParallelEnvironment> env;
-};
 
 /// The reference scene on a coarse FE mesh with few reduced harmonics; only the studies the checks
 /// compare with, and the decomposition.
@@ -148,7 +141,9 @@ struct FakeCalibration
 };
 } // namespace
 
-BOOST_TEST_GLOBAL_FIXTURE(Environment);
+// MPI, PETSc and SLEPc for the modulus calibration's periodic-cell solves
+using usm::test::ParallelFixture;
+BOOST_TEST_GLOBAL_FIXTURE(ParallelFixture);
 
 // The scene key: a harness study like the others, named and selectable by --study.
 BOOST_AUTO_TEST_CASE(the_scene_key_switches_the_study_on)

@@ -7,6 +7,8 @@
 #include <usm/fem/modal.hpp>
 #include <usm/fem/planar.hpp>
 
+#include "../support/parallel_fixture.hpp"
+
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 
@@ -18,15 +20,6 @@ using nlohmann::json;
 
 namespace
 {
-struct Environment
-{
-  Environment()
-  {
-    auto &suite = boost::unit_test::framework::master_test_suite();
-    env         = std::make_unique<usm::fem::ParallelEnvironment>(suite.argc, suite.argv);
-  }
-  std::unique_ptr<usm::fem::ParallelEnvironment> env;
-};
 
 /// The reference scene, first-harmonic excitation, point layer, rigid rotor, plane stress.
 usm::Scene cheap_scene(int cells, int stator_cells, int degree = 2)
@@ -56,7 +49,8 @@ double contact_begin(const usm::Scene &s)
 }
 } // namespace
 
-BOOST_TEST_GLOBAL_FIXTURE(Environment);
+using usm::test::ParallelFixture;
+BOOST_TEST_GLOBAL_FIXTURE(ParallelFixture);
 
 BOOST_AUTO_TEST_CASE(coarsening_and_refining_keep_the_aspect_ratio)
 {

@@ -9,6 +9,9 @@
 #include <usm/fem/modal.hpp>
 #include <usm/scene.hpp>
 
+#include "../support/parallel_fixture.hpp"
+#include "../support/rayleigh_lamb.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -23,15 +26,6 @@ using Partner = PeriodicCellProblem::Partner;
 
 namespace
 {
-struct Environment
-{
-  Environment()
-  {
-    auto &suite = boost::unit_test::framework::master_test_suite();
-    env         = std::make_unique<ParallelEnvironment>(suite.argc, suite.argv);
-  }
-  std::unique_ptr<ParallelEnvironment> env;
-};
 
 usm::Scene scene_with(const std::vector<usm::Override> &overrides = {})
 {
@@ -54,43 +48,10 @@ void print(const DispersionDiagnostics &d, const std::string &what)
               << h.strip_dynamic_stiffness_ratio << "  " << (h.flagged ? "*" : "") << "\n";
 }
 
-/// First sign change of f on (a, b) by a uniform scan, refined by bisection.
-double first_root(const std::function<double(double)> &f, const double a, const double b, const int n_scan = 4000)
-{
-  double x0 = a, f0 = f(a);
-  for (int i = 1; i <= n_scan; ++i)
-  {
-    const double x1 = a + (b - a) * i / n_scan, f1 = f(x1);
-    if ((f0 < 0) != (f1 < 0))
-    {
-      double lo = x0, hi = x1;
-      for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it)
-      {
-        const double mid = 0.5 * (lo + hi);
-        ((f(mid) < 0) == (f0 < 0) ? lo : hi) = mid;
-      }
-      return 0.5 * (lo + hi);
-    }
-    x0 = x1;
-    f0 = f1;
-  }
-  throw std::runtime_error("no root in the scanned interval");
-}
-
-/// Lowest antisymmetric Rayleigh-Lamb root of a free plate (2D, Lame constants lambda, mu),
-/// thickness h, wave number k, below the shear speed (as in test_fem_modal). Returns omega.
-double rayleigh_lamb_a0(const double lambda, const double mu, const double rho, const double h, const double k)
-{
-  const double cl2 = (lambda + 2 * mu) / rho, ct2 = mu / rho, d = 0.5 * h;
-  auto F = [&](const double w) {
-    const double pb = std::sqrt(k * k - w * w / cl2), qb = std::sqrt(k * k - w * w / ct2);
-    return std::pow(k * k + qb * qb, 2) * std::tanh(pb * d) - 4 * k * k * pb * qb * std::tanh(qb * d);
-  };
-  return first_root(F, 1e-4 * std::sqrt(ct2) * k, std::sqrt(ct2) * k * (1 - 1e-12));
-}
 } // namespace
 
-BOOST_TEST_GLOBAL_FIXTURE(Environment);
+using usm::test::ParallelFixture;
+BOOST_TEST_GLOBAL_FIXTURE(ParallelFixture);
 
 BOOST_AUTO_TEST_CASE(beam_branches_match_the_closed_form)
 {
@@ -205,7 +166,7 @@ BOOST_AUTO_TEST_CASE(strip_branch_is_the_rayleigh_lamb_a0_root_without_foundatio
     const double E = s.effective_modulus_pa(), nu = s.poisson_ratio, mu = E / (2 * (1 + nu));
     const double lambda = plane_stress ? E * nu / (1 - nu * nu) : E * nu / ((1 + nu) * (1 - 2 * nu));
     const double k3 = 3 * 2 * M_PI / scene.motor.wavelength_m;
-    const double exact = rayleigh_lamb_a0(lambda, mu, s.density_kg_m3, s.height_m, k3) / (2 * M_PI);
+    const double exact = usm::test::rayleigh_lamb_a0_omega(lambda, mu, s.density_kg_m3, s.height_m, k3) / (2 * M_PI);
     const DispersionHarmonic h = dispersion_diagnostics(scene, 3).harmonics[2];
     std::cout << "A0 at 3k, plane " << (plane_stress ? "stress" : "strain") << ": strip " << h.strip_branch_hz
               << " Hz, Rayleigh-Lamb " << exact << " Hz\n";

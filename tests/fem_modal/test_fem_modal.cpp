@@ -3,6 +3,9 @@
 // Bessel modes of a clamped annulus, 2p convergence of eigenvalues, M-orthogonality of the pair,
 // monotonicity of f(alpha), and clear errors from the eigensolver.
 #define BOOST_TEST_MODULE fem_modal
+#include "../support/parallel_fixture.hpp"
+#include "../support/rayleigh_lamb.hpp"
+
 #include <boost/test/unit_test.hpp>
 
 #include <usm/fem/mesh_cache.hpp>
@@ -24,52 +27,12 @@ using Partner = PeriodicCellProblem::Partner;
 
 namespace
 {
-struct Environment
-{
-  Environment()
-  {
-    auto &suite = boost::unit_test::framework::master_test_suite();
-    env         = std::make_unique<ParallelEnvironment>(suite.argc, suite.argv);
-  }
-  std::unique_ptr<ParallelEnvironment> env;
-};
+using usm::test::first_root;
 
-/// First sign change of f on (a, b) by a uniform scan, refined by bisection.
-double first_root(const std::function<double(double)> &f, const double a, const double b, const int n_scan = 4000)
-{
-  double x0 = a, f0 = f(a);
-  for (int i = 1; i <= n_scan; ++i)
-  {
-    const double x1 = a + (b - a) * i / n_scan, f1 = f(x1);
-    if ((f0 < 0) != (f1 < 0))
-    {
-      double lo = x0, hi = x1;
-      for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it)
-      {
-        const double mid = 0.5 * (lo + hi);
-        ((f(mid) < 0) == (f0 < 0) ? lo : hi) = mid;
-      }
-      return 0.5 * (lo + hi);
-    }
-    x0 = x1;
-    f0 = f1;
-  }
-  throw std::runtime_error("no root in the scanned interval");
-}
-
-/// Lowest antisymmetric (flexural) Rayleigh-Lamb root of a free plate of thickness h at wave
-/// number k in 2D elastodynamics with Lame constants (lambda, mu): below the shear speed,
-/// (k^2 + qb^2)^2 tanh(pb d) = 4 k^2 pb qb tanh(qb d), d = h/2,
-/// pb^2 = k^2 - w^2/c_L^2, qb^2 = k^2 - w^2/c_T^2. Returns omega^2.
+/// omega^2 of the Rayleigh-Lamb A0 root (tests/support/rayleigh_lamb.hpp), the eigenvalue the cell solves for.
 double rayleigh_lamb_a0(const double lambda, const double mu, const double rho, const double h, const double k)
 {
-  const double cl2 = (lambda + 2 * mu) / rho, ct2 = mu / rho, d = 0.5 * h;
-  auto F = [&](const double w) {
-    const double pb = std::sqrt(k * k - w * w / cl2), qb = std::sqrt(k * k - w * w / ct2);
-    return std::pow(k * k + qb * qb, 2) * std::tanh(pb * d) - 4 * k * k * pb * qb * std::tanh(qb * d);
-  };
-  // omega = 0 is a trivial root; start the scan just above it.
-  const double w = first_root(F, 1e-4 * std::sqrt(ct2) * k, std::sqrt(ct2) * k * (1 - 1e-12));
+  const double w = usm::test::rayleigh_lamb_a0_omega(lambda, mu, rho, h, k);
   return w * w;
 }
 
@@ -141,7 +104,8 @@ usm::Scene reference_scene()
 }
 } // namespace
 
-BOOST_TEST_GLOBAL_FIXTURE(Environment);
+using usm::test::ParallelFixture;
+BOOST_TEST_GLOBAL_FIXTURE(ParallelFixture);
 
 BOOST_AUTO_TEST_CASE(rayleigh_lamb_root_has_the_bernoulli_euler_thin_limit)
 {
