@@ -112,7 +112,7 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   std::map<std::string, std::vector<double>> family;
   std::string                                meshes;
   auto add = [&](const std::string &key, double v) { family[key].push_back(v); };
-  auto take_finest = [&](const std::string &key) { add(key, value_at(fem, "/" + key)); };
+  auto take_scene_value = [&](const std::string &key) { add(key, value_at(fem, "/" + key)); };
   const bool normal = fem.contains("normal_contact"), speed = fem.contains("speed_force"),
              reference = fem.contains("reference_state"), modal = fem.contains("modal");
   std::vector<std::string> names;
@@ -126,16 +126,16 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       for (const char *k : {"normal_contact/c_m", "normal_contact/b_m", "normal_contact/alpha", "normal_contact/moment_amplitude_n",
                             "normal_contact/stator_peak_m"})
         if (normal)
-          take_finest(k);
+          take_scene_value(k);
       for (const char *k : {"speed_force/stall_force_n", "speed_force/no_load_speed_m_s", "speed_force/stator_surface_speed_peak_m_s"})
         if (speed)
-          take_finest(k);
+          take_scene_value(k);
       for (const char *k : {"reference_state/c_star_m", "reference_state/w_s_at_c_star_m"})
         if (reference)
-          take_finest(k);
+          take_scene_value(k);
       for (const char *k : {"modal/f_free_hz", "modal/f_full_contact_hz"})
         if (modal)
-          take_finest(k);
+          take_scene_value(k);
     }
     if (progress)
       progress(fmt::format("error estimate: FE on the mesh {} by 2 in every direction ({})", level < 0 ? "coarsened" : "refined",
