@@ -376,6 +376,8 @@ StudySettings read_studies(Reader &r)
   s.stability        = r.section(st + "stability");
   s.error_estimates  = r.section(st + "error_estimates");
   s.decomposition    = r.section(st + "decomposition");
+  if (s.decomposition)
+    s.decomposition_error_bars = r.choice(st + "decomposition.error_bars", {"coarsened", "bracketing", "none"}, "coarsened");
   if (r.section(st + "fem_convergence"))
     s.fem_convergence = StudySettings::FemConvergence{
       r.integer(st + "fem_convergence.coarsest_cells_per_wavelength", 4, 1 << 12, 16),

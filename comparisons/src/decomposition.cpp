@@ -1,6 +1,7 @@
 // The reduced-vs-FE difference taken apart one change at a time (issue 11 §2). Every row is solved
 // in this run; the README's hand-computed table is what this study replaces.
 #include <usm/compare/decomposition.hpp>
+#include <usm/compare/error_estimates.hpp>
 #include "harness_support.h"
 #include <usm/exit_status.hpp>
 #include <usm/reduced/studies.hpp>
@@ -210,25 +211,126 @@ json settings_json(const DecompositionStep &st)
   return j;
 }
 
-/// The change of each quantity against the previous row (absent where either is absent).
+/// The change of each quantity against the previous row (absent where either is absent), with
+/// the bar of the change: the sum of the two rows' bars (conservative: rows on one mesh family
+/// share part of their discretisation error), and whether the change is larger than that bar.
 void add_deltas(json &row, const json &previous)
 {
-  json d = json::object(), dr = json::object();
+  json d = json::object(), dr = json::object(), de = json::object(), resolved = json::object();
   for (const auto &q : quantities())
   {
     const json &a = row[q], &b = previous[q];
-    if (a.is_number() && b.is_number())
+    d[q] = dr[q] = de[q] = resolved[q] = nullptr;
+    if (!a.is_number() || !b.is_number())
+      continue;
+    const double x = a.get<double>(), y = b.get<double>();
+    d[q]  = x - y;
+    // (x - y) / y: for a negative no-load speed, + means faster (the magnitude grows)
+    dr[q] = num(y != 0 ? (x - y) / y : NAN);
+    const json &ea = row.value(q + "_error_estimate", json()), &eb = previous.value(q + "_error_estimate", json());
+    if (ea.is_number() && eb.is_number())
     {
-      const double x = a.get<double>(), y = b.get<double>();
-      d[q]  = x - y;
-      // (x - y) / y: for a negative no-load speed, + means faster (the magnitude grows)
-      dr[q] = num(y != 0 ? (x - y) / y : NAN);
+      const double bar = ea.get<double>() + eb.get<double>();
+      de[q]            = bar;
+      resolved[q]      = std::abs(x - y) > bar;
     }
-    else
-      d[q] = dr[q] = nullptr;
   }
-  row["delta"]          = d;
-  row["delta_relative"] = dr;
+  row["delta"]                = d;
+  row["delta_relative"]       = dr;
+  row["delta_error_estimate"] = de;
+  row["delta_resolved"]       = resolved;
+}
+
+/// The family a row's error bar comes from (coarsest first) and which member the row itself is.
+struct RowFamily
+{
+  std::vector<Scene> members;
+  std::size_t        reported = 0;
+  std::string        description, unavailable;
+};
+
+RowFamily row_family(const DecompositionStep &st, const std::string &kind)
+{
+  RowFamily f;
+  const Scene &s = st.scene;
+  if (st.model == "reduced")
+  {
+    // Fourier truncation, as reduced_error_estimates: N, 2N, 4N, the row being N
+    const int n = s.reduced->harmonics;
+    for (int level = 0; level < 3; ++level)
+    {
+      f.members.push_back(s);
+      f.members.back().reduced->harmonics = n << level;
+    }
+    f.description = fmt::format("N = {}, {}, {}", n, 2 * n, 4 * n);
+    return f;
+  }
+  // The coarsened family is trusted only where its coarsest member is no coarser than the FE
+  // convergence study's coarsest level (16 cells per wavelength, 4 through the stator), where
+  // the estimates were checked against much finer meshes. Below that it was seen to fail: on 32 x
+  // 16 its c bar (observed order 8.4 from a pre-asymptotic 8 x 4 member) was half the difference
+  // to 64 x 32. Such a row takes the bracketing family instead.
+  const bool coarse_enough = s.fem->cells_per_wavelength >= 4 * 16 && s.fem->stator_cells_through_height >= 4 * 4;
+  try
+  {
+    if (kind == "bracketing" || !coarse_enough)
+      f.members = {coarsened_fem_mesh(s, 1), s, refined_fem_mesh(s, 1)}, f.reported = 1;
+    else
+      f.members = {coarsened_fem_mesh(s, 2), coarsened_fem_mesh(s, 1), s}, f.reported = 2;
+  }
+  catch (const SceneError &e)
+  {
+    f.unavailable = e.what();
+    f.members.clear();
+    return f;
+  }
+  for (std::size_t i = 0; i < f.members.size(); ++i)
+    f.description += fmt::format("{}{}x{}{}", i ? ", " : "", f.members[i].fem->cells_per_wavelength,
+                                 f.members[i].fem->stator_cells_through_height, i == f.reported ? " (the row)" : "");
+  f.description = fmt::format("p{} ", s.fem->degree) + f.description +
+                  (kind != "bracketing" && !coarse_enough ? " (bracketing: coarsened by 4 would leave fewer than 16 x 4 cells)" : "");
+  return f;
+}
+/// Solves the other members of the row's family and writes "<q>_error_estimate" (absolute, as
+/// studies.error_estimates) beside every value of the row, with the family in `error_estimates`.
+void add_error_bars(json &row, const DecompositionStep &st, const std::string &kind)
+{
+  if (kind == "none" || !row.value("converged", false))
+    return;
+  const auto t0 = Clock::now();
+  const auto c0 = std::clock();
+  const RowFamily f = row_family(st, kind);
+  if (!f.unavailable.empty())
+  {
+    row["error_estimates_failure"] = f.unavailable;
+    return;
+  }
+  std::vector<json> members;
+  for (std::size_t i = 0; i < f.members.size(); ++i)
+  {
+    if (i == f.reported)
+      members.push_back(row);
+    else if (st.model == "reduced")
+      members.push_back(reduced_row(f.members[i]));
+#ifdef USM_HAVE_FEM_PLANAR
+    else
+      members.push_back(fem_row(f.members[i]));
+#endif
+  }
+  json estimates = json::object();
+  for (const auto &q : quantities())
+  {
+    if (!row[q].is_number())
+      continue;
+    std::vector<double> values;
+    for (const auto &m : members)
+      values.push_back(m.value(q, json()).is_number() ? m[q].get<double>() : NAN);
+    estimates[q]                = estimate_json(values, f.description, f.reported);
+    row[q + "_error_estimate"]  = estimates[q]["error_estimate"];
+  }
+  row["error_estimates"]            = estimates;
+  row["error_estimates_wall_time_s"] = seconds_since(t0);
+  row["error_estimates_cpu_time_s"]  = cpu_seconds_since(c0);
 }
 } // namespace
 
@@ -470,6 +572,12 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
 #endif
       if (!r.value("converged", false))
         say(fmt::format("decomposition: row {} not computed: {}", st.step, r.value("failure", std::string())));
+      else if (scene.studies.decomposition_error_bars != "none")
+      {
+        say(fmt::format("decomposition: row {}: error bars ({} family)", st.step,
+                        st.model == "reduced" ? std::string("truncation") : scene.studies.decomposition_error_bars + " mesh"));
+        add_error_bars(r, st, scene.studies.decomposition_error_bars);
+      }
     }
     r["step"]       = st.step;
     r["change"]     = st.change;
@@ -486,7 +594,8 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
   bool all = true;
   for (const auto &r : rows)
     all = all && r.value("converged", false);
-  return json{{"rows", rows}, {"converged", all}, {"modulus_calibrations", calibrations}, {"wall_time_s", seconds_since(t0)},
+  return json{{"rows", rows}, {"converged", all}, {"modulus_calibrations", calibrations},
+              {"error_bars", scene.studies.decomposition_error_bars}, {"wall_time_s", seconds_since(t0)},
               {"cpu_time_s", cpu_seconds_since(c0)}};
 }
 
@@ -502,6 +611,43 @@ std::string percent(const json &v)
   if (!v.is_number())
     return "—";
   return v.get<double>() == 0 ? "0" : fmt::format("{:+.1f} %", 100 * v.get<double>()); // 0: the same state (no "-0.0 %")
+}
+
+/// "x ± e" (e: the row's error bar of q, two significant digits), "x" without a bar, "—" without x.
+std::string with_bar(const json &r, const std::string &q, const double scale, const char *format)
+{
+  if (!r[q].is_number())
+    return "—";
+  std::string s = fmt::format(fmt::runtime(format), scale * r[q].get<double>());
+  const json  e = r.value(q + "_error_estimate", json());
+  if (e.is_number())
+    s += fmt::format(" ± {:.2g}", scale * e.get<double>());
+  return s;
+}
+
+/// The relative change against the row above, marked where it is not larger than the two bars.
+std::string change_of(const json &r, const std::string &q)
+{
+  const json dr = r.value("delta_relative", json::object());
+  std::string s = percent(dr.value(q, json(nullptr)));
+  const json resolved = r.value("delta_resolved", json::object()).value(q, json(nullptr));
+  if (resolved.is_boolean() && !resolved.get<bool>() && dr.value(q, json(nullptr)).is_number() && dr[q].get<double>() != 0)
+    s += " (within bars)";
+  return s;
+}
+
+/// How the rows' ± were computed (studies.decomposition.error_bars).
+std::string error_bar_note(const json &d)
+{
+  const std::string kind = d.value("error_bars", std::string("none"));
+  if (kind == "none")
+    return "The rows carry no error bars (studies.decomposition.error_bars = none).\n\n";
+  return std::string("± is each row's estimated discretisation error (Richardson / Roache GCI, usm/convergence.hpp), "
+                     "solved in this run for that row: reduced rows from N, 2N, 4N harmonics (the row is N); FE rows from ") +
+         (kind == "bracketing" ? "the row's mesh coarsened and refined by 2 in every direction (the row is the middle member)"
+                               : "the row's mesh coarsened by 4 and by 2 in every direction (the row is the finest member)") +
+         ". A change marked \"(within bars)\" is not larger than the sum of the two rows' bars and supports no causal "
+         "claim; the families of each row are in summary.json (`decomposition[i].error_estimates`).\n\n";
 }
 
 /// The computed step with the largest relative change of quantity q against its previous row (or nullptr).
@@ -527,22 +673,24 @@ std::string decomposition_markdown(const json &d)
     "would change nothing on this scene and repeats the row it equals. Δ: relative change (x − x_above)/x_above (for the negative no-load speed, + is faster). "
     "Peak stator surface speed: reduced, the largest (h_s/2) v_w w_s'' over the wavelength (eq. 12); FE, the largest "
     "-v_w du_x/dx on the stator top, at stall. α, b, c, M̂ are the normal-contact state (as the normal_contact study "
-    "solves it, without friction); with F_T fed back the FE zone at stall is `alpha_at_stall` in summary.json.\n\n"
+    "solves it, without friction); with F_T fed back the FE zone at stall is `alpha_at_stall` in summary.json.\n\n" +
+    error_bar_note(d) +
     "| step | change | model | α | Δα | b [mm] | c [mm] | M̂ [N m] | stall [N] | no-load [m/s] | Δ no-load | peak stator surface speed [m/s] | wall time (CPU) [s] |\n"
     "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string failures;
   for (const auto &r : rows)
   {
-    const json dr = r.value("delta_relative", json::object());
     const bool recomputed = r.value("recomputed", true);
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r["step"].get<std::string>(),
-                      r["change"].get<std::string>(), r["model"].get<std::string>(), value(r["alpha"], "{:.4f}"),
-                      percent(dr.value("alpha", json(nullptr))), value(r["b_m"].is_number() ? json(1e3 * r["b_m"].get<double>()) : json(), "{:.3f}"),
-                      value(r["c_m"].is_number() ? json(1e3 * r["c_m"].get<double>()) : json(), "{:.3f}"),
-                      value(r["moment_amplitude_n"], "{:.4g}"), value(r["stall_force_n"], "{:.3f}"),
-                      value(r["no_load_speed_m_s"], "{:.4f}"), percent(dr.value("no_load_speed_m_s", json(nullptr))),
-                      value(r["stator_surface_speed_peak_m_s"], "{:.3f}"),
-                      recomputed ? value(r["wall_time_s"], "{:.2f}") + " (" + value(r.value("cpu_time_s", json(nullptr)), "{:.2f}") + ")"
+                      r["change"].get<std::string>(), r["model"].get<std::string>(), with_bar(r, "alpha", 1, "{:.4f}"),
+                      change_of(r, "alpha"), with_bar(r, "b_m", 1e3, "{:.3f}"), with_bar(r, "c_m", 1e3, "{:.3f}"),
+                      with_bar(r, "moment_amplitude_n", 1, "{:.4g}"), with_bar(r, "stall_force_n", 1, "{:.3f}"),
+                      with_bar(r, "no_load_speed_m_s", 1, "{:.4f}"), change_of(r, "no_load_speed_m_s"),
+                      with_bar(r, "stator_surface_speed_peak_m_s", 1, "{:.3f}"),
+                      recomputed ? value(r["wall_time_s"], "{:.2f}") + " (" + value(r.value("cpu_time_s", json(nullptr)), "{:.2f}") + ")" +
+                                     (r.contains("error_estimates_wall_time_s")
+                                        ? " + " + value(r["error_estimates_wall_time_s"], "{:.2f}") + " for its bar"
+                                        : std::string())
                                  : "not recomputed (= row " + r.value("same_as", std::string()) + ")");
     if (recomputed && !r.value("converged", false))
       failures += fmt::format("- row {}: not computed (—): {}\n", r["step"].get<std::string>(), r.value("failure", std::string()));
@@ -562,6 +710,20 @@ std::string decomposition_markdown(const json &d)
                        fmt::format(fmt::runtime(format), now), percent((*r)["delta_relative"][q]));
   };
   md += describe("alpha", "α", "{:.4f}") + describe("no_load_speed_m_s", "the no-load speed", "{:.4f} m/s");
+  {
+    // the computed changes the bars do not resolve: the rows say nothing about their cause
+    std::string within;
+    for (const auto &r : rows)
+      if (r.value("recomputed", false))
+        for (const auto &[q, name] : {std::pair<std::string, std::string>{"alpha", "α"}, {"c_m", "c"}, {"no_load_speed_m_s", "no-load speed"}})
+        {
+          const json res = r.value("delta_resolved", json::object()).value(q, json(nullptr));
+          if (res.is_boolean() && !res.get<bool>())
+            within += fmt::format("{}step {} ({})", within.empty() ? "" : ", ", r["step"].get<std::string>(), name);
+        }
+    if (!within.empty())
+      md += "Changes not larger than their error bars (no claim about them): " + within + ". ";
+  }
   if (!rows.empty() && rows.front()["alpha"].is_number() && rows.back()["alpha"].is_number())
     md += fmt::format("From row {} to row {}: α {:.4f} → {:.4f}", rows.front()["step"].get<std::string>(),
                       rows.back()["step"].get<std::string>(), rows.front()["alpha"].get<double>(), rows.back()["alpha"].get<double>()) +
@@ -577,7 +739,7 @@ std::string decomposition_markdown(const json &d)
   const json *slowest = nullptr;
   for (const auto &r : rows)
   {
-    const double t = r.value("wall_time_s", 0.0);
+    const double t = r.value("wall_time_s", 0.0) + r.value("error_estimates_wall_time_s", 0.0);
     (r["model"] == "reduced" ? reduced_time : fem_time) += t;
     if (!slowest || t > (*slowest).value("wall_time_s", 0.0))
       slowest = &r;

@@ -75,5 +75,5 @@ set_tests_properties(readme_main_command PROPERTIES LABELS regression TIMEOUT 15
 # The harness study "decomposition" (issue 11 §2) on a coarse scene: the chain of scenes, its
 # first and last rows against the plain reduced and FE runs, "no change" rows not solved again.
 if(TARGET usm_fem_planar AND TARGET usm_fem_modal)
-  usm_add_test(test_decomposition SOURCES test_decomposition.cpp LIBS usm_compare LABEL fem TIMEOUT 300)
+  usm_add_test(test_decomposition SOURCES test_decomposition.cpp LIBS usm_compare LABEL fem TIMEOUT 600)
 endif()

@@ -4,7 +4,9 @@
 // would change nothing is not solved again. A coarse scene keeps it short.
 #define BOOST_TEST_MODULE decomposition
 #include <usm/compare/decomposition.hpp>
+#include <usm/compare/error_estimates.hpp>
 #include <usm/compare/harness.hpp>
+#include <usm/fem/planar.hpp>
 #include <usm/fem/modal.hpp>
 
 #include "../support/parallel_fixture.hpp"
@@ -12,6 +14,7 @@
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -25,7 +28,8 @@ using usm::compare::DecompositionStep;
 namespace
 {
 
-/// The reference scene on a coarse FE mesh with few reduced harmonics; only the studies the checks
+/// The reference scene with few reduced harmonics and its own FE mesh (64 x 16: the coarsest on
+/// which the default error-bar family, coarsened by 4 and 2, is used); only the studies the checks
 /// compare with, and the decomposition.
 json cheap_json()
 {
@@ -35,7 +39,6 @@ json cheap_json()
   in >> j;
   j["name"]                                    = "decomposition-test";
   j["models"]["reduced"]["harmonics"]          = 8;
-  j["models"]["fem"]["cells_per_wavelength"]   = 32;
   j["models"]["fem"]["speed_force_points"]     = 3;
   j["studies"] = {{"normal_contact", json::object()}, {"speed_force", {{"points", 3}}}, {"decomposition", json::object()}};
   return j;
@@ -327,10 +330,55 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
   BOOST_REQUIRE(d["modulus_calibrations"].size() == 1u);
   BOOST_TEST(rows[2]["settings"]["modulus_factor"] == d["modulus_calibrations"][0]["modulus_factor"]);
 
+  // every value of a solved row carries its own error bar (studies.decomposition.error_bars =
+  // coarsened by default: FE from the row's mesh coarsened by 4 and 2, reduced from N, 2N, 4N)
+  BOOST_TEST(d["error_bars"] == "coarsened");
+  for (const auto &r : rows)
+    BOOST_TEST_CONTEXT("row " << r["step"])
+    {
+      BOOST_TEST(r.contains("error_estimates"));
+      for (const char *q : {"alpha", "b_m", "c_m", "moment_amplitude_n", "stall_force_n", "no_load_speed_m_s"})
+        BOOST_TEST_CONTEXT(q)
+        {
+          if (!r[q].is_number())
+            continue;
+          BOOST_REQUIRE(r.contains(std::string(q) + "_error_estimate"));
+          const json &e = r[std::string(q) + "_error_estimate"];
+          BOOST_TEST((e.is_number() && e.get<double>() >= 0));
+          // the row's own value is the member the bar belongs to
+          const json &est = r["error_estimates"][q];
+          BOOST_TEST(est["values"][est["reported_member"].get<std::size_t>()].get<double>() == r[q].get<double>());
+        }
+      if (r["model"] == "reduced")
+        BOOST_TEST(r["error_estimates"]["alpha"]["family"] == "N = 8, 16, 32");
+    }
+  BOOST_TEST(rows[2]["error_estimates"]["alpha"]["family"] == "p2 16x4, 32x8, 64x16 (the row)");
+  // the bar of the last row holds against an answer on a mesh twice as fine in every direction
+  // (not a member of its family): |x - x_fine| is at most the error of x if the bar is true
+  {
+    const usm::Scene fine = usm::compare::refined_fem_mesh(usm::compare::decomposition_chain(scene, {}).back().scene, 1);
+    usm::fem::SolveOptions o;
+    o.verbose = false;
+    const usm::fem::NormalContactResult f = usm::fem::solve_normal_contact(fine, o);
+    BOOST_REQUIRE(f.converged);
+    for (const auto &[q, x] : {std::pair<std::string, double>{"alpha", f.alpha}, {"b_m", f.b_m}, {"c_m", f.c_m},
+                               {"moment_amplitude_n", f.moment_amplitude_n}})
+      BOOST_TEST_CONTEXT(q << " on " << fine.fem->cells_per_wavelength << "x" << fine.fem->stator_cells_through_height)
+      {
+        std::cout << q << ": row " << last[q] << " +- " << last[q + "_error_estimate"] << ", twice finer " << x << "; family "
+                  << last["error_estimates"][q].dump() << "\n";
+        BOOST_TEST(std::abs(last[q].get<double>() - x) <= last[q + "_error_estimate"].get<double>());
+      }
+  }
+  // a change smaller than the two bars is marked: rows 5-7 repeat row 3 (change 0, no mark)
+  BOOST_TEST(rows[5]["delta_resolved"]["alpha"].get<bool>() == false);
+
   json study    = d;
   study["rows"] = rows; // the report puts them back together as the study returned them
   const std::string md = usm::compare::decomposition_markdown(study);
   BOOST_TEST(md.find("| 7 | F_T fed back to the stator | fem |") != std::string::npos);
+  BOOST_TEST(md.find(" ± ") != std::string::npos);
+  BOOST_TEST(md.find("is each row's estimated discretisation error") != std::string::npos);
   BOOST_TEST(md.find("The largest change of α is at step ") != std::string::npos);
   BOOST_TEST(md.find("The largest change of the no-load speed is at step ") != std::string::npos);
 }

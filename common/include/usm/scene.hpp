@@ -194,6 +194,11 @@ struct StudySettings
   bool                              assumption_audit = false; ///< harness: formulation §7
   bool                              stability = false;        ///< harness: stiff and extreme cases
   bool                              decomposition = false;    ///< harness: reduced vs FE, one change at a time (issue 11)
+  /// studies.decomposition.error_bars: the family each row's error bar comes from. "coarsened":
+  /// FE rows from the row's mesh coarsened by 4 and by 2 in every direction (the bar of the
+  /// finest member, Roache's GCI; about 1.3 times one row's cost); "bracketing": coarsened and
+  /// refined by 2 (as studies.error_estimates; about 5 times); "none". Reduced rows: N, 2N, 4N.
+  std::string                       decomposition_error_bars = "coarsened";
   std::optional<FemConvergence>     fem_convergence;          ///< harness
   /// harness: every compared value with its discretisation-error estimate (FE: the scene's mesh
   /// and two coarsenings by 2 in every direction; reduced: N, 2N, 4N harmonics)

@@ -66,6 +66,10 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
 ///   {rows: [{step, change, model, converged, failure, alpha, b_m, c_m, moment_amplitude_n,
 ///            stall_force_n, no_load_speed_m_s, stator_surface_speed_peak_m_s, wall_time_s,
 ///            delta: {...}, delta_relative: {...}, ...}], wall_time_s}
+/// Each solved row carries "<q>_error_estimate" for its values and `error_estimates` (the family,
+/// studies.decomposition.error_bars: FE mesh coarsened by 4 and 2, or by 2 and refined by 2;
+/// reduced N, 2N, 4N); each change its bar `delta_error_estimate` (the two rows' bars summed) and
+/// `delta_resolved` (|delta| larger than that bar).
 /// Reduced rows as the reduced model's normal_contact and speed_force studies compute them; FE rows
 /// as the harness's FE normal_contact and speed_force studies (fem::solve_normal_contact and
 /// fem::solve_speed_force, each checked for admissibility). A value not computed is null, never 0.
