@@ -599,6 +599,47 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
               {"cpu_time_s", cpu_seconds_since(c0)}};
 }
 
+json assumption_1_parts(const json &rows)
+{
+  json items = json::array();
+  auto row   = [&](const std::string &step) -> const json * {
+    for (const auto &r : rows)
+      if (r.value("step", std::string()) == step)
+        return &r;
+    return nullptr;
+  };
+  auto part = [&](const std::string &name, const std::string &from, const std::string &to, const std::string &note) {
+    const json *a = row(from), *b = row(to);
+    if (!a || !b || !a->value("converged", false) || !b->value("converged", false))
+      return;
+    json        item{{"assumption", name}, {"test", fmt::format("decomposition row {} against row {}", to, from)},
+                     {"resonance_frequency", nullptr}};
+    std::string unresolved;
+    for (const auto &[key, q] : {std::pair<std::string, std::string>{"contact_length", "alpha"},
+                                 {"stall_force", "stall_force_n"},
+                                 {"no_load_speed", "no_load_speed_m_s"}})
+    {
+      const double x = (*b).value(q, json()).is_number() ? (*b)[q].get<double>() : NAN;
+      const double y = (*a).value(q, json()).is_number() ? (*a)[q].get<double>() : NAN;
+      item[key]      = num(std::isfinite(x) && std::isfinite(y) && y != 0 ? (x - y) / std::abs(y) : NAN);
+      const json ex = (*b).value(q + "_error_estimate", json()), ey = (*a).value(q + "_error_estimate", json());
+      if (ex.is_number() && ey.is_number() && x != y && std::abs(x - y) <= ex.get<double>() + ey.get<double>())
+        unresolved += (unresolved.empty() ? "" : ", ") + key;
+    }
+    item["note"] = note + (unresolved.empty() ? "" : "; within the rows' error bars (no claim): " + unresolved);
+    items.push_back(item);
+  };
+  part("1a. beam vs 2D strip at matched free k-mode (first harmonic)", "0b", "1",
+       "the FE strip with its modulus calibrated to the beam's free frequency against the beam: the kinematics of the "
+       "thick stator together with everything else the strip differs in at the higher harmonics; not further isolated");
+  part("1b. excitation's harmonics (square wave), FE at matched free k-mode", "1", "2",
+       "the square wave's higher harmonics on the calibrated strip (beam: row 0b against 0)");
+  part("1c. dispersion mismatch: the paper's modulus factor on the 2D strip", "2", "3",
+       "the strip's free k-mode moves from the beam's frequency to its own at the scene's factor; the dispersion "
+       "diagnostics flag the harmonics near a branch");
+  return items;
+}
+
 namespace
 {
 std::string value(const json &v, const char *format)
@@ -718,7 +759,7 @@ std::string decomposition_markdown(const json &d)
         for (const auto &[q, name] : {std::pair<std::string, std::string>{"alpha", "α"}, {"c_m", "c"}, {"no_load_speed_m_s", "no-load speed"}})
         {
           const json res = r.value("delta_resolved", json::object()).value(q, json(nullptr));
-          if (res.is_boolean() && !res.get<bool>())
+          if (res.is_boolean() && !res.get<bool>() && r["delta"][q].is_number() && r["delta"][q].get<double>() != 0)
             within += fmt::format("{}step {} ({})", within.empty() ? "" : ", ", r["step"].get<std::string>(), name);
         }
     if (!within.empty())

@@ -258,20 +258,22 @@ public:
     }
     out["models"] = models;
     out["comparison"] = comparison_rows();
+    if (scene_.studies.decomposition) // FE rows only where this build has the FE models (decomposition.cpp)
+    {
+      // contracts.md: `decomposition` is the array of rows; the study's other facts beside it.
+      // Before the audit: its assumption 1 is split by these rows.
+      json d                   = run_decomposition(scene_, [this](const std::string &m) { say(m); });
+      out["decomposition"]     = d["rows"];
+      decomposition_rows_      = d["rows"];
+      d.erase("rows");
+      out["decomposition_study"] = d;
+    }
     if (scene_.studies.assumption_audit)
       out["assumption_audit"] = audit();
     if (scene_.studies.fem_convergence)
       out["convergence_and_cost"] = convergence_and_cost();
     if (scene_.studies.stability)
       out["stability"] = stability();
-    if (scene_.studies.decomposition) // FE rows only where this build has the FE models (decomposition.cpp)
-    {
-      // contracts.md: `decomposition` is the array of rows; the study's other facts beside it
-      json d                   = run_decomposition(scene_, [this](const std::string &m) { say(m); });
-      out["decomposition"]     = d["rows"];
-      d.erase("rows");
-      out["decomposition_study"] = d;
-    }
     out["wall_time_s"] = seconds_since(t0);
     out["peak_memory_mib"] = usm::peak_memory_mib();
     bool ok = true;
@@ -608,11 +610,15 @@ private:
              "FE 2D stator (same layer model) vs reduced beam; FE periodic-cell frequency vs beam", v,
              rel(get(f, "/modal/f_free_hz"), f_beam),
              std::isfinite(v.alpha)
-               ? "confounded: this difference contains the dispersion mismatch of the modulus factor and the "
-                 "excitation's harmonics besides the kinematics; the causal decomposition separates them (row 1 against "
-                 "0b: the FE at the beam's free frequency; row 3: the modulus factor)"
+               ? (decomposition_rows_.empty()
+                    ? "confounded: this difference contains the dispersion mismatch of the modulus factor and the "
+                      "excitation's harmonics besides the kinematics; the causal decomposition (studies.decomposition) "
+                      "separates them"
+                    : "confounded: split into 1a-1c below from the decomposition's rows")
                : "FE normal contact not run");
     }
+    for (const auto &part : assumption_1_parts(decomposition_rows_))
+      items.push_back(part);
     // 2. point foundation vs continuum layer
     {
       ReducedPoint v;
@@ -869,6 +875,7 @@ private:
   Options o_;
   json    reduced_;
   json    fem_;
+  json    decomposition_rows_ = json::array(); ///< the decomposition study's rows, when it ran
   Table   fem_samples_{{"x_m", "normal_force_n_m", "compression_m", "stator_top_m"}};
   Table   fem_speed_force_{{"rotor_speed_m_s", "motor_force_n", "subzones"}};
   std::vector<Table> fem_resonance_;

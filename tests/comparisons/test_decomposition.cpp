@@ -373,6 +373,24 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
   // a change smaller than the two bars is marked: rows 5-7 repeat row 3 (change 0, no mark)
   BOOST_TEST(rows[5]["delta_resolved"]["alpha"].get<bool>() == false);
 
+  // the audit's assumption 1 split by the rows: each part the relative change between its two rows
+  {
+    const json parts = usm::compare::assumption_1_parts(rows);
+    BOOST_REQUIRE(parts.size() == 3u);
+    const std::vector<std::pair<std::size_t, std::size_t>> pairs{{1, 2}, {2, 3}, {3, 4}}; // 0b->1, 1->2, 2->3
+    for (std::size_t i = 0; i < 3; ++i)
+    {
+      const json &a = rows[pairs[i].first], &b = rows[pairs[i].second];
+      BOOST_TEST(parts[i]["contact_length"].get<double>() ==
+                 (b["alpha"].get<double>() - a["alpha"].get<double>()) / std::abs(a["alpha"].get<double>()));
+      BOOST_TEST(parts[i]["no_load_speed"].get<double>() ==
+                 (b["no_load_speed_m_s"].get<double>() - a["no_load_speed_m_s"].get<double>()) /
+                   std::abs(a["no_load_speed_m_s"].get<double>()));
+    }
+    BOOST_TEST(parts[0]["assumption"].get<std::string>().rfind("1a. ", 0) == 0u);
+    BOOST_TEST(parts[2]["test"] == "decomposition row 3 against row 2");
+  }
+
   json study    = d;
   study["rows"] = rows; // the report puts them back together as the study returned them
   const std::string md = usm::compare::decomposition_markdown(study);

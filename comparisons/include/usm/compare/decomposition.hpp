@@ -75,6 +75,14 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
 /// fem::solve_speed_force, each checked for admissibility). A value not computed is null, never 0.
 nlohmann::json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress);
 
+/// Assumption 1 of the audit split by the rows (issue 11 §2), as audit items {assumption, test,
+/// contact_length, stall_force, no_load_speed (relative changes), resonance_frequency (null),
+/// note}: 1a the model change at matched free k-mode (row 1 against 0b), 1b the excitation's
+/// harmonics at matched k-mode (2 against 1), 1c the dispersion mismatch of the modulus factor (3
+/// against 2). A change not larger than the two rows' bars is named in the note. Missing or
+/// failed rows: no item.
+nlohmann::json assumption_1_parts(const nlohmann::json &rows);
+
 /// The report section: the table, and a paragraph generated from the numbers naming the steps
 /// with the largest change of alpha and of the no-load speed.
 std::string decomposition_markdown(const nlohmann::json &decomposition);
