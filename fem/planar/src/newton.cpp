@@ -88,8 +88,6 @@ bool PlanarModel::newton(const std::string &stage)
         std::cerr << fmt::format("  [{}] step at round-off level; accepted at |R|/R_ref = {:.3e}\n", stage, rel);
       return true;
     }
-    if (std::getenv("USM_FD_CHECK")) // debugging aid: directional derivative of R vs J delta
-      check_jacobian(delta);
     // backtracking line search on |R|
     const Vector<double> u_old = solution;
     double               step = 1.0, r_new = 0;
@@ -113,29 +111,40 @@ bool PlanarModel::newton(const std::string &stage)
   return rel < tol;
 }
 
-void PlanarModel::check_jacobian(const Vector<double> &delta)
+std::string PlanarModel::unknown_kind(const types::global_dof_index i) const
 {
-  Vector<double> Jd(n_total), R0(residual), Rp(n_total);
-  jacobian_matrix.vmult(Jd, delta);
-  constraints.set_zero(Jd); // constrained rows carry only a diagonal
+  if (i < n_dofs)
+    return body_of_dof[i] == 0 ? "stator" : body_of_dof[i] == 1 ? "layer" : "rotor";
+  if (!nodes.empty() && i >= i_g0)
+    return "g";
+  return i == i_wr ? "w_r0" : i == i_lx ? "lambda_x" : i == i_M ? "M" : i == i_rx ? "lambda_xr" : "extra";
+}
+
+PlanarModel::JacobianCheck PlanarModel::check_jacobian(Vector<double> direction, const double step)
+{
+  constraints.distribute(direction);
   const Vector<double> u0 = solution;
-  for (double e : {1e-3, 1e-5, 1e-7})
-  {
-    solution = u0;
-    solution.add(e, delta);
-    assemble(false);
-    Rp = residual;
-    Rp -= R0;
-    Rp /= e;
-    Rp -= Jd;
-    types::global_dof_index imax = 0;
-    for (types::global_dof_index i = 0; i < n_total; ++i)
-      if (std::abs(Rp(i)) > std::abs(Rp(imax)))
-        imax = i;
-    std::cerr << fmt::format("    FD check eps {:.0e}: |dR - J d| / |J d| = {:.3e}, worst row {} of {} ({}), {:.3e} vs Jd {:.3e}\n", e,
-                             Rp.l2_norm() / Jd.l2_norm(), imax, n_total, imax < n_dofs ? (body_of_dof[imax] == 0 ? "stator" : body_of_dof[imax] == 1 ? "layer" : "rotor") : "extra", Rp(imax), Jd(imax));
-  }
+  assemble(true);
+  const Vector<double> R0 = residual;
+  Vector<double>       Jd(n_total), D(n_total);
+  jacobian_matrix.vmult(Jd, direction);
+  constraints.set_zero(Jd); // constrained rows carry only a diagonal
+  solution.add(step, direction);
+  assemble(false);
+  D = residual;
+  D -= R0;
+  D.add(-step, Jd);
+  JacobianCheck c;
+  c.step   = step;
+  c.defect = D.l2_norm() / (step * Jd.l2_norm());
+  for (types::global_dof_index i = 0; i < n_total; ++i)
+    if (std::abs(D(i)) > std::abs(D(c.worst_row)))
+      c.worst_row = i;
+  c.worst_defect = D(c.worst_row) / step;
+  c.worst_Jd     = Jd(c.worst_row);
+  c.worst_kind   = unknown_kind(c.worst_row);
   solution = u0;
   assemble(true);
+  return c;
 }
 } // namespace usm::fem::planar

@@ -98,8 +98,6 @@ private:
   void assemble_amplitude_row(); ///< first harmonic A1, B1 and the row of M^
   bool newton(const std::string &stage);
   double residual_measure(); ///< relative residual of the last assembly (per body, see newton)
-  /// Debugging aid (USM_FD_CHECK): the directional derivative of R against J delta on stderr
-  void check_jacobian(const Vector<double> &delta);
   void postprocess();
   double postprocess_stator(); ///< mid-plane mean, harmonic, peak; flexible rotor's harmonic; returns the mean
   void postprocess_contact(double stator_mean);
@@ -245,6 +243,17 @@ private:
   void postprocess_subzones();
 
 public:
+  /// The Jacobian against the residual's difference quotient at the current solution: defect
+  /// |R(U + h d) - R(U) - h J d| / (h |J d|) for a direction d (constraints applied to it) and
+  /// its worst row. The solution is left unchanged and assembled again.
+  struct JacobianCheck
+  {
+    double                  step = 0, defect = 0, worst_defect = 0, worst_Jd = 0;
+    types::global_dof_index worst_row = 0;
+    std::string             worst_kind; ///< stator, layer, rotor, g (node equation), w_r0, lambda_x, M, lambda_xr
+  };
+  JacobianCheck check_jacobian(Vector<double> direction, double step);
+  std::string   unknown_kind(types::global_dof_index i) const;
   /// Dissipation per cycle of the bonded KV layer carrying a prescribed traveling field.
   LayerDissipation layer_dissipation();
   /// Continuation in v_r from the current converged state (speed-force curves).

@@ -1,0 +1,132 @@
+// The planar FE model's Newton Jacobian with stick/slip and F_T fed back to the stator (issue 11,
+// "Speed"): the assembled J against the residual's difference quotient at a stick/slip state near
+// the no-load end of the speed-force curve, and Newton's convergence there.
+#define BOOST_TEST_MODULE fem_planar_jacobian
+#include "planar_model.h"
+#include "../support/parallel_fixture.hpp"
+
+#include <usm/scene.hpp>
+
+#include <boost/test/unit_test.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+using nlohmann::json;
+using usm::fem::planar::PlanarModel;
+using usm::test::ParallelFixture;
+BOOST_TEST_GLOBAL_FIXTURE(ParallelFixture);
+
+namespace
+{
+/// The reference scene (square wave, damped point layer, F_T fed back) on the 32 x 8 mesh of the
+/// error-estimate family (aspect ratio of the scene's 64 x 16)
+usm::Scene reference_scene()
+{
+  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
+  BOOST_REQUIRE(in.good());
+  json j;
+  in >> j;
+  j["models"].erase("reduced");
+  j["models"]["fem"]["cells_per_wavelength"]        = 32;
+  j["models"]["fem"]["stator_cells_through_height"] = 8;
+  j["models"]["fem"]["tangential_coupling"]         = true;
+  j["studies"] = {{"normal_contact", json::object()}};
+  return usm::parse_scene(j.dump(), "test-jacobian-scene.json");
+}
+
+usm::fem::SolveOptions stick_slip()
+{
+  usm::fem::SolveOptions o;
+  o.verbose    = false;
+  o.tangential = true;
+  return o;
+}
+
+/// March from stall to v_r in the speed-force curve's steps (stall to 1.2 x no-load in 29)
+void march(PlanarModel &model, double v_r)
+{
+  const double step = -0.025;
+  for (double v = step; v > v_r - 0.5 * step; v += step)
+    BOOST_REQUIRE_MESSAGE(model.solve_at_speed(std::max(v, v_r)), "no converged state at v_r = " << v);
+}
+
+bool has_state(const usm::fem::NormalContactResult &r, int state)
+{
+  return std::any_of(r.tangential.subzones.begin(), r.tangential.subzones.end(),
+                     [state](const auto &z) { return z.state == state; });
+}
+} // namespace
+
+// J d against (R(U + h d) - R(U)) / h for seeded random relative perturbations of every unknown
+// (they move the zone ends b, c, the entry point and the stick/slip kinks inside the segments):
+// with a consistent Jacobian the defect is O(h) until round-off, so its minimum over h is small.
+// A dropped block (a zone end's motion, F_N's dependence in slip) leaves a defect of O(1) relative
+// to that block's share of J d.
+BOOST_AUTO_TEST_CASE(jacobian_matches_difference_quotient_near_no_load)
+{
+  const usm::Scene scene = reference_scene();
+  PlanarModel      model(scene, stick_slip());
+  BOOST_REQUIRE(model.run().converged);
+  const double stall = model.last_result().tangential.motor_force_n;
+  march(model, -0.6);
+  const auto &r = model.last_result();
+  // near the no-load end: the motor force is a small part of the stall force; stick and slip
+  BOOST_TEST_MESSAGE("F_motor at v_r = -0.6 m/s: " << r.tangential.motor_force_n << " N (stall " << stall << " N)");
+  BOOST_REQUIRE(std::abs(r.tangential.motor_force_n) < 0.25 * stall);
+  BOOST_REQUIRE(has_state(r, 0));
+  BOOST_REQUIRE(has_state(r, 1) || has_state(r, -1));
+
+  const dealii::Vector<double> u = model.checkpoint().solution;
+  std::mt19937                 rng(11);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (int trial = 0; trial < 3; ++trial)
+  {
+    dealii::Vector<double> d(u.size());
+    for (unsigned int i = 0; i < u.size(); ++i)
+      d(i) = u(i) * uniform(rng);
+    double best = 1e300;
+    for (double h : {1e-4, 1e-5, 1e-6, 1e-7})
+    {
+      const auto c = model.check_jacobian(d, h);
+      BOOST_TEST_MESSAGE("direction " << trial << ", h = " << h << ": defect " << c.defect << ", worst row "
+                                      << c.worst_row << " (" << c.worst_kind << ") " << c.worst_defect
+                                      << " against J d " << c.worst_Jd);
+      best = std::min(best, c.defect);
+    }
+    BOOST_TEST(best < 1e-6);
+  }
+}
+
+// Newton from the converged neighbour on the curve: without a restart, in few iterations, and with
+// a superlinear step on the way (the linear convergence of issue 11 kept |R_k+1| / |R_k| near 0.85
+// for a dozen iterations; a consistent Jacobian gains orders of magnitude per step near the root).
+BOOST_AUTO_TEST_CASE(newton_converges_superlinearly_near_no_load)
+{
+  const usm::Scene scene = reference_scene();
+  PlanarModel      model(scene, stick_slip());
+  BOOST_REQUIRE(model.run().converged);
+  march(model, -0.575);
+  for (double v : {-0.6, -0.625})
+  {
+    BOOST_REQUIRE(model.solve_at_speed(v));
+    const auto &h = model.last_result().residual_history;
+    std::ostringstream text;
+    for (double x : h)
+      text << " " << x;
+    BOOST_TEST_MESSAGE("v_r = " << v << ": " << model.last_result().iterations << " iterations, |R|/R_ref:" << text.str());
+    BOOST_TEST(model.last_result().iterations <= 8); // one Newton run, no restart from the decoupled problem
+    BOOST_REQUIRE(h.size() >= 3);
+    // ratios of successive residuals above the round-off floor: they fall, the last below 1e-2
+    std::vector<double> q;
+    for (std::size_t k = 0; k + 1 < h.size() && h[k + 1] > 1e-9; ++k)
+      q.push_back(h[k + 1] / h[k]);
+    BOOST_REQUIRE(q.size() >= 2);
+    BOOST_TEST(q.back() < q[q.size() - 2]);
+    BOOST_TEST(q.back() < 1e-2);
+  }
+}
