@@ -159,10 +159,18 @@ void PlanarModel::assemble_node_equations(const bool with_jacobian)
         A(ig, ig) = w_g;
         if (!entry)
           A(ig, iu) = -w_g * E;
+        // at the entry point C the upstream end moves with U (dt_e/dU = -(dc/dU) / c'(t_e)): F0 is
+        // F_N there (eq. 41) and the path length Delta enters E and beta
+        const double slope_e = entry ? dpoly(ps.cc, t_e) : 0.0;
+        const double dF0_dt  = entry && F0 > 0 ? dpoly(ps.ff, t_e) : 0.0;
+        const double dbeta   = ell > 0 ? (E - beta) / Delta : 0.0, dE = ell > 0 ? -E / ell : 0.0;
+        const double dr_dDelta = -(-(f1 - f0) * dbeta + (g_up - f0) * dE);
         for (unsigned int k = 0; k < n; ++k)
         {
-          const double df1 = s * mu * dFN[k] / k_t, df0 = F0 > 0 ? s * mu * force_row(ps, k, phi, dphi) / k_t : 0.0;
-          A(ig, k) = -w_g * (df1 * (1 - beta) + df0 * (beta - E));
+          const double dt_e = entry && slope_e != 0 ? -phi[k] / slope_e : 0.0;
+          const double df1  = s * mu * dFN[k] / k_t;
+          const double df0  = F0 > 0 ? s * mu * (force_row(ps, k, phi, dphi) + dF0_dt * dt_e) / k_t : 0.0;
+          A(ig, k) = -w_g * (df1 * (1 - beta) + df0 * (beta - E)) + w_g * dr_dDelta * ps.dx * dt_e;
         }
         st.F_T = s * mu * F_N;
       }
@@ -272,8 +280,9 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
     const UpstreamEnd ue  = upstream_end(ps, node);
     const double      g_e = ue.entry ? 0.0 : solution(i_g0 + up);
     auto trial = [&](double t) { return stick_trial(ps, ue, g_e, t, qv, dqv); }; // leaves the rows at t in qv, dqv
-    const std::vector<double> cuts = tangential_cuts(j, ps, ue, g_e);
-    std::vector<double> dFT(n + 2);
+    const std::vector<double> cuts    = tangential_cuts(j, ps, ue, g_e);
+    const std::vector<double> c_roots = roots_in_unit_interval(ps.cc); // the same values as in the cuts
+    std::vector<double> dFT(n + 2), phi, dphi;
     for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
     {
       const double ta = cuts[s], tb = cuts[s + 1], tm = 0.5 * (ta + tb);
@@ -332,6 +341,35 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
             }
         }
       }
+      // Leibniz terms: an end of the sub-segment at a root of the compression (the zone end, the
+      // entry C) moves with U, dt/dU = -(dc/dU) / c'(t); F_T does not vanish there when the layer
+      // is damped (F_N = d_z dc/dt > 0 at C, eq. 41; stick: T = d_x v_rel, eq. 49). At the roots
+      // of F_N and at the kinks of the projection F_T is continuous: no term.
+      if (with_jacobian && coupling_scale > 0)
+        for (int side = 0; side < 2; ++side)
+        {
+          const double t_end = side == 0 ? ta : tb;
+          if (std::find(c_roots.begin(), c_roots.end(), t_end) == c_roots.end())
+            continue;
+          const double slope = dpoly(ps.cc, t_end);
+          if (slope == 0)
+            continue;
+          const double F_end = stick ? trial(t_end) : sign * mu * std::max(0.0, poly(ps.ff, t_end));
+          if (F_end == 0)
+            continue;
+          compression_rows(ps, t_end, phi, dphi);
+          basis_at(trx_top, t_end, ux_s, dux_s);
+          if (upper_mesh())
+            basis_at(trx_bottom, t_end, ux_l, dux_l);
+          const double c = coupling_scale * (side == 1 ? 1.0 : -1.0) * ps.dx * F_end; // d/dt_b int^{t_b} = +f
+          for (unsigned int i = 0; i < nd; ++i)
+            for (unsigned int k = 0; k < n; ++k)
+            {
+              A(i, k) += c * ux_s[i] * (-phi[k] / slope);
+              if (upper_mesh())
+                A(nd + i, k) -= c * ux_l[i] * (-phi[k] / slope);
+            }
+        }
     }
     if (coupling_scale == 0)
       continue;
