@@ -14,7 +14,7 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(reduced)
-foreach(part fem_modal fem_planar comparisons)
+foreach(part fem_modal fem_planar fem_annular comparisons)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -376,6 +376,7 @@ StudySettings read_studies(Reader &r)
   s.stability        = r.section(st + "stability");
   s.error_estimates  = r.section(st + "error_estimates");
   s.decomposition    = r.section(st + "decomposition");
+  s.annular          = r.section(st + "annular");
   if (r.section(st + "fem_convergence"))
     s.fem_convergence = StudySettings::FemConvergence{
       r.integer(st + "fem_convergence.coarsest_cells_per_wavelength", 4, 1 << 12, 16),
@@ -506,6 +507,14 @@ Scene build(Reader &r, const std::string &file)
     if (r.has(p + "resonance_cells_per_wavelength"))
       q.resonance_cells_per_wavelength = r.integer(p + "resonance_cells_per_wavelength", 4, 1 << 16);
     q.modulus_calibration = r.choice(p + "modulus_calibration", {"none", "free_frequency"}, "none");
+    if (r.section(p + "annular"))
+    {
+      FemAnnularSettings a;
+      a.harmonics        = r.integer(p + "annular.harmonics", 1, 256, a.harmonics);
+      a.mesh_refinements = r.integer(p + "annular.mesh_refinements", 0, 4, a.mesh_refinements);
+      a.tooth_height_m   = r.number(p + "annular.tooth_height_m", 0, 1, a.tooth_height_m);
+      q.annular = a;
+    }
     sc.fem = q;
   }
   if (!sc.reduced && !sc.fem)
@@ -546,6 +555,7 @@ std::vector<std::string> StudySettings::names() const
   if (error_estimates) n.push_back("error_estimates");
   if (decomposition) n.push_back("decomposition");
   if (fem_convergence) n.push_back("fem_convergence");
+  if (annular) n.push_back("annular");
   return n;
 }
 
@@ -631,6 +641,7 @@ void restrict_to_study(Scene &scene, const std::string &study)
   if (study == "stability") only.stability = true;
   if (study == "error_estimates") only.error_estimates = true;
   if (study == "decomposition") only.decomposition = true;
+  if (study == "annular") only.annular = true;
   if (study == "fem_convergence") only.fem_convergence = s.fem_convergence;
   scene.studies = only;
 }

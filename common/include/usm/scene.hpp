@@ -97,6 +97,14 @@ struct ReducedModelSettings
   int    max_iterations;
 };
 
+/// models.fem.annular.*: the annular contact model (issue 14)
+struct FemAnnularSettings
+{
+  int    harmonics        = 8;   ///< M: harmonics 0..M of the contact force in the wave frame
+  int    mesh_refinements = 0;   ///< global refinements of the modal model's (r, z) annulus mesh
+  double tooth_height_m   = 0.0; ///< slotted tooth ring over the strip (0: solid section)
+};
+
 struct FemModelSettings
 {
   int         degree;
@@ -120,6 +128,7 @@ struct FemModelSettings
   /// "none" | "free_frequency": the FE stator's modulus factor chosen so that the periodic cell's
   /// free operational frequency equals the Bernoulli-Euler beam's (issue 11)
   std::string modulus_calibration = "none";
+  std::optional<FemAnnularSettings> annular; ///< models.fem.annular (defaults when absent)
 };
 
 /// Parameters of the studies; a study is run only if the scene names it.
@@ -194,6 +203,7 @@ struct StudySettings
   bool                              assumption_audit = false; ///< harness: formulation §7
   bool                              stability = false;        ///< harness: stiff and extreme cases
   bool                              decomposition = false;    ///< harness: reduced vs FE, one change at a time (issue 11)
+  bool                              annular = false;          ///< usm-fem: annular contact model (issue 14)
   std::optional<FemConvergence>     fem_convergence;          ///< harness
   /// harness: every compared value with its discretisation-error estimate (FE: the scene's mesh
   /// and two coarsenings by 2 in every direction; reduced: N, 2N, 4N harmonics)

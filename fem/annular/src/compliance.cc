@@ -1,0 +1,287 @@
+// Harmonic strip compliances of the annular model (issue 14): for every harmonic m = 0..M the
+// modal model's operator K(m n_w) - (m Omega)^2 M (AnnulusHarmonicOperator, the wave frame turns
+// the time derivative into -(Omega / n_w) d/dtheta~, so harmonic m n_w oscillates at m Omega) is
+// factorised once (UMFPACK) and back-substituted for a unit u_z load on each surface node of the
+// contact strip and for the piezo eigenstrain (m = 1). Harmonics are distributed round-robin over
+// the MPI ranks; each rank factorises its own and the dense results are broadcast.
+// The stator is undamped (Table 1: eta_s = 0), so every operator is real and symmetric; the
+// quarter-period shifted pattern has the same compliance.
+#include "annular_internal.h"
+
+#include <usm/fem/annulus_operator.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace usm::fem
+{
+using namespace dealii;
+
+namespace
+{
+struct StationDofs
+{
+  double r;
+  std::array<types::global_dof_index, 3> dof; // U_r, U_theta, U_z
+};
+
+/// Inverse iteration with the factorised K - sigma M: the eigenvalue nearest sigma, its residual.
+/// Constrained entries are kept zero, so the clamp's spurious eigenvalues never enter.
+std::pair<double, double> nearest_eigenvalue(const SparseDirectUMFPACK &lu, const SparseMatrix<double> &K,
+                                             const SparseMatrix<double> &M, const AffineConstraints<double> &c)
+{
+  Vector<double> x(K.m()), y(K.m()), Kx(K.m()), Mx(K.m());
+  for (unsigned int i = 0; i < x.size(); ++i) // deterministic start with every component present
+    x[i] = c.is_constrained(i) ? 0.0 : 1.0 + 0.37 * std::sin(1.7 * i);
+  double lambda = 0, previous = std::numeric_limits<double>::max();
+  for (int it = 0; it < 2000; ++it)
+  {
+    M.vmult(y, x);
+    lu.solve(y);
+    for (unsigned int i = 0; i < y.size(); ++i)
+      if (c.is_constrained(i))
+        y[i] = 0;
+    K.vmult(Kx, y);
+    M.vmult(Mx, y);
+    lambda = (y * Kx) / (y * Mx);
+    x      = y;
+    x /= x.l2_norm();
+    if (std::abs(lambda - previous) <= 1e-14 * std::abs(lambda))
+      break;
+    previous = lambda;
+  }
+  K.vmult(Kx, x);
+  M.vmult(Mx, x);
+  Kx.add(-lambda, Mx);
+  for (unsigned int i = 0; i < x.size(); ++i)
+    if (c.is_constrained(i))
+      Kx[i] = 0;
+  M.vmult(Mx, x);
+  K.vmult(y, x);
+  return {lambda, Kx.l2_norm() / y.l2_norm()};
+}
+
+double hz(const double omega2) { return std::sqrt(std::max(omega2, 0.0)) / (2 * M_PI); }
+} // namespace
+
+void build_compliance(AnnularModel::Impl &impl)
+{
+  Timer total;
+  const AnnularProblem &pb = impl.problem;
+  const AnnulusHarmonicOperator op(pb.stator);
+  const auto &dh = op.dof_handler();
+  const auto &fe = op.fe();
+  const AffineConstraints<double> &constraints = op.constraints();
+  impl.n_dofs = dh.n_dofs();
+
+  // Strip stations: the support points on the top face over [r_a - s, r_a] (the tooth tops).
+  std::vector<Point<2>> support(dh.n_dofs());
+  DoFTools::map_dofs_to_support_points(op.mapping(), dh, support);
+  const double r0 = pb.stator.outer_radius_m - pb.stator.contact_width_m * (1 + 1e-9);
+  std::map<double, std::array<types::global_dof_index, 3>> by_radius;
+  std::vector<types::global_dof_index> face_dofs(fe.n_dofs_per_face());
+  for (const auto &cell : dh.active_cell_iterators())
+    for (const unsigned int f : cell->face_indices())
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == AnnulusHarmonicOperator::top_id)
+      {
+        cell->face(f)->get_dof_indices(face_dofs);
+        for (unsigned int i = 0; i < face_dofs.size(); ++i)
+          if (support[face_dofs[i]][0] >= r0)
+            by_radius[support[face_dofs[i]][0]][fe.face_system_to_component_index(i).first] = face_dofs[i];
+      }
+  std::vector<StationDofs> stations;
+  std::map<types::global_dof_index, unsigned int> station_of_z;
+  for (const auto &[r, d] : by_radius)
+  {
+    station_of_z[d[2]] = stations.size();
+    stations.push_back({r, d});
+  }
+  const unsigned int S = stations.size();
+  AssertThrow(S >= 2, ExcMessage("annular model: fewer than two surface nodes on the contact strip"));
+  impl.radii.resize(S);
+  for (unsigned int j = 0; j < S; ++j)
+    impl.radii[j] = stations[j].r;
+  impl.target = std::min_element(impl.radii.begin(), impl.radii.end(), [&](double a, double b) {
+                  return std::abs(a - pb.target_radius_m) < std::abs(b - pb.target_radius_m);
+                }) - impl.radii.begin();
+
+  // Top face's r-weighted mass matrix of u_z over the strip: consistent nodal loads of a traction
+  // interpolated by its station values; W_j = its row sums = int N_j r dr.
+  impl.face_mass = Eigen::MatrixXd::Zero(S, S);
+  {
+    const QGauss<1> fq(pb.stator.degree + 2);
+    FEFaceValues<2> fv(op.mapping(), fe, fq, update_values | update_quadrature_points | update_JxW_values);
+    for (const auto &cell : dh.active_cell_iterators())
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == AnnulusHarmonicOperator::top_id &&
+            cell->face(f)->center()[0] > r0)
+        {
+          fv.reinit(cell, f);
+          std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+          cell->get_dof_indices(dofs);
+          for (unsigned int q = 0; q < fq.size(); ++q)
+            for (unsigned int i = 0; i < dofs.size(); ++i)
+              for (unsigned int l = 0; l < dofs.size(); ++l)
+                if (fe.system_to_component_index(i).first == 2 && fe.system_to_component_index(l).first == 2 &&
+                    station_of_z.count(dofs[i]) && station_of_z.count(dofs[l]))
+                  impl.face_mass(station_of_z[dofs[i]], station_of_z[dofs[l]]) +=
+                    fv.shape_value(i, q) * fv.shape_value(l, q) * fv.quadrature_point(q)[0] * fv.JxW(q);
+        }
+  }
+  impl.weights.resize(S);
+  for (unsigned int j = 0; j < S; ++j)
+    impl.weights[j] = impl.face_mass.row(j).sum();
+
+  DynamicSparsityPattern dsp(dh.n_dofs());
+  DoFTools::make_sparsity_pattern(dh, dsp, constraints, false);
+  SparsityPattern sparsity;
+  sparsity.copy_from(dsp);
+
+  const unsigned int M = pb.harmonics;
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  const unsigned int rank    = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  impl.info.assign(M + 1, {});
+  impl.compliance.assign(M + 1, {});
+  // dense payload per harmonic: zz, rz, tz (S*S each), ez, er, et (S each), info (5 numbers)
+  const std::size_t payload = 3 * S * S + 3 * S + 5;
+  std::vector<std::vector<double>> data(M + 1, std::vector<double>(payload, 0.0));
+  for (unsigned int m = 0; m <= M; ++m)
+  {
+    if (m % n_ranks != rank)
+      continue;
+    Timer timer;
+    const double n = double(m) * pb.n_waves, sigma = std::pow(m * pb.omega, 2);
+    SparseMatrix<double> K(sparsity), Mm(sparsity), A(sparsity);
+    Vector<double> f_exc(dh.n_dofs());
+    op.for_each_cell_matrix(n, [&](const FullMatrix<double> &cK, const FullMatrix<double> &cM,
+                                   const std::vector<types::global_dof_index> &dofs) {
+      constraints.distribute_local_to_global(cK, dofs, K);
+      constraints.distribute_local_to_global(cM, dofs, Mm);
+    });
+    A.copy_from(K);
+    A.add(-sigma, Mm);
+    for (unsigned int i = 0; i < dh.n_dofs(); ++i) // the clamp's rows: keep K's diagonal, not K - sigma M
+      if (constraints.is_constrained(i))
+        A.set(i, i, K.diag_element(i));
+    SparseDirectUMFPACK lu;
+    lu.factorize(A);
+
+    std::vector<double> &out = data[m];
+    Vector<double> x(dh.n_dofs());
+    for (unsigned int k = 0; k < S; ++k)
+    {
+      x = 0;
+      x[stations[k].dof[2]] = 1.0;
+      lu.solve(x);
+      for (unsigned int j = 0; j < S; ++j)
+        for (unsigned int c = 0; c < 3; ++c) // column k of the nodal-force compliance, component c
+          out[c * S * S + j * S + k] = x[stations[j].dof[c == 0 ? 2 : (c == 1 ? 0 : 1)]];
+    }
+    if (m == 1)
+    {
+      // Piezo ring: unit in-plane eigenstrain eps_rr = eps_tt = cos(n_w theta~) in z < h_p; the
+      // equivalent load int B^T D eps* r dr dz (base pattern).
+      const QGauss<2> quadrature(pb.stator.degree + 1);
+      FEValues<2> fv(op.mapping(), fe, quadrature,
+                     update_values | update_gradients | update_quadrature_points | update_JxW_values);
+      std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+      for (const auto &cell : dh.active_cell_iterators())
+      {
+        fv.reinit(cell);
+        cell->get_dof_indices(dofs);
+        const FullMatrix<double> &D = op.elasticity(cell->material_id() == AnnulusHarmonicOperator::tooth_material_id);
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+        {
+          if (fv.quadrature_point(q)[1] >= pb.excitation_layer_height_m)
+            continue;
+          const double r = fv.quadrature_point(q)[0], w = r * fv.JxW(q);
+          for (unsigned int i = 0; i < dofs.size(); ++i)
+          {
+            const auto B = AnnulusHarmonicOperator::strain_row(fe.system_to_component_index(i).first,
+                                                               fv.shape_value(i, q), fv.shape_grad(i, q), r, n);
+            double e = 0;
+            for (unsigned int a = 0; a < 6; ++a)
+              e += B[a] * (D(a, 0) + D(a, 1));
+            f_exc[dofs[i]] += e * w;
+          }
+        }
+      }
+      constraints.set_zero(f_exc);
+      lu.solve(f_exc);
+      for (unsigned int j = 0; j < S; ++j)
+      {
+        out[3 * S * S + j]         = f_exc[stations[j].dof[2]];
+        out[3 * S * S + S + j]     = f_exc[stations[j].dof[0]];
+        out[3 * S * S + 2 * S + j] = f_exc[stations[j].dof[1]];
+      }
+    }
+    const auto [lambda, residual] = nearest_eigenvalue(lu, K, Mm, constraints);
+    double lowest = std::numeric_limits<double>::quiet_NaN();
+    if (m == 1)
+    {
+      // the lowest free mode of order n_w (the operational one of the modal model): shift 0
+      SparseMatrix<double> K0(sparsity);
+      K0.copy_from(K);
+      SparseDirectUMFPACK lu0;
+      lu0.factorize(K0);
+      lowest = hz(nearest_eigenvalue(lu0, K, Mm, constraints).first);
+    }
+    else if (m == 0)
+      lowest = hz(lambda);
+    out[payload - 5] = hz(lambda);
+    out[payload - 4] = lowest;
+    out[payload - 3] = residual;
+    out[payload - 2] = timer.wall_time();
+    out[payload - 1] = rank;
+  }
+  for (unsigned int m = 0; m <= M; ++m)
+  {
+    if (n_ranks > 1)
+    {
+      const int ierr = MPI_Bcast(data[m].data(), int(payload), MPI_DOUBLE, int(m % n_ranks), MPI_COMM_WORLD);
+      AssertThrowMPI(ierr);
+    }
+    const std::vector<double> &in = data[m];
+    HarmonicCompliance &c = impl.compliance[m];
+    // nodal-force compliance times the face mass: per unit nodal traction value
+    auto block = [&](unsigned int b) {
+      Eigen::MatrixXd g(S, S);
+      for (unsigned int j = 0; j < S; ++j)
+        for (unsigned int k = 0; k < S; ++k)
+          g(j, k) = in[b * S * S + j * S + k];
+      return Eigen::MatrixXd(g * impl.face_mass);
+    };
+    c.zz = block(0), c.rz = block(1), c.tz = block(2);
+    if (m == 1)
+    {
+      c.ez = Eigen::Map<const Eigen::VectorXd>(in.data() + 3 * S * S, S);
+      c.er = Eigen::Map<const Eigen::VectorXd>(in.data() + 3 * S * S + S, S);
+      c.et = Eigen::Map<const Eigen::VectorXd>(in.data() + 3 * S * S + 2 * S, S);
+    }
+    AnnularHarmonic &h = impl.info[m];
+    h.m = m;
+    h.order = m * pb.n_waves;
+    h.frequency_hz = m * pb.omega / (2 * M_PI);
+    h.nearest_free_hz = in[payload - 5];
+    h.lowest_free_hz  = in[payload - 4];
+    h.eigen_residual  = in[payload - 3];
+    h.setup_time_s    = in[payload - 2];
+    h.rank            = int(in[payload - 1]);
+  }
+  impl.setup_time_s = total.wall_time();
+}
+} // namespace usm::fem

@@ -1,0 +1,142 @@
+// Annular contact model (issue 14): the harmonic operators against the axisymmetric modal model,
+// the axial force balance, the Coulomb bound, the all-slip torque and the power balance, on a
+// coarse mesh of the reference scene (16 cells per wavelength, 4 through the height).
+#define BOOST_TEST_MODULE annular
+#include "../support/parallel_fixture.hpp"
+
+#include <usm/fem/annular.hpp>
+
+#include <boost/test/unit_test.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+using usm::test::ParallelFixture;
+BOOST_TEST_GLOBAL_FIXTURE(ParallelFixture);
+
+namespace
+{
+usm::Scene coarse_scene()
+{
+  return usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json",
+                         {{"models.fem.cells_per_wavelength", "16"}, {"models.fem.stator_cells_through_height", "4"}});
+}
+
+const usm::fem::AnnularModel &model()
+{
+  static usm::fem::AnnularProblem p = [] {
+    usm::fem::AnnularProblem q = usm::fem::annular_problem(coarse_scene());
+    q.harmonics = 4;
+    return q;
+  }();
+  static const usm::fem::AnnularModel m(p);
+  return m;
+}
+} // namespace
+
+BOOST_AUTO_TEST_CASE(harmonic_free_frequencies_equal_the_modal_model)
+{
+  // Each harmonic m of the contact model is the modal model's operator at order m n_w: the free
+  // frequency nearest m Omega found by inverse iteration on the contact model's own factorisation
+  // must be one of SLEPc's eigenvalues of solve_axisymmetric at that order on the same mesh.
+  const auto &mdl = model();
+  for (const auto &h : mdl.harmonics())
+  {
+    usm::fem::AxisymmetricProblem q = mdl.problem().stator;
+    q.harmonic = h.order;
+    q.solver.n_eigenpairs  = 4;
+    q.solver.target_omega2 = std::pow(2 * M_PI * h.frequency_hz, 2);
+    const usm::fem::AxisymmetricResult r = usm::fem::solve_axisymmetric(q);
+    double nearest = std::numeric_limits<double>::max();
+    for (const auto &mode : r.modes)
+      if (std::abs(mode.frequency_hz - h.frequency_hz) < std::abs(nearest - h.frequency_hz))
+        nearest = mode.frequency_hz;
+    BOOST_TEST_MESSAGE("m = " << h.m << " order " << h.order << ": " << h.nearest_free_hz << " Hz vs modal " << nearest);
+    BOOST_TEST(std::abs(h.nearest_free_hz / nearest - 1) < 1e-8);
+    // the vector converges as the square root of the eigenvalue
+    BOOST_TEST(h.eigen_residual < 1e-5);
+  }
+  // the lowest mode of order n_w: the modal model's operational (bending) frequency
+  usm::fem::AxisymmetricProblem q = mdl.problem().stator;
+  q.harmonic = mdl.problem().n_waves;
+  const usm::fem::AxisymmetricResult r = usm::fem::solve_axisymmetric(q);
+  BOOST_TEST(std::abs(mdl.harmonics()[1].lowest_free_hz / r.frequency_hz() - 1) < 1e-8);
+  BOOST_TEST(std::abs(mdl.harmonics()[1].lowest_free_hz / r.modes[0].frequency_hz - 1) < 1e-8);
+}
+
+BOOST_AUTO_TEST_CASE(axial_force_balance_and_amplitude_to_solver_tolerance)
+{
+  const auto &mdl = model();
+  for (const unsigned int M : {2u, 4u})
+  {
+    const usm::fem::AnnularNormalState s = mdl.solve_normal(M);
+    BOOST_TEST(s.converged);
+    BOOST_TEST(s.force_balance_relative < 1e-9);
+    BOOST_TEST(s.amplitude_error_relative < 1e-9);
+    // the axial force recomputed here from F_N(phi) by a fine trapezoidal rule (independent of the
+    // projections): n_w int int F_N r dr dtheta~ = sum_j W_j int F_N dphi
+    double Fz = 0;
+    const int N = 20000;
+    for (unsigned int j = 0; j < mdl.station_radii().size(); ++j)
+      for (int i = 0; i < N; ++i)
+        Fz += mdl.station_weights()[j] * std::max(0.0, mdl.normal_force(s, j, -M_PI + 2 * M_PI * i / N)) * 2 * M_PI / N;
+    BOOST_TEST(std::abs(Fz / mdl.problem().axial_force_n - 1) < 1e-6);
+    // partial contact at every station: one zone each, not the whole period
+    for (const auto &seg : s.segments)
+    {
+      BOOST_TEST(seg.size() == 1u);
+      BOOST_TEST(seg[0][1] - seg[0][0] < 2 * M_PI);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(coulomb_bound_everywhere_and_all_slip_torque)
+{
+  const auto &mdl = model();
+  const usm::fem::AnnularNormalState s = mdl.solve_normal(4);
+  const double wave = mdl.problem().omega / mdl.problem().n_waves;
+  for (const double w : {-0.2 * wave, -40.0, -10.0, -2.0, 0.0, 2.0, 0.2 * wave})
+  {
+    const usm::fem::AnnularTangentialState t = mdl.solve_tangential(s, w);
+    BOOST_TEST(t.coulomb_violation < 1e-12);
+    BOOST_TEST(std::abs(t.torque_n_m) <= t.coulomb_torque_n_m * (1 + 1e-12));
+  }
+  // rotor driven at +-20 % of the wave's angular speed (v_r ~ 130 m/s against a surface speed
+  // below 1 m/s): everything slips, against the rotor's motion, so
+  // T = -+mu n_w int int F_N r^2 dr dtheta~ up to the surface speed's share of the slip direction
+  for (const double sign : {-1.0, 1.0})
+  {
+    const usm::fem::AnnularTangentialState t = mdl.solve_tangential(s, sign * 0.2 * wave);
+    BOOST_TEST(t.slip_fraction == 1.0);
+    BOOST_TEST(std::abs(-sign * t.torque_n_m / t.coulomb_torque_n_m - 1) < 1e-3);
+  }
+  const usm::fem::AnnularTangentialState t = mdl.solve_tangential(s, 0.0);
+  // the Coulomb torque is mu times the F_N moment from the normal solution's mean force
+  double moment = 0;
+  for (unsigned int j = 0; j < mdl.station_radii().size(); ++j)
+    moment += mdl.station_weights()[j] * mdl.station_radii()[j] * 2 * M_PI * s.force[j][0];
+  BOOST_TEST(std::abs(t.coulomb_torque_n_m / (mdl.problem().friction_coefficient * moment) - 1) < 1e-9);
+}
+
+BOOST_AUTO_TEST_CASE(power_balance_closes_and_improves_with_the_march)
+{
+  // input = dissipation + convected + output; what is left is backward Euler's own loss, O(dphi)
+  usm::fem::AnnularProblem p = model().problem();
+  const usm::fem::AnnularNormalState s = model().solve_normal(4);
+  const usm::fem::AnnularTangentialState stall = model().solve_tangential(s, 0.0);
+  // the surface drives the rotor against the wave: negative torque and speed (v_d < 0, eq. 8)
+  BOOST_TEST(stall.torque_n_m < 0);
+  BOOST_TEST(stall.slip_fraction > 0);
+  const double w = -5.0;
+  const usm::fem::AnnularTangentialState t = model().solve_tangential(s, w);
+  BOOST_TEST_MESSAGE("power: input " << t.input_w << " W, output " << t.output_w << ", slip " << t.slip_dissipation_w
+                     << ", normal " << t.normal_dissipation_w << ", tangential " << t.tangential_dissipation_w
+                     << ", convected " << t.convected_w << ", imbalance " << t.balance_relative);
+  BOOST_TEST(t.output_w > 0);
+  BOOST_TEST(t.balance_relative < 1e-2);
+  p.theta_steps *= 4;
+  const usm::fem::AnnularModel fine(p);
+  const usm::fem::AnnularTangentialState tf = fine.solve_tangential(fine.solve_normal(4), w);
+  BOOST_TEST(tf.balance_relative < t.balance_relative / 2);
+}
