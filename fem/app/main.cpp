@@ -15,6 +15,9 @@
 #ifdef USM_HAVE_FEM_MODAL
 #include <usm/fem/modal.hpp>
 #endif
+#ifdef USM_HAVE_FEM_ANNULAR
+#include <usm/fem/annular.hpp>
+#endif
 
 #include <deal.II/base/mpi.h>
 
@@ -44,7 +47,11 @@ int main(int argc, char **argv)
       usm::Scene scene = usm::load_scene(cl, cl.scene_files[0]);
       if (!scene.fem)
         throw usm::SceneError(scene.source_file + ": key 'models.fem': the scene has no models.fem section");
-      usm::require_study_run_by(cl, scene, "usm-fem", usm::fem::studies_run());
+      std::vector<std::string> runs = usm::fem::studies_run();
+#ifdef USM_HAVE_FEM_ANNULAR
+      runs.push_back("annular");
+#endif
+      usm::require_study_run_by(cl, scene, "usm-fem", runs);
       const std::string out = usm::output_directory(cl, scene);
       usm::remove_stale_results(out, {"summary.json"});
       if (!cl.quiet)
@@ -73,6 +80,11 @@ int main(int argc, char **argv)
       nlohmann::json summary = usm::fem::run_planar_studies(scene, out, !cl.quiet);
       if (!calibration.is_null())
         summary["modulus_calibration"] = calibration;
+#ifdef USM_HAVE_FEM_ANNULAR
+      // every rank: the harmonics are distributed over the ranks (issue 14); rank 0 writes
+      if (scene.studies.annular)
+        summary["annular"] = usm::fem::run_annular_study(original, out, !cl.quiet);
+#endif
       if (rank == 0)
       {
 #ifdef USM_HAVE_FEM_MODAL

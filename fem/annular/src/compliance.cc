@@ -26,6 +26,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <tuple>
 
 namespace usm::fem
 {
@@ -39,40 +40,68 @@ struct StationDofs
   std::array<types::global_dof_index, 3> dof; // U_r, U_theta, U_z
 };
 
-/// Inverse iteration with the factorised K - sigma M: the eigenvalue nearest sigma, its residual.
-/// Constrained entries are kept zero, so the clamp's spurious eigenvalues never enter.
+/// Block inverse iteration (4 vectors, Rayleigh-Ritz) with the factorised K - sigma M: the
+/// eigenvalue nearest sigma and its residual |K x - l M x| / |K x|. The block makes the rate
+/// |l_1 - sigma| / |l_5 - sigma| instead of |l_1 - sigma| / |l_2 - sigma| (the spectrum is dense at
+/// high orders). Constrained entries are kept zero, so the clamp's spurious eigenvalues never enter.
 std::pair<double, double> nearest_eigenvalue(const SparseDirectUMFPACK &lu, const SparseMatrix<double> &K,
-                                             const SparseMatrix<double> &M, const AffineConstraints<double> &c)
+                                             const SparseMatrix<double> &M, const AffineConstraints<double> &c,
+                                             const double sigma)
 {
-  Vector<double> x(K.m()), y(K.m()), Kx(K.m()), Mx(K.m());
-  for (unsigned int i = 0; i < x.size(); ++i) // deterministic start with every component present
-    x[i] = c.is_constrained(i) ? 0.0 : 1.0 + 0.37 * std::sin(1.7 * i);
+  constexpr unsigned int b = 4;
+  const unsigned int n = K.m();
+  std::vector<Vector<double>> X(b, Vector<double>(n)), Y(b, Vector<double>(n)), KY(b, Vector<double>(n)),
+    MY(b, Vector<double>(n));
+  for (unsigned int k = 0; k < b; ++k) // deterministic start vectors with every component present
+    for (unsigned int i = 0; i < n; ++i)
+      X[k][i] = c.is_constrained(i) ? 0.0 : 1.0 + 0.37 * std::sin((1.7 + k) * i + k);
   double lambda = 0, previous = std::numeric_limits<double>::max();
-  for (int it = 0; it < 2000; ++it)
+  Eigen::VectorXd ritz;
+  Eigen::MatrixXd C;
+  for (int it = 0; it < 300; ++it)
   {
-    M.vmult(y, x);
-    lu.solve(y);
-    for (unsigned int i = 0; i < y.size(); ++i)
-      if (c.is_constrained(i))
-        y[i] = 0;
-    K.vmult(Kx, y);
-    M.vmult(Mx, y);
-    lambda = (y * Kx) / (y * Mx);
-    x      = y;
-    x /= x.l2_norm();
-    if (std::abs(lambda - previous) <= 1e-14 * std::abs(lambda))
+    for (unsigned int k = 0; k < b; ++k)
+    {
+      M.vmult(Y[k], X[k]);
+      lu.solve(Y[k]);
+      for (unsigned int i = 0; i < n; ++i)
+        if (c.is_constrained(i))
+          Y[k][i] = 0;
+      K.vmult(KY[k], Y[k]);
+      M.vmult(MY[k], Y[k]);
+    }
+    Eigen::MatrixXd Kr(b, b), Mr(b, b);
+    for (unsigned int k = 0; k < b; ++k)
+      for (unsigned int l = 0; l < b; ++l)
+        Kr(k, l) = Y[k] * KY[l], Mr(k, l) = Y[k] * MY[l];
+    Kr = 0.5 * (Kr + Kr.transpose()), Mr = 0.5 * (Mr + Mr.transpose());
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(Kr, Mr);
+    ritz = ges.eigenvalues(), C = ges.eigenvectors();
+    unsigned int best = 0;
+    for (unsigned int k = 1; k < b; ++k)
+      if (std::abs(ritz(k) - sigma) < std::abs(ritz(best) - sigma))
+        best = k;
+    lambda = ritz(best);
+    for (unsigned int k = 0; k < b; ++k) // Ritz vectors, M-orthonormal; the nearest one first
+    {
+      const unsigned int col = k == 0 ? best : (k == best ? 0 : k);
+      X[k] = 0;
+      for (unsigned int l = 0; l < b; ++l)
+        X[k].add(C(l, col), Y[l]);
+    }
+    if (std::abs(lambda - previous) <= 1e-13 * std::abs(lambda))
       break;
     previous = lambda;
   }
-  K.vmult(Kx, x);
-  M.vmult(Mx, x);
+  Vector<double> Kx(n), Mx(n);
+  K.vmult(Kx, X[0]);
+  const double norm = Kx.l2_norm();
+  M.vmult(Mx, X[0]);
   Kx.add(-lambda, Mx);
-  for (unsigned int i = 0; i < x.size(); ++i)
+  for (unsigned int i = 0; i < n; ++i)
     if (c.is_constrained(i))
       Kx[i] = 0;
-  M.vmult(Mx, x);
-  K.vmult(y, x);
-  return {lambda, Kx.l2_norm() / y.l2_norm()};
+  return {lambda, Kx.l2_norm() / norm};
 }
 
 double hz(const double omega2) { return std::sqrt(std::max(omega2, 0.0)) / (2 * M_PI); }
@@ -229,7 +258,9 @@ void build_compliance(AnnularModel::Impl &impl)
         out[3 * S * S + 2 * S + j] = f_exc[stations[j].dof[1]];
       }
     }
-    const auto [lambda, residual] = nearest_eigenvalue(lu, K, Mm, constraints);
+    double lambda = std::numeric_limits<double>::quiet_NaN(), residual = lambda;
+    if (pb.nearest_free_frequencies || m == 0)
+      std::tie(lambda, residual) = nearest_eigenvalue(lu, K, Mm, constraints, sigma);
     double lowest = std::numeric_limits<double>::quiet_NaN();
     if (m == 1)
     {
@@ -238,7 +269,7 @@ void build_compliance(AnnularModel::Impl &impl)
       K0.copy_from(K);
       SparseDirectUMFPACK lu0;
       lu0.factorize(K0);
-      lowest = hz(nearest_eigenvalue(lu0, K, Mm, constraints).first);
+      lowest = hz(nearest_eigenvalue(lu0, K, Mm, constraints, 0.0).first);
     }
     else if (m == 0)
       lowest = hz(lambda);

@@ -97,6 +97,7 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
   AnnularProblem p = annular_problem(scene);
   const unsigned int M = p.harmonics, M_lo = M / 2;
   p.harmonics = 2 * M; // the family M/2, M, 2M shares the compliances of 0..2M
+  p.nearest_free_frequencies = false; // the test's check; the study needs the lowest of order n_w
   say(fmt::format("annular: compliances of harmonics 0..{} (order m n_w = 0..{})", 2 * M, 2 * M * p.n_waves));
   const AnnularModel model(p);
   const double setup_s = model.setup_time_s();
@@ -179,9 +180,9 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
   json harmonics = json::array();
   for (const auto &h : model.harmonics())
     harmonics.push_back({{"m", h.m}, {"order", h.order}, {"frequency_hz", h.frequency_hz},
-                         {"nearest_free_hz", h.nearest_free_hz},
+                         {"nearest_free_hz", std::isfinite(h.nearest_free_hz) ? json(h.nearest_free_hz) : json()},
                          {"lowest_free_hz", std::isfinite(h.lowest_free_hz) ? json(h.lowest_free_hz) : json()},
-                         {"eigen_residual", h.eigen_residual}, {"setup_time_s", h.setup_time_s}, {"rank", h.rank}});
+                         {"eigen_residual", std::isfinite(h.eigen_residual) ? json(h.eigen_residual) : json()}, {"setup_time_s", h.setup_time_s}, {"rank", h.rank}});
   const AnnularTangentialState &st = H.stall;
   json summary = {
     {"model", "stator annulus in 3D elasticity by circumferential harmonics in the wave frame, clamped at r_i; rigid "

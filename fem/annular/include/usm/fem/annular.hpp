@@ -40,6 +40,9 @@ struct AnnularProblem
   double target_radius_m    = 0;
   /// the piezo ring: an in-plane eigenstrain eps_rr = eps_tt = a cos(n_w theta~) in z < this
   double excitation_layer_height_m = 0;
+  /// per harmonic the free frequency nearest m Omega (block inverse iteration on the harmonic's own
+  /// factorisation: the check against the modal model); the lowest one of order n_w is always found
+  bool         nearest_free_frequencies = true;
   unsigned int theta_steps = 400; ///< backward-Euler steps of the stick/slip march per zone
   double       tolerance   = 1e-10;
   int          max_iterations = 60;
@@ -54,7 +57,7 @@ struct AnnularHarmonic
 {
   unsigned int m = 0, order = 0;
   double frequency_hz = 0;        ///< m Omega / 2 pi
-  double nearest_free_hz = 0;     ///< free frequency of order m n_w nearest m Omega (inverse iteration)
+  double nearest_free_hz = 0;     ///< free frequency of order m n_w nearest m Omega (NaN: not computed)
   double lowest_free_hz  = 0;     ///< lowest free frequency of order m n_w (m <= 1 only, else NaN)
   double eigen_residual  = 0;     ///< |K x - w^2 M x| / |K x| of the nearest one
   double setup_time_s = 0;        ///< assembly, factorisation, back-substitutions, eigenvalue
