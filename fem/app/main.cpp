@@ -83,7 +83,22 @@ int main(int argc, char **argv)
 #ifdef USM_HAVE_FEM_ANNULAR
       // every rank: the harmonics are distributed over the ranks (issue 14); rank 0 writes
       if (scene.studies.annular)
-        summary["annular"] = usm::fem::run_annular_study(original, out, !cl.quiet);
+      {
+        const std::size_t mark = usm::output_mark();
+        try
+        {
+          summary["annular"] = usm::fem::run_annular_study(original, out, !cl.quiet);
+        }
+        catch (const usm::NotConvergedError &e)
+        {
+          // exit 2: a summary that only says so, no result of this run beside it (README)
+          usm::discard_outputs_since(mark);
+          if (rank == 0)
+            usm::write_json(out + "/summary.json", {{"scene", scene.name}, {"model", "fem"}, {"converged", false},
+                                                   {"failure", std::string("annular: ") + e.what()}});
+          throw;
+        }
+      }
 #endif
       if (rank == 0)
       {

@@ -140,3 +140,22 @@ BOOST_AUTO_TEST_CASE(power_balance_closes_and_improves_with_the_march)
   const usm::fem::AnnularTangentialState tf = fine.solve_tangential(fine.solve_normal(4), w);
   BOOST_TEST(tf.balance_relative < t.balance_relative / 2);
 }
+
+BOOST_AUTO_TEST_CASE(stall_torque_converges_in_the_harmonics)
+{
+  // Fourier truncation: successive changes of the stall torque shrink as M doubles (the contact
+  // force has kinks at the zone ends, so the order is finite; the zone end itself is not monotone
+  // from M = 1, only its change from M = 2 to 4 is bounded here)
+  const auto &mdl = model();
+  std::vector<double> torque, end;
+  for (const unsigned int M : {1u, 2u, 4u})
+  {
+    const usm::fem::AnnularNormalState s = mdl.solve_normal(M);
+    BOOST_TEST(s.converged);
+    torque.push_back(mdl.solve_tangential(s, 0.0).torque_n_m);
+    end.push_back(s.segments.back()[0][1]);
+  }
+  BOOST_TEST_MESSAGE("stall torque M = 1, 2, 4: " << torque[0] << ", " << torque[1] << ", " << torque[2]);
+  BOOST_TEST(std::abs(torque[2] - torque[1]) < 0.5 * std::abs(torque[1] - torque[0]));
+  BOOST_TEST(std::abs(end[2] - end[1]) < 0.02 * end[2]);
+}

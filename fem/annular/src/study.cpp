@@ -162,7 +162,8 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
   const json e_stall = error_json(stall, 2, middle), e_speed = error_json(no_load, 2, middle),
              e_free = error_json(f_free, 2, 1);
 
-  // zone per radius: the longest contact segment, as arc lengths [-b, c] about the crest phi = 0
+  // zone per radius: the longest contact segment, as arc lengths [-b, c] about the crest phi = 0;
+  // b = c = 0: no contact at that station; b = c = pi r / n_w: contact all round
   json zone = json::array();
   usm::Table zone_table({"radius_m", "b_m", "c_m", "segments", "mean_force_pa"});
   const auto &radii = model.station_radii();
@@ -221,9 +222,26 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
                   "supports the annulus, as in the modal model)", "normal layer rate at the rotor's speed (the slope "
                   "work F_N omega_r du_z/dtheta~)", "flexible rotor", "layer relaxation outside the zone",
                   "contact values' mesh-family error (their estimates are from M only)"}}};
+  // F_N and stick/slip over (r, theta~) at stall: the march's steps, arc length r theta~ about the crest
+  usm::Table map({"radius_m", "arc_m", "normal_force_pa", "slip"});
+  {
+    const AnnularTangentialState maps = model.solve_tangential(H.normal, 0.0, true);
+    for (unsigned int j = 0; j < radii.size(); ++j)
+    {
+      std::size_t step = 0;
+      for (const auto &[a, b] : H.normal.segments[j])
+        for (unsigned int i = 1; i <= p.theta_steps && step < maps.slip_map[j].size(); ++i, ++step)
+        {
+          const double phi = b - i * (b - a) / p.theta_steps;
+          map.add({radii[j], phi * radii[j] / p.n_waves, std::max(0.0, model.normal_force(H.normal, j, phi)),
+                   maps.slip_map[j][step]});
+        }
+    }
+  }
   if (usm::is_writer())
   {
     std::filesystem::create_directories(out_dir);
+    usm::write_csv(out_dir + "/annular_stall_map.csv", map);
     usm::write_csv(out_dir + "/annular_zone.csv", zone_table);
     usm::write_csv(out_dir + "/annular_torque_speed.csv", curve);
     usm::Plot plot{"annular model: torque-speed", "rotor speed [rad/s]", "torque [N m]",

@@ -135,7 +135,8 @@ private:
 };
 
 /// The `annular` study: the summary section `annular` (contracts.md) and annular_zone.csv,
-/// annular_torque_speed.csv, annular_torque_speed.png (rank 0 writes). Every rank must call it (the
+/// annular_torque_speed.csv, annular_torque_speed.png, annular_stall_map.csv (F_N and stick/slip
+/// over (r, r theta~) at stall; rank 0 writes). Every rank must call it (the
 /// harmonics are distributed). Throws usm::NotConvergedError if a solve does not converge or fails
 /// its admissibility check (nothing written).
 nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out_dir, bool verbose = true);
