@@ -212,6 +212,44 @@ EOF
     [ ! -s stderr.txt ] || fail "--quiet printed: $(head -c 300 stderr.txt)"
     ;;
 
+  one_fe_driver)
+    # usm-fem and usm-compare compute the FE studies with one function each (issue 13): the same
+    # normal contact and App. B reference state, one name per quantity (n_dofs), the solver
+    # settings recorded in both summaries
+    small=(--quiet --set models.fem.cells_per_wavelength=64)
+    expect 0 "" "$bin/usm-fem" "$reg" "${small[@]}" --study reference_state --out fem
+    expect 0 "" "$bin/usm-compare" "$reg" "${small[@]}" --study normal_contact --out cmp_nc
+    expect 0 "" "$bin/usm-compare" "$reg" "${small[@]}" --study reference_state --out cmp_ref
+    python3 - fem/summary.json cmp_nc/summary.json cmp_ref/summary.json <<'EOF2' || fail "usm-fem and usm-compare differ"
+import json, sys
+f = json.load(open(sys.argv[1]))
+c = json.load(open(sys.argv[2]))["scenes"][0]["models"]["fem"]
+c["reference_state"] = json.load(open(sys.argv[3]))["scenes"][0]["models"]["fem"]["reference_state"]
+for k, v in f["normal_contact"].items():
+    assert k in c["normal_contact"], ("usm-compare lacks normal_contact", k)
+    if k not in ("wall_time_s", "assemble_time_s", "solve_time_s"):
+        assert c["normal_contact"][k] == v, (k, v, c["normal_contact"][k])
+assert "n_unknowns" not in c["normal_contact"] and "n_dofs" in f["normal_contact"]
+for k in ("c_star_m", "w_s_at_c_star_m"):
+    assert c["reference_state"][k] == f["reference_state"][k], (k, f["reference_state"][k], c["reference_state"][k])
+assert f["solver_settings"] == c["solver_settings"], "solver settings differ"
+assert f["solver_settings"]["newton"]["armijo"] == 1e-4
+EOF2
+    echo "ok: one FE driver, the same results and names in both programs"
+    ;;
+
+  fem_program_options)
+    # former environment switches are program options: --mesh-cache DIR (USM_MESH_CACHE), --state-trace
+    # (USM_STATE_TRACE); no solver reads the environment
+    expect 0 "" "$bin/usm-fem" "$reg" --set 'studies.modal={"n_eigenvalues": 2}' --study modal --quiet \
+      --mesh-cache "$work/meshes" --out m
+    ls "$work"/meshes/*.msh >/dev/null 2>&1 || fail "--mesh-cache: no mesh in $work/meshes"
+    expect 0 "states: " "$bin/usm-fem" "$reg" --study speed_force --set models.fem.cells_per_wavelength=64 \
+      --set models.fem.speed_force_points=2 --state-trace --out t
+    expect 1 "mesh-cache" "$bin/usm-reduced" "$reg" --mesh-cache "$work/x" --out r
+    echo "ok: --mesh-cache and --state-trace"
+    ;;
+
   *) fail "no such case" ;;
 esac
 echo "[$case] passed"

@@ -32,7 +32,7 @@ bool parse_arguments(CLI::App &app, const int argc, char **argv, int &exit_code)
 }
 
 bool parse_command_line(int argc, char **argv, const std::string &program, const std::string &about,
-                        const bool several_scenes, CommandLine &cl, int &exit_code)
+                        const bool several_scenes, CommandLine &cl, int &exit_code, const bool fem_options)
 {
   CLI::App app{about, program};
   std::vector<std::string> sets;
@@ -47,6 +47,11 @@ bool parse_command_line(int argc, char **argv, const std::string &program, const
   app.add_option("--out", cl.out_dir, "output folder (default: out/<scene name>)");
   app.add_option("--study", cl.study, "run only this study of the scene");
   app.add_flag("--quiet", cl.quiet, "no progress on stderr");
+  if (fem_options)
+  {
+    app.add_option("--mesh-cache", cl.mesh_cache, "gmsh mesh cache folder (default: the build tree's mesh-cache/)");
+    app.add_flag("--state-trace", cl.state_trace, "debugging aid: the FE stick/slip node states per Newton iteration on stderr");
+  }
   if (!parse_arguments(app, argc, argv, exit_code))
     return false;
   for (const auto &s : sets)

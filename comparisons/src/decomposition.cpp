@@ -149,8 +149,7 @@ json fem_row(const Scene &s)
   {
     fem::SolveOptions o;
     o.verbose = false;
-    fem::NormalContactResult n = fem::solve_normal_contact(s, o);
-    fem::check_admissibility(s, n);
+    const fem::NormalContactResult n = fem::normal_contact_study(s, o);
     r["n_dofs"] = n.n_dofs;
     if (!n.converged)
       r["failure"] = part + ": " + n.failure;
@@ -163,8 +162,7 @@ json fem_row(const Scene &s)
       part                    = "speed-force";
       // stall and no-load speed do not depend on the number of curve points (solve_speed_force);
       // two points as the harness's rotor_switched block
-      fem::SpeedForceResult sf = fem::solve_speed_force(s, 2, 1.0, o);
-      fem::check_admissibility(s, sf);
+      const fem::SpeedForceResult sf = fem::speed_force_study(s, o, 2, 1.0);
       r["solves"] = 1 + sf.solves;
       if (!sf.converged)
         r["failure"] = part + ": " + sf.failure;

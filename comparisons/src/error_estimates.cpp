@@ -29,7 +29,8 @@ namespace
 using support::Clock;
 using support::num;
 using support::seconds_since;
-double value_at(const json &j, const std::string &pointer) { return support::number_at(j, pointer); }
+/// the scene's own value of an estimated quantity (its study ran: the key must be there)
+double value_at(const json &j, const std::string &pointer) { return support::study_number(j, pointer); }
 
 int scaled_count(const Scene &scene, const std::string &key, int count, int level, bool refine)
 {
@@ -101,7 +102,12 @@ void attach_error_estimates(json &model_summary, const json &estimates)
   }
 }
 
-json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &progress)
+json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &progress
+#ifdef USM_HAVE_FEM_PLANAR
+                         ,
+                         const fem::SolveOptions &options
+#endif
+)
 {
   const auto t0 = Clock::now();
   json       quantities = json::object();
@@ -141,12 +147,12 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       progress(fmt::format("error estimate: FE on the mesh {} by 2 in every direction ({})", level < 0 ? "coarsened" : "refined",
                            mesh_name(s)));
 #ifdef USM_HAVE_FEM_PLANAR
-    fem::SolveOptions o;
-    o.verbose = false;
+    fem::SolveOptions o = options;
+    o.verbose           = false;
+    o.vtu_file.clear();
     if (normal)
     {
-      auto r = fem::solve_normal_contact(s, o);
-      fem::check_admissibility(s, r);
+      const auto r  = fem::normal_contact_study(s, o);
       const bool ok = r.converged;
       add("normal_contact/c_m", ok ? r.c_m : NAN);
       add("normal_contact/b_m", ok ? r.b_m : NAN);
@@ -156,15 +162,13 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
     }
     if (reference)
     {
-      auto r = fem::solve_normal_contact(reference_state_scene(s), o);
-      fem::check_admissibility(s, r);
+      const auto r = fem::reference_state_study(s, o);
       add("reference_state/c_star_m", r.converged ? r.c_m : NAN);
       add("reference_state/w_s_at_c_star_m", r.converged ? r.w_s_at_c_m : NAN);
     }
     if (speed)
     {
-      auto d = fem::solve_speed_force(s, 2, 1.0, o);
-      fem::check_admissibility(s, d);
+      const auto d  = fem::speed_force_study(s, o, 2, 1.0);
       const bool ok = d.converged;
       add("speed_force/stall_force_n", ok ? d.stall_force_n : NAN);
       add("speed_force/no_load_speed_m_s", ok && d.drives_at_stall ? d.no_load_speed_m_s : NAN);

@@ -59,7 +59,12 @@ Scene convergence_level_scene(const Scene &scene, const StudySettings::FemConver
 }
 
 json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergence &q, const double probe_speed,
-                           const std::string &out_dir, const ProgressFn &progress)
+                           const std::string &out_dir, const ProgressFn &progress
+#ifdef USM_HAVE_FEM_PLANAR
+                           ,
+                           const fem::SolveOptions &options
+#endif
+)
 {
   const auto       t_start = Clock::now();
   std::vector<Run> runs;
@@ -75,11 +80,11 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
         break;
       Run r;
       r.degree = p, r.level = level, r.cells = s.fem->cells_per_wavelength, r.stator_cells = s.fem->stator_cells_through_height;
-      fem::SolveOptions o;
-      o.verbose     = false;
+      fem::SolveOptions o = options;
+      o.verbose           = false;
+      o.vtu_file.clear();
       const auto t0 = Clock::now();
-      auto       n  = fem::solve_normal_contact(s, o);
-      fem::check_admissibility(s, n);
+      const auto n  = fem::normal_contact_study(s, o);
       r.time      = seconds_since(t0);
       r.dofs      = n.n_dofs;
       r.converged = n.converged;
@@ -91,10 +96,8 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
       {
         Scene st                           = s;
         st.operating_point.rotor_speed_m_s = probe_speed;
-        o.tangential                       = true;
         const auto t1                      = Clock::now();
-        auto       t                       = fem::solve_normal_contact(st, o);
-        fem::check_admissibility(st, t);
+        const auto t                       = fem::operating_point_study(st, o);
         if (t.converged)
           r.v["motor_force_n"] = t.tangential.motor_force_n, r.time_tangential = seconds_since(t1);
       }

@@ -29,7 +29,9 @@ using support::seconds_since;
 
 namespace
 {
-double get(const json &j, const std::string &pointer) { return support::number_at(j, pointer); }
+/// A study's result in a model summary (NaN: the study was not run or did not converge; a key
+/// missing from a section that is there throws, naming it)
+double get(const json &j, const std::string &pointer) { return support::study_number(j, pointer); }
 
 double rel(double a, double b) { return (std::isfinite(a) && std::isfinite(b) && b != 0) ? (a - b) / std::abs(b) : NAN; }
 
@@ -50,7 +52,7 @@ struct Value
 /// The value at a JSON pointer of a model summary, scaled, with its "<key>_error_estimate".
 Value value(const json &model, const std::string &pointer, double scale = 1.0)
 {
-  return {scale * get(model, pointer), std::abs(scale) * get(model, pointer + "_error_estimate")};
+  return {scale * get(model, pointer), std::abs(scale) * support::optional_number(model, pointer + "_error_estimate")};
 }
 
 /// One row of the summary table: quantity | paper | reduced | FE, each model's value with its
@@ -148,25 +150,20 @@ json point_json(const ReducedPoint &p)
 }
 
 #ifdef USM_HAVE_FEM_PLANAR
-json fem_normal_json(const fem::NormalContactResult &r)
+/// The FE normal contact as usm-fem writes it (fem::normal_contact_json: one formatting, one name
+/// per quantity), with converged and failure; a value that was not computed is absent (null), never
+/// a zero that looks like a result.
+json fem_normal_json(const Scene &scene, const fem::NormalContactResult &r)
 {
-  // a value that was not computed is absent (null), never a zero that looks like a result
-  auto value = [&](double v) { return r.converged ? num(v) : json(nullptr); };
-  return json{{"converged", r.converged},   {"failure", r.failure},         {"b_m", value(r.b_m)},
-              {"c_m", value(r.c_m)},        {"alpha", value(r.alpha)},      {"stator_amplitude_m", value(r.stator_amplitude_m)},
-              {"stator_peak_m", value(r.stator_peak_m)}, {"rotor_mean_m", value(r.rotor_mean_m)},
-              {"moment_amplitude_n", value(r.moment_amplitude_n)}, {"iterations", r.iterations},
-              {"n_dofs", r.n_dofs},         {"wall_time_s", r.wall_time_s}, {"w_s_at_c_m", value(r.w_s_at_c_m)}};
-}
-
-fem::NormalContactResult fem_normal(const Scene &scene, const std::string &vtu = "")
-{
-  fem::SolveOptions o;
-  o.vtu_file = vtu;
-  o.verbose  = false;
-  fem::NormalContactResult r = fem::solve_normal_contact(scene, o);
-  fem::check_admissibility(scene, r);
-  return r;
+  json j = fem::normal_contact_json(scene, r);
+  if (!r.converged)
+    for (auto &[key, v] : j.items())
+      if (key != "iterations" && key != "residual_history" && key != "n_dofs" && key != "n_cells" && key != "settings" &&
+          key.find("time_s") == std::string::npos)
+        v = nullptr;
+  j["converged"] = r.converged;
+  j["failure"]   = r.failure;
+  return j;
 }
 #endif
 
@@ -224,7 +221,12 @@ public:
         say("error estimates: FE, the scene's mesh coarsened and refined by 2 in every direction");
         try
         {
-          est["fem"] = fem_error_estimates(fem_scene_, fem_, [&](const std::string &m) { say(m); });
+          est["fem"] = fem_error_estimates(fem_scene_, fem_, [&](const std::string &m) { say(m); }
+#ifdef USM_HAVE_FEM_PLANAR
+                                           ,
+                                           fem_options()
+#endif
+          );
           attach_error_estimates(fem_, est["fem"]);
         }
         catch (const std::exception &e)
@@ -282,6 +284,17 @@ public:
   }
 
 private:
+#ifdef USM_HAVE_FEM_PLANAR
+  /// The settings of the harness's FE solves: the program's (communicator, solver settings), quiet
+  fem::SolveOptions fem_options() const
+  {
+    fem::SolveOptions o = o_.fem;
+    o.verbose           = false;
+    o.vtu_file.clear();
+    return o;
+  }
+#endif
+
   void say(const std::string &m) const
   {
     if (o_.show_progress)
@@ -291,13 +304,18 @@ private:
   json run_fem()
   {
     json f{{"model", "fem"}, {"converged", true}};
+#ifdef USM_HAVE_FEM_PLANAR
+    f["solver_settings"] = fem::solver_settings_json(o_.fem.solver); // the constants the FE results were computed with
+#endif
     std::filesystem::create_directories(o_.out_dir + "/fem");
     if (fem_scene_.studies.normal_contact)
     {
 #ifdef USM_HAVE_FEM_PLANAR
       say("FE planar model: normal contact");
-      const auto r = fem_normal(fem_scene_, o_.out_dir + "/fem/normal_contact.vtu");
-      f["normal_contact"] = fem_normal_json(r);
+      fem::SolveOptions o = fem_options();
+      o.vtu_file          = o_.out_dir + "/fem/normal_contact.vtu";
+      const auto r        = fem::normal_contact_study(fem_scene_, o);
+      f["normal_contact"] = fem_normal_json(fem_scene_, r);
       f["converged"] = r.converged;
       if (r.converged)
       {
@@ -317,7 +335,7 @@ private:
       say("FE modal analyses (periodic cell, axisymmetric)");
       try
       {
-        f["modal"] = fem::run_modal_study(scene_, o_.out_dir + "/fem_modal", o_.show_progress);
+        f["modal"] = fem::run_modal_study(scene_, o_.out_dir + "/fem_modal", o_.show_progress, o_.fem.communicator);
       }
       catch (const std::exception &e)
       {
@@ -332,9 +350,8 @@ private:
     {
 #ifdef USM_HAVE_FEM_PLANAR
       // App. B reference state (one definition for every model): rigid rotor, elastic layer, f_ref
-      const Scene s = reference_state_scene(fem_scene_);
       say("FE planar model: reference state (App. B)");
-      const auto r = fem_normal(s);
+      const auto r = fem::reference_state_study(fem_scene_, fem_options());
       f["reference_state"] = {{"converged", r.converged}, {"c_star_m", num(r.converged ? r.c_m : NAN)},
                               {"b_m", num(r.converged ? r.b_m : NAN)},
                               {"w_s_at_c_star_m", num(r.converged ? r.w_s_at_c_m : NAN)}};
@@ -344,13 +361,9 @@ private:
     {
 #ifdef USM_HAVE_FEM_PLANAR
       // stick/slip on the interface nodes, F_T fed back to the stator; continuation in v_r
-      const int    points = fem_scene_.fem->speed_force_points;
-      const double beyond = fem_scene_.studies.speed_force->beyond_no_load;
-      say(fmt::format("FE planar model: speed-force curve ({} points, stick/slip)", points));
-      fem::SolveOptions o;
-      o.verbose = false;
-      auto sf = fem::solve_speed_force(fem_scene_, points, beyond, o);
-      fem::check_admissibility(fem_scene_, sf);
+      say(fmt::format("FE planar model: speed-force curve ({} points, stick/slip)", fem_scene_.fem->speed_force_points));
+      const fem::SolveOptions o  = fem_options();
+      const auto              sf = fem::speed_force_study(fem_scene_, o);
       json s{{"converged", sf.converged}, {"solves", sf.solves}, {"wall_time_s", sf.wall_time_s},
              {"tangential_coupling", fem_scene_.fem->tangential_coupling}};
       if (sf.converged)
@@ -375,7 +388,7 @@ private:
         {
           Scene dec = fem_scene_;
           dec.fem->tangential_coupling = false;
-          const auto d = fem::solve_speed_force(dec, 2, 1.0, o);
+          const auto d = fem::speed_force_study(dec, o, 2, 1.0);
           s["decoupled"] = {{"converged", d.converged}, {"stall_force_n", num(d.converged ? d.stall_force_n : NAN)},
                             {"no_load_speed_m_s", num(d.converged && d.drives_at_stall ? d.no_load_speed_m_s : NAN)}};
         }
@@ -387,7 +400,7 @@ private:
           json w{{"rigid", sw.motor.rotor.rigid}};
           try
           {
-            const auto d    = fem::solve_speed_force(sw, 2, 1.0, o);
+            const auto d    = fem::speed_force_study(sw, o, 2, 1.0);
             w["converged"] = d.converged;
             if (d.converged)
             {
@@ -423,18 +436,11 @@ private:
     if (fem_scene_.studies.resonance)
     {
 #ifdef USM_HAVE_FEM_PLANAR
-      const auto  &q = *fem_scene_.studies.resonance;
-      Scene        rs = fem_scene_;
-      rs.fem->cells_per_wavelength = fem_scene_.fem->resonance_cells_per_wavelength.value_or(fem_scene_.fem->cells_per_wavelength);
-      const double f_min = fem_scene_.fem->resonance_frequency_min_hz.value_or(q.frequency_min_hz);
-      const double f_max = fem_scene_.fem->resonance_frequency_max_hz.value_or(q.frequency_max_hz);
-      say(fmt::format("FE planar model: resonance at fixed M^ by pseudo-arclength, {:.0f}..{:.0f} Hz, {} cells/lambda", f_min,
-                      f_max, rs.fem->cells_per_wavelength));
-      fem::SolveOptions o;
-      o.verbose = false;
-      const auto rr = fem::solve_resonance(rs, f_min, f_max, q.max_steps, q.step, o);
+      say("FE planar model: resonance at fixed M^ by pseudo-arclength");
+      const auto rr = fem::resonance_study(fem_scene_, fem_options());
       json s{{"converged", rr.converged}, {"steps", rr.steps}, {"wall_time_s", rr.wall_time_s},
-             {"cells_per_wavelength", rs.fem->cells_per_wavelength}};
+             {"cells_per_wavelength", rr.cells_per_wavelength}, {"frequency_min_hz", rr.frequency_min_hz},
+             {"frequency_max_hz", rr.frequency_max_hz}};
       if (rr.converged)
       {
         s["sweep_up_jump_hz"]   = num(rr.sweep_up_jump_hz);
@@ -518,7 +524,8 @@ private:
                        value(f, "/speed_force/stator_surface_speed_peak_m_s"),
                        "reduced column: beam (h_s/2) v_w k^2 w^ at the FE's amplitude; FE: -v_w du_x/dx on the 2D stator top"));
     rows.push_back(row("no-load speed, F_T not fed back (paper's decoupling)", "m/s", NAN, NAN,
-                       value(f, "/speed_force/decoupled/no_load_speed_m_s"), "FE with tangential_coupling = false"));
+                       scene_.studies.coupling ? value(f, "/speed_force/decoupled/no_load_speed_m_s") : Value{},
+                       "FE with tangential_coupling = false"));
     rows.push_back(row("sweep-down jump frequency", "kHz", 42.0, value(r, "/resonance/sweep_down_jump_hz", 1e-3),
                        value(f, "/resonance/sweep_down_jump_hz", 1e-3),
                        (r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_down_end", std::string()) : std::string()) +
@@ -627,7 +634,7 @@ private:
         ct.fem->layer_model = "continuum";
         try
         {
-          const auto a = fem_normal(pt), b = fem_normal(ct);
+          const auto a = fem::normal_contact_study(pt, fem_options()), b = fem::normal_contact_study(ct, fem_options());
           if (a.converged && b.converged)
           {
             v.alpha = base.alpha * (1 + rel(a.alpha, b.alpha));
@@ -636,10 +643,9 @@ private:
             if (scene_.studies.speed_force)
             { // the whole curves with F_T not fed back (the paper's decoupling)
               pt.fem->tangential_coupling = ct.fem->tangential_coupling = false;
-              fem::SolveOptions o;
-              o.verbose = false;
+              const fem::SolveOptions o = fem_options();
               say("FE planar model: decoupled speed-force, point layer vs continuum layer (elastic)");
-              const auto sa = fem::solve_speed_force(pt, 2, 1.0, o), sb = fem::solve_speed_force(ct, 2, 1.0, o);
+              const auto sa = fem::speed_force_study(pt, o, 2, 1.0), sb = fem::speed_force_study(ct, o, 2, 1.0);
               if (sa.converged && sb.converged && sa.drives_at_stall && sb.drives_at_stall)
               {
                 v.stall   = base.stall * (1 + rel(sa.stall_force_n, sb.stall_force_n));
@@ -652,9 +658,8 @@ private:
                 const double v_op = 0.5 * sa.no_load_speed_m_s;
                 for (Scene *sc : {&pt, &ct})
                   sc->fem->tangential_coupling = true, sc->operating_point.rotor_speed_m_s = v_op;
-                o.tangential = true;
                 say(fmt::format("FE planar model: stick/slip with F_T fed back at v_r = {:.4f} m/s, point vs continuum layer", v_op));
-                const auto ca = fem::solve_normal_contact(pt, o), cb = fem::solve_normal_contact(ct, o);
+                const auto ca = fem::operating_point_study(pt, o), cb = fem::operating_point_study(ct, o);
                 if (ca.converged && cb.converged)
                   note += fmt::format("; F_T fed back, v_r = {:.4f} m/s: F_motor {:.3f} / {:.3f} N (point / continuum)", v_op,
                                       ca.tangential.motor_force_n, cb.tangential.motor_force_n);
@@ -766,7 +771,7 @@ private:
       // F_motor is probed at half the FE no-load speed (at stall it is mu F_axial on every mesh)
       const double nl    = get(fem_, "/speed_force/no_load_speed_m_s");
       const double probe = !scene_.studies.speed_force ? NAN : std::isfinite(nl) ? 0.5 * nl : -0.2;
-      out["fem"] = fem_convergence_study(fem_scene_, q, probe, o_.out_dir, [&](const std::string &m) { say(m); });
+      out["fem"] = fem_convergence_study(fem_scene_, q, probe, o_.out_dir, [&](const std::string &m) { say(m); }, fem_options());
 
       // penalty study (continuum layer: the penalty enforces contact; foundation: no penalty)
       say("FE penalty study (continuum layer, elastic)");
@@ -781,7 +786,7 @@ private:
         try
         {
           const auto t0 = Clock::now();
-          const auto r  = fem_normal(s);
+          const auto r  = fem::normal_contact_study(s, fem_options());
           pen.push_back({{"penalty_factor", pf}, {"converged", r.converged}, {"alpha", num(r.converged ? r.alpha : NAN)},
                          {"iterations", r.iterations}, {"wall_time_s", seconds_since(t0)}, {"failure", r.failure}});
         }

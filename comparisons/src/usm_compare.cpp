@@ -11,6 +11,7 @@
 #include <usm/results.hpp>
 
 #ifdef USM_HAVE_FEM_MODAL
+#include <usm/fem/mesh_cache.hpp>
 #include <usm/fem/modal.hpp>
 #endif
 
@@ -29,8 +30,11 @@ int main(int argc, char **argv)
     usm::CommandLine cl;
     int              code = 0;
     if (!usm::parse_command_line(argc, argv, "usm-compare", "Runs the models a scene names and writes the validation report",
-                                 true, cl, code))
+                                 true, cl, code, true))
       return code;
+#ifdef USM_HAVE_FEM_MODAL
+    usm::fem::set_mesh_cache_directory(cl.mesh_cache);
+#endif
     const std::string out = cl.out_dir.empty() ? "out/report" : cl.out_dir;
     std::vector<usm::Scene> scenes;
     std::set<std::string>   names;
@@ -50,7 +54,15 @@ int main(int argc, char **argv)
       if (!cl.quiet)
         usm::progress(fmt::format("usm-compare: scene '{}' ({}), studies: {}", s.name, s.source_file, fmt::join(s.studies.names(), ", ")));
       usm::remove_stale_results(out + "/" + s.name, {"reduced/summary.json"});
-      results.push_back(usm::compare::compare_scene(s, {out + "/" + s.name, !cl.quiet}));
+      usm::compare::Options options;
+      options.out_dir       = out + "/" + s.name;
+      options.show_progress = !cl.quiet;
+#ifdef USM_HAVE_FEM_PLANAR
+      // the program's processes (usm-compare runs as one; the FE solves get its communicator)
+      options.fem.communicator              = MPI_COMM_WORLD;
+      options.fem.solver.newton.state_trace = cl.state_trace;
+#endif
+      results.push_back(usm::compare::compare_scene(s, options));
       ok = ok && results.back()["converged"].get<bool>();
     }
     usm::compare::write_report(results, out);

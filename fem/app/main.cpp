@@ -1,4 +1,4 @@
-// usm-fem SCENE [--set K=V]... [--out DIR] [--study NAME]
+// usm-fem SCENE [--set K=V]... [--out DIR] [--study NAME] [--mesh-cache DIR] [--state-trace]
 // Runs the scene's FE studies (planar steady contact; modal analyses when built with
 // fem/modal) and writes summary.json (contracts.md), CSVs and VTU into the output folder.
 // Sample: usm-fem comparisons/scenes/reference.json --set models.fem.degree=2
@@ -13,6 +13,7 @@
 #include <usm/fem/planar.hpp>
 #include <usm/results.hpp>
 #ifdef USM_HAVE_FEM_MODAL
+#include <usm/fem/mesh_cache.hpp>
 #include <usm/fem/modal.hpp>
 #endif
 
@@ -38,8 +39,11 @@ int main(int argc, char **argv)
       if (!usm::parse_command_line(argc, argv, "usm-fem",
                                    "Planar FE model of the stator-rotor contact of traveling-wave "
                                    "ultrasonic motors (steady state in the wave frame)",
-                                   false, cl, exit_code))
+                                   false, cl, exit_code, true))
         return exit_code;
+#ifdef USM_HAVE_FEM_MODAL
+      usm::fem::set_mesh_cache_directory(cl.mesh_cache);
+#endif
       const auto t0 = std::chrono::steady_clock::now();
       usm::Scene scene = usm::load_scene(cl, cl.scene_files[0]);
       if (!scene.fem)
@@ -70,14 +74,19 @@ int main(int argc, char **argv)
       if (scene.fem->modulus_calibration != "none")
         throw usm::SceneError(scene.source_file + ": key 'models.fem.modulus_calibration': needs usm-fem built with fem/modal");
 #endif
-      nlohmann::json summary = usm::fem::run_planar_studies(scene, out, !cl.quiet);
+      // the program's settings of every planar solve: its processes, verbosity, debugging aids
+      usm::fem::SolveOptions solve;
+      solve.verbose                   = !cl.quiet;
+      solve.communicator              = MPI_COMM_WORLD;
+      solve.solver.newton.state_trace = cl.state_trace;
+      nlohmann::json summary = usm::fem::run_planar_studies(scene, out, solve);
       if (!calibration.is_null())
         summary["modulus_calibration"] = calibration;
       if (rank == 0)
       {
 #ifdef USM_HAVE_FEM_MODAL
         if (scene.studies.modal)
-          summary["modal"] = usm::fem::run_modal_study(original, out, !cl.quiet);
+          summary["modal"] = usm::fem::run_modal_study(original, out, !cl.quiet, MPI_COMM_WORLD);
 #else
         if (scene.studies.modal)
           summary["not_run"].push_back("modal: usm-fem was built without fem/modal");

@@ -10,5 +10,6 @@ target_compile_definitions(usm_fem_modal PRIVATE
   USM_GMSH_EXECUTABLE="${GMSH_EXECUTABLE}")
 target_compile_options(usm_fem_modal PRIVATE ${USM_WARNINGS})
 # DEAL_II_SETUP_TARGET links with the plain signature; so does this target.
-target_link_libraries(usm_fem_modal usm_common)
+find_package(MPI REQUIRED COMPONENTS CXX) # the public header names the program's communicator
+target_link_libraries(usm_fem_modal usm_common MPI::MPI_CXX)
 DEAL_II_SETUP_TARGET(usm_fem_modal RELEASE)

@@ -60,7 +60,7 @@ endif()
 # Reliability contract (issue 12): one program-level test per defect class (tests/program_checks.sh).
 set(checks ${CMAKE_SOURCE_DIR}/tests/program_checks.sh)
 set(mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-foreach(check shell_injection regress_baseline exit_status smaller failed_fem_is_null admissibility output_debris quiet_modal reference_state_definition modulus_calibration)
+foreach(check shell_injection regress_baseline exit_status smaller failed_fem_is_null admissibility output_debris quiet_modal reference_state_definition modulus_calibration one_fe_driver fem_program_options)
   add_test(NAME program_${check} COMMAND ${checks} ${CMAKE_BINARY_DIR}/bin ${USM_SCENE_DIR} ${out}/checks_${check} ${check})
   set_tests_properties(program_${check} PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT "${mpi_env}")
 endforeach()
@@ -77,3 +77,7 @@ set_tests_properties(readme_main_command PROPERTIES LABELS regression TIMEOUT 15
 if(TARGET usm_fem_planar AND TARGET usm_fem_modal)
   usm_add_test(test_decomposition SOURCES test_decomposition.cpp LIBS usm_compare LABEL fem TIMEOUT 300)
 endif()
+
+# the harness's summary look-ups: a mistyped key throws naming it (issue 13)
+usm_add_test(test_harness_support SOURCES test_harness_support.cpp LIBS nlohmann_json::nlohmann_json LABEL unit TIMEOUT 60)
+target_include_directories(test_harness_support PRIVATE ${CMAKE_SOURCE_DIR}/comparisons/src)

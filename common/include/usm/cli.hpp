@@ -24,12 +24,15 @@ struct CommandLine
   std::string              out_dir; ///< empty: out/<scene name>
   std::string              study;   ///< empty: all of the scene's studies
   bool                     quiet = false;
+  // the FE programs' options (fem_options below)
+  std::string mesh_cache;          ///< --mesh-cache DIR: the gmsh mesh cache folder (empty: the build tree's)
+  bool        state_trace = false; ///< --state-trace: the planar Newton's interface node states on stderr
 };
 
 /// Parses argv with CLI11. Returns false if the program should exit at once (after --help);
-/// `exit_code` then holds its status.
+/// `exit_code` then holds its status. fem_options: also --mesh-cache and --state-trace.
 bool parse_command_line(int argc, char **argv, const std::string &program, const std::string &about,
-                        bool several_scenes, CommandLine &cl, int &exit_code);
+                        bool several_scenes, CommandLine &cl, int &exit_code, bool fem_options = false);
 
 /// Loads the scene with the command line's overrides and --study restriction.
 Scene load_scene(const CommandLine &cl, const std::string &file);

@@ -6,7 +6,6 @@
 
 #include <cstdint>
 #include <vector>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -38,13 +37,15 @@ std::string read_file(const std::string &path)
   return ss.str();
 }
 
-std::filesystem::path cache_directory()
+std::string &cache_setting()
 {
-  if (const char *env = std::getenv("USM_MESH_CACHE"); env && *env)
-    return env;
-  return USM_MESH_CACHE_DIR;
+  static std::string directory; // empty: the build tree's
+  return directory;
 }
 } // namespace
+
+std::string mesh_cache_directory() { return cache_setting().empty() ? std::string(USM_MESH_CACHE_DIR) : cache_setting(); }
+void        set_mesh_cache_directory(const std::string &directory) { cache_setting() = directory; }
 
 std::string mesh_source_directory() { return USM_MESH_DIR; }
 
@@ -61,7 +62,7 @@ std::string generate_mesh(const std::string &geo_name, const std::map<std::strin
   }
 
   const std::string key  = read_file(geo.string()) + arguments;
-  const fs::path    dir  = cache_directory();
+  const fs::path    dir  = mesh_cache_directory();
   const fs::path    mesh = dir / fmt::format("{}-{:016x}.msh", geo.stem().string(), fnv1a(key));
   if (fs::exists(mesh))
     return mesh.string();
@@ -70,7 +71,7 @@ std::string generate_mesh(const std::string &geo_name, const std::map<std::strin
   // Unique temporary name, then rename: concurrent test processes never read a partial file.
   const fs::path tmp = dir / fmt::format(".{}.{}.msh", mesh.filename().string(), ::getpid());
   argv.insert(argv.end(), {geo.string(), "-o", tmp.string()});
-  // an argument vector, no shell: a cache folder from USM_MESH_CACHE is never read as shell syntax
+  // an argument vector, no shell: a cache folder from --mesh-cache is never read as shell syntax
   if (usm::run_process(argv).exit_status != 0 || !fs::exists(tmp))
   {
     std::error_code ec;

@@ -173,7 +173,8 @@ usm::Scene with_calibrated_modulus(const usm::Scene &scene, const double target_
   return calibrated;
 }
 
-nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string &out_dir, const bool verbose)
+nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string &out_dir, const bool verbose,
+                               const MPI_Comm communicator)
 {
   auto say = [verbose](const std::string &m) { if (verbose) usm::progress(m); };
   using Partner = PeriodicCellProblem::Partner;
@@ -192,7 +193,7 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
     calibration = c;
     return calibrated;
   }();
-  const bool writer = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  const bool writer = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
   auto file = [&](const std::string &name) { return writer ? path_in(out_dir, name) : std::string(); };
 
   const Partner scene_partner = scene.motor.rotor.rigid ? Partner::rigid : Partner::flexible;

@@ -50,7 +50,7 @@ void PlanarModel::assemble(const bool with_jacobian)
   if (contact_on)
     assemble_normal_contact(with_jacobian);
   if (n_proc > 1)
-    Utilities::MPI::sum(ArrayView<const double>(residual.begin(), residual.size()), MPI_COMM_WORLD,
+    Utilities::MPI::sum(ArrayView<const double>(residual.begin(), residual.size()), opts.communicator,
                         ArrayView<double>(residual.begin(), residual.size())); // in place
   assemble_extra_rows();
   if (!nodes.empty()) // without contact the rows hold g = 0

@@ -16,6 +16,7 @@ namespace planar
 {
 bool PlanarModel::continue_coupling(const double target)
 {
+  const ContinuationSettings &c = opts.solver.continuation;
   double done_s = coupling_scale, ds = target - coupling_scale;
   Vector<double> last = solution;
   bool ok = true;
@@ -23,9 +24,10 @@ bool PlanarModel::continue_coupling(const double target)
   {
     coupling_scale = std::min(target, done_s + ds);
     if (newton(fmt::format("stick/slip, F_T on the bodies x {:.3g}", coupling_scale)))
-      done_s = coupling_scale, last = solution, ds = std::min(target, 2 * ds);
-    else if (ds > target / (continuum() ? 8 : 64)) // the continuum has the eps_T continuation to fall back on
-      solution = last, ds *= 0.5;
+      done_s = coupling_scale, last = solution, ds = std::min(target, c.step_growth * ds);
+    else if (ds > target * (continuum() ? c.coupling_min_step_continuum // the continuum has the eps_T
+                                        : c.coupling_min_step_point))   // continuation to fall back on
+      solution = last, ds *= c.step_cut;
     else
       ok = false;
   }
@@ -59,6 +61,7 @@ bool PlanarModel::continue_tangential_penalty(const Vector<double> &start)
   // rescaling g = F_T / eps_T with it.
   if (!continuum() || !tangential_on || coupling_scale == 0)
     return false;
+  const ContinuationSettings &c = opts.solver.continuation;
   const double k_target = k_t, target = coupling_scale;
   auto set_penalty = [&](double k) { // and rescale the current g to the same F_T
     for (std::size_t j = 0; j < nodes.size(); ++j)
@@ -66,20 +69,20 @@ bool PlanarModel::continue_tangential_penalty(const Vector<double> &start)
     set_slip_penalty(k);
   };
   solution = start; // its g belong to the target penalty
-  set_penalty(k_target / 16);
+  set_penalty(k_target * c.eps_t_start);
   coupling_scale = 0.0;
   if (opts.verbose)
-    std::cerr << fmt::format("  [v_r = {:.5g} m/s] continuation in eps_T from 1/16 of its value\n", v_r_now);
+    std::cerr << fmt::format("  [v_r = {:.5g} m/s] continuation in eps_T from {:g} of its value\n", v_r_now, c.eps_t_start);
   bool ok = newton("stick/slip, soft eps_T, decoupled") && continue_coupling(target);
   coupling_scale = target;
-  double growth = 2.0, k_last = k_t;
+  double growth = c.eps_t_growth_max, k_last = k_t;
   Vector<double> last = solution;
   while (ok && k_t < k_target)
   {
     set_penalty(std::min(k_target, k_t * growth));
     if (newton(fmt::format("stick/slip, eps_T x {:.3g}", k_t / k_target)))
-      last = solution, k_last = k_t, growth = std::min(2.0, growth * growth);
-    else if (growth > 1.05)
+      last = solution, k_last = k_t, growth = std::min(c.eps_t_growth_max, growth * growth);
+    else if (growth > c.eps_t_growth_min)
       set_slip_penalty(k_last), solution = last, growth = std::sqrt(growth);
     else
       ok = false;
@@ -94,7 +97,8 @@ bool PlanarModel::solve_at_speed(const double v_r)
   t_start = std::chrono::steady_clock::now();
   result  = NormalContactResult{};
   t_assemble = t_solve = 0;
-  // continuation in v_r: on failure, halve the step from the last converged speed
+  // continuation in v_r: on failure, cut the step from the last converged speed
+  const ContinuationSettings &c = opts.solver.continuation;
   const Vector<double> start = solution;
   double v_done = v_r_now, step = v_r - v_r_now;
   Vector<double> last = solution;
@@ -104,9 +108,9 @@ bool PlanarModel::solve_at_speed(const double v_r)
     const double v = std::abs(v_r - v_done) <= std::abs(step) ? v_r : v_done + step;
     v_r_now = v, v_d_now = v - v_w_now;
     if (newton(fmt::format("v_r = {:.5g} m/s", v)) || restart_decoupled(last))
-      v_done = v, last = solution, step *= 2; // grow the step again after a retaken one
-    else if (std::abs(step) > 1e-3 * std::abs(v_r - v_done) + 1e-9)
-      solution = last, step *= 0.25;
+      v_done = v, last = solution, step *= c.step_growth; // grow the step again after a retaken one
+    else if (std::abs(step) > c.speed_min_step_relative * std::abs(v_r - v_done) + c.speed_min_step_m_s)
+      solution = last, step *= c.speed_step_cut;
     else
       ok = false;
   }
@@ -150,11 +154,12 @@ SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, cons
     {
       // coarse march towards negative v_r (the rotor runs against the wave, Sec. 2) until the
       // motor force changes sign; then TOMS 748 on the bracket
-      const double step = -0.1 * std::max(model.surface_speed_estimate(), 1e-6);
+      const SpeedForceSettings &sfs = options.solver.speed_force;
+      const double step = -sfs.march_step * std::max(model.surface_speed_estimate(), sfs.march_floor_m_s);
       double va = 0, fa = out.stall_force_n, vb = NAN, fb = NAN;
       auto   ca = stall_state;
       decltype(ca) cb;
-      for (int i = 1; i <= 60 && std::isnan(vb); ++i)
+      for (int i = 1; i <= sfs.march_steps && std::isnan(vb); ++i)
       {
         const double v = i * step;
         if (!model.solve_at_speed(v))
@@ -169,7 +174,8 @@ SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, cons
           progress(fmt::format("fem speed-force: bracketing the no-load speed, v_r = {:.4f} m/s, F = {:.3f} N", v, f));
       }
       if (std::isnan(vb))
-        return fail("no sign change of F_motor down to 6x the stator surface speed");
+        return fail(fmt::format("no sign change of F_motor down to {:g}x the stator surface speed",
+                                sfs.march_steps * sfs.march_step));
       // the root by TOMS 748 (usm/roots.hpp, as the reduced model), every solve started from the
       // converged state nearest in v_r; the state at the root is solved once more for out.no_load
       std::vector<std::pair<double, decltype(ca)>> states{{va, ca}, {vb, cb}};
@@ -190,7 +196,7 @@ SpeedForceResult solve_speed_force(const Scene &scene_in, const int points, cons
       };
       try
       {
-        v_nl = bracketed_root(force_at, vb, fb, va, fa, 1e-9 * std::abs(vb), 60);
+        v_nl = bracketed_root(force_at, vb, fb, va, fa, sfs.root_tolerance * std::abs(vb), sfs.root_iterations);
         force_at(v_nl);
         out.no_load = model.last_result();
       }

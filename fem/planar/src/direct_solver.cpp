@@ -17,32 +17,36 @@ namespace usm::fem::planar
 {
 using namespace dealii;
 
-unsigned int n_processes()
+unsigned int n_processes(const MPI_Comm communicator)
 {
-  return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) : 1;
+  return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::n_mpi_processes(communicator) : 1;
 }
-unsigned int process_rank()
+unsigned int process_rank(const MPI_Comm communicator)
 {
-  return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) : 0;
+  return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::this_mpi_process(communicator) : 0;
 }
 
 struct DirectSolver::Implementation
 {
-  const unsigned int               n_proc = n_processes(), rank = process_rank();
+  explicit Implementation(const MPI_Comm c)
+    : comm(c), n_proc(n_processes(c)), rank(process_rank(c))
+  {}
+  const MPI_Comm                   comm;
+  const unsigned int               n_proc, rank;
   SparseDirectUMFPACK              umfpack;
   IndexSet                         owned;
   std::unique_ptr<PETScWrappers::MPI::SparseMatrix> A;
 };
 
-DirectSolver::DirectSolver()
-  : impl(std::make_unique<Implementation>())
+DirectSolver::DirectSolver(const MPI_Comm communicator)
+  : impl(std::make_unique<Implementation>(communicator))
 {}
 
 DirectSolver::~DirectSolver() = default;
 
 void DirectSolver::factorize(const SparseMatrix<double> &J)
 {
-  auto &[n_proc, rank, umfpack, owned, A] = *impl;
+  auto &[comm, n_proc, rank, umfpack, owned, A] = *impl;
   if (n_proc == 1)
   {
     umfpack.initialize(J);
@@ -54,7 +58,7 @@ void DirectSolver::factorize(const SparseMatrix<double> &J)
     owned = IndexSet(n);
     owned.add_range(n * rank / n_proc, n * (rank + 1) / n_proc);
     A = std::make_unique<PETScWrappers::MPI::SparseMatrix>(); // PETSc objects only under MPI
-    A->reinit(owned, owned, J.get_sparsity_pattern(), MPI_COMM_WORLD);
+    A->reinit(owned, owned, J.get_sparsity_pattern(), comm);
   }
   *A = 0;
   std::vector<PETScWrappers::MatrixBase::size_type> cols;
@@ -73,18 +77,18 @@ void DirectSolver::factorize(const SparseMatrix<double> &J)
 
 void DirectSolver::solve(Vector<double> &x)
 {
-  auto &[n_proc, rank, umfpack, owned, A] = *impl;
+  auto &[comm, n_proc, rank, umfpack, owned, A] = *impl;
   if (n_proc == 1)
   {
     umfpack.solve(x);
     return;
   }
-  PETScWrappers::MPI::Vector b(owned, MPI_COMM_WORLD), y(owned, MPI_COMM_WORLD);
+  PETScWrappers::MPI::Vector b(owned, comm), y(owned, comm);
   for (const auto i : owned)
     b(i) = x(i);
   b.compress(VectorOperation::insert);
   SolverControl                     control(1, 0);
-  PETScWrappers::SparseDirectMUMPS mumps(control, MPI_COMM_WORLD);
+  PETScWrappers::SparseDirectMUMPS mumps(control, comm);
   mumps.solve(*A, y, b);
   x = Vector<double>(y); // gathered on every process
 }

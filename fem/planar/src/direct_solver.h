@@ -2,6 +2,8 @@
 // PETSc types stay in direct_solver.cpp.
 #pragma once
 
+#include <mpi.h>
+
 #include <memory>
 
 namespace dealii
@@ -14,9 +16,10 @@ class Vector;
 
 namespace usm::fem::planar
 {
-/// The MPI processes and this one's rank (a library user that never initialised MPI runs as one).
-unsigned int n_processes();
-unsigned int process_rank();
+/// The processes of `communicator` and this one's rank (a library user that never initialised MPI
+/// runs as one).
+unsigned int n_processes(MPI_Comm communicator);
+unsigned int process_rank(MPI_Comm communicator);
 
 /// Sparse direct solve of the Jacobian: UMFPACK in one process; under mpirun each process holds
 /// its part of the Jacobian (the bulk cells and contact pairs it assembled, see PlanarModel::
@@ -26,7 +29,7 @@ unsigned int process_rank();
 class DirectSolver
 {
 public:
-  DirectSolver();
+  explicit DirectSolver(MPI_Comm communicator); ///< the processes that share the solves
   ~DirectSolver();
   void factorize(const dealii::SparseMatrix<double> &J);
   void solve(dealii::Vector<double> &x); // in place: right-hand side in, solution out

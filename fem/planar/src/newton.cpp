@@ -29,9 +29,10 @@ double PlanarModel::residual_measure()
   const auto  &m  = scene.motor;
   const double es = kappa_A, el = m.layer.youngs_modulus_pa * m.contact_width_m,
                er = m.rotor.youngs_modulus_pa * m.rotor.width_m;
-  residual_scale = preload_total + 1e-3 * es * u_max[0];
-  double rel = std::max({std::sqrt(r2[0]) / residual_scale, std::sqrt(r2[1]) / (preload_total + 1e-3 * el * u_max[1]),
-                         std::sqrt(r2[2]) / (preload_total + 1e-3 * er * u_max[2])});
+  const double floor = opts.solver.newton.residual_floor;
+  residual_scale = preload_total + floor * es * u_max[0];
+  double rel = std::max({std::sqrt(r2[0]) / residual_scale, std::sqrt(r2[1]) / (preload_total + floor * el * u_max[1]),
+                         std::sqrt(r2[2]) / (preload_total + floor * er * u_max[2])});
   if (contact_on && !flexible())
     rel = std::max(rel, std::abs(residual(i_wr)) / preload_total);
   return rel;
@@ -41,6 +42,7 @@ bool PlanarModel::newton(const std::string &stage)
 {
   const int    max_it = scene.fem->max_iterations;
   const double tol    = scene.fem->tolerance;
+  const NewtonSettings &ns = opts.solver.newton;
   assemble(true);
   double r0 = residual.l2_norm();
   auto measure = [&]() { return residual_measure(); };
@@ -51,7 +53,7 @@ bool PlanarModel::newton(const std::string &stage)
     result.residual_history.push_back(rel);
     if (opts.verbose)
       std::cerr << fmt::format("  [{}] Newton {:2d}: |R|/R_ref = {:.3e}\n", stage, it, rel);
-    if (std::getenv("USM_STATE_TRACE") && !nodes.empty()) // debugging aid: the node states per iteration
+    if (ns.state_trace && !nodes.empty()) // debugging aid (usm-fem --state-trace): the node states per iteration
     {
       std::string states;
       for (std::size_t j = 0; j < nodes.size(); ++j)
@@ -64,10 +66,12 @@ bool PlanarModel::newton(const std::string &stage)
     // stagnation with F_T fed back (the states frozen on an ended branch, see restart_decoupled):
     // give up early, the caller restarts
     const auto &h = result.residual_history;
-    if (tangential_on && coupling_scale > 0 && it >= 10 && rel > 0.5 * h[h.size() - 9])
+    if (tangential_on && coupling_scale > 0 && it >= ns.stagnation_from &&
+        rel > ns.stagnation_ratio * h[h.size() - 1 - ns.stagnation_window])
     {
       if (opts.verbose)
-        std::cerr << fmt::format("  [{}] stagnates (|R| fell by less than 2 in 8 iterations)\n", stage);
+        std::cerr << fmt::format("  [{}] stagnates (|R| fell by less than {:g} in {} iterations)\n", stage,
+                                 1 / ns.stagnation_ratio, ns.stagnation_window);
       return false;
     }
     ++result.iterations;
@@ -82,7 +86,7 @@ bool PlanarModel::newton(const std::string &stage)
     double du = 0, u_max = 1e-300;
     for (types::global_dof_index i = 0; i < n_dofs; ++i)
       du = std::max(du, std::abs(delta(i))), u_max = std::max(u_max, std::abs(solution(i)));
-    if (du <= 1e-13 * u_max && rel < 1e-6)
+    if (du <= ns.round_off_step * u_max && rel < ns.round_off_residual)
     {
       if (opts.verbose)
         std::cerr << fmt::format("  [{}] step at round-off level; accepted at |R|/R_ref = {:.3e}\n", stage, rel);
@@ -93,15 +97,15 @@ bool PlanarModel::newton(const std::string &stage)
     // backtracking line search on |R|
     const Vector<double> u_old = solution;
     double               step = 1.0, r_new = 0;
-    for (int ls = 0; ls < 12; ++ls)
+    for (int ls = 0; ls < ns.line_search_steps; ++ls)
     {
       solution = u_old;
       solution.add(step, delta);
       assemble(false);
       r_new = residual.l2_norm();
-      if (r_new < (1 - 1e-4 * step) * r0 || measure() < tol)
+      if (r_new < (1 - ns.armijo * step) * r0 || measure() < tol)
         break;
-      step *= 0.5;
+      step *= ns.line_search_factor;
     }
     if (step < 1 && opts.verbose)
       std::cerr << fmt::format("  [{}]   line search: step {:.3g}\n", stage, step);

@@ -30,9 +30,10 @@ PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
   , d(derive(scene_))
   , degree(scene_.fem->degree)
   , plane_stress(scene_.fem->plane_condition == "stress")
-  , n_proc(n_processes())
-  , rank(process_rank())
+  , n_proc(n_processes(options.communicator))
+  , rank(process_rank(options.communicator))
   , fe(FE_Q<2>(scene_.fem->degree), 2)
+  , linear_solver(options.communicator)
 {
   const auto &m = scene.motor;
   if (flexible())
@@ -125,15 +126,16 @@ NormalContactResult PlanarModel::run()
     // 3. continuation in d_z from the symmetric elastic solution (Sec. 3.3)
     if (ok && (continuum() ? have_viscous : d_z_eff > 0))
     {
+      const ContinuationSettings &c = opts.solver.continuation;
       double done_s = 0, ds = 1.0;
       Vector<double> last = solution;
       while (ok && done_s < 1.0)
       {
         damping_scale = std::min(1.0, done_s + ds);
         if (newton(fmt::format("contact, d_z x {:.3g}", damping_scale)))
-          done_s = damping_scale, last = solution, ds = std::min(1.0, 2 * ds);
-        else if (ds > 1.0 / 64)
-          solution = last, ds *= 0.5;
+          done_s = damping_scale, last = solution, ds = std::min(1.0, c.step_growth * ds);
+        else if (ds > c.damping_min_step)
+          solution = last, ds *= c.step_cut;
         else
           ok = false;
       }

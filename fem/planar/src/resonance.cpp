@@ -23,7 +23,7 @@ double PlanarModel::ArclengthNorm::dot(const Vector<double> &a, const double af,
 
 void PlanarModel::frequency_derivative(const double f, Vector<double> &Rf)
 {
-  const double h = 1e-6 * f;
+  const double h = opts.solver.resonance.derivative_step * f;
   set_frequency(f + h);
   assemble(false);
   Rf = residual;
@@ -37,9 +37,10 @@ void PlanarModel::frequency_derivative(const double f, Vector<double> &Rf)
 bool PlanarModel::correct_on_arclength(const ArclengthNorm &norm, const Vector<double> &Xp, const double fp,
                                        const Vector<double> &tU, const double tf, double &fc)
 {
-  const double   tol = std::max(scene.fem->tolerance, 1e-9);
+  const ResonanceSettings &rs = opts.solver.resonance;
+  const double   tol = std::max(scene.fem->tolerance, rs.tolerance_floor);
   Vector<double> Rf(n_total), z1(n_total), z2(n_total);
-  for (int it = 0; it < 15; ++it)
+  for (int it = 0; it < rs.corrector_iterations; ++it)
   {
     frequency_derivative(fc, Rf);
     assemble(true);
@@ -47,7 +48,7 @@ bool PlanarModel::correct_on_arclength(const ArclengthNorm &norm, const Vector<d
     Vector<double> dX = solution;
     dX -= Xp;
     const double N = norm.dot(tU, tf, dX, fc - fp);
-    if (rel < tol && std::abs(N) < 1e-10)
+    if (rel < tol && std::abs(N) < rs.arclength_tolerance)
       return true;
     linear_solver.factorize(jacobian_matrix);
     z1 = residual;
@@ -73,6 +74,7 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
 {
   // weighted norm: the unknowns relative to the start's stator amplitude (the mean shift -p/k_s
   // does not move with f; M^ is held), the frequency relative to the start frequency
+  const ResonanceSettings &rs = opts.solver.resonance;
   const double        f0 = frequency_hz();
   const ArclengthNorm norm{double(n_dofs) * std::max(1e-30, A1 * A1 + B1 * B1), 1.0 / (f0 * f0), i_M};
   // first tangent from J dU/df = -dR/df at the start
@@ -107,8 +109,8 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
     {
       solution = U;
       set_frequency(f);
-      ds *= 0.5;
-      if (ds < 1e-6 * step)
+      ds *= rs.step_cut;
+      if (ds < rs.min_step * step)
       {
         end = "step size underflow (corrector did not converge)";
         break;
@@ -123,11 +125,11 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
     // a turning point inside the step (f reverses): retake it with smaller steps, so that the
     // points are dense around every fold and its refinement is accurate
     const double amp_new = std::hypot(A1, B1), amp_old = points.empty() ? amp0 : points.back()[1];
-    if ((dfs * tf < 0 || std::abs(amp_new - amp_old) > 0.25 * amp_old) && ds > step / 256)
+    if ((dfs * tf < 0 || std::abs(amp_new - amp_old) > rs.amplitude_change * amp_old) && ds > step * rs.fold_min_step)
     {
       solution = U;
       set_frequency(f);
-      ds *= 0.25;
+      ds *= rs.fold_step_cut;
       --k;
       continue;
     }
@@ -147,17 +149,17 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
       end = "frequency range";
       break;
     }
-    if (pt[2] < 0.02)
+    if (pt[2] < rs.alpha_end)
     {
-      end = "contact shrinks to a line (alpha < 2 %)";
+      end = fmt::format("contact shrinks to a line (alpha < {:g} %)", 100 * rs.alpha_end);
       break;
     }
-    if (pt[1] > 10 * amp0)
+    if (pt[1] > rs.amplitude_end * amp0)
     {
       end = "amplitude diverges (contact damping vanishes as alpha -> 0; undamped stator)";
       break;
     }
-    ds = std::min(4 * step, 1.3 * ds);
+    ds = std::min(rs.max_step * step, rs.step_growth * ds);
   }
 }
 } // namespace planar
@@ -170,6 +172,9 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
     throw std::runtime_error(scene.source_file + ": the scene has no models.fem section");
   const auto      t0 = std::chrono::steady_clock::now();
   ResonanceResult out;
+  out.frequency_min_hz     = f_min;
+  out.frequency_max_hz     = f_max;
+  out.cells_per_wavelength = scene.fem->cells_per_wavelength;
   SolveOptions    o = options;
   o.tangential      = false;
   o.vtu_file.clear();
@@ -215,7 +220,8 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
       {
         model.hold_moment();
         t.points.push_back(model.branch_point());
-        model.trace_frequency(dir, f_min * (1 - 1e-9), f_max * (1 + 1e-9), max_steps, step, t.points, t.end, out.steps);
+        const double m = options.solver.resonance.range_margin;
+        model.trace_frequency(dir, f_min * (1 - m), f_max * (1 + m), max_steps, step, t.points, t.end, out.steps);
       }
       out.traces.push_back(t);
     }

@@ -51,8 +51,18 @@ double winkler_contact_half_length(const Scene &scene, double w)
   throw NotConvergedError("fem planar " + what + ": " + failure);
 }
 
+Table tangential_table(const NormalContactResult &r)
+{
+  Table t({"x_m", "normal_force_n_m", "tangential_force_n_m", "layer_tip_displacement_m", "relative_velocity_m_s",
+           "state"});
+  for (const auto &s : r.tangential.samples)
+    t.add({s[0], s[1], s[2], s[3], s[4], s[5]});
+  return t;
+}
+} // namespace
+
 /// Power balance per wavelength (NaN where the model does not compute it: null in JSON).
-nlohmann::json power_json(const PowerBalance &p)
+nlohmann::json power_balance_json(const PowerBalance &p)
 {
   auto v = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   return {{"excitation_w", v(p.excitation)},
@@ -68,7 +78,7 @@ nlohmann::json power_json(const PowerBalance &p)
                    "the layer's terms for the point layer on a rigid rotor only"}};
 }
 
-nlohmann::json tangential_json(const NormalContactResult &r)
+nlohmann::json tangential_contact_json(const NormalContactResult &r)
 {
   const TangentialResult &t = r.tangential;
   nlohmann::json zones = nlohmann::json::array();
@@ -91,20 +101,70 @@ nlohmann::json tangential_json(const NormalContactResult &r)
           {"c_m", r.c_m},
           {"alpha", r.alpha},
           {"stator_amplitude_m", r.stator_amplitude_m},
-          {"power_balance", power_json(r.power)},
+          {"power_balance", power_balance_json(r.power)},
           {"iterations", r.iterations},
           {"wall_time_s", r.wall_time_s}};
 }
 
-Table tangential_table(const NormalContactResult &r)
+nlohmann::json normal_contact_json(const Scene &scene, const NormalContactResult &r)
 {
-  Table t({"x_m", "normal_force_n_m", "tangential_force_n_m", "layer_tip_displacement_m", "relative_velocity_m_s",
-           "state"});
-  for (const auto &s : r.tangential.samples)
-    t.add({s[0], s[1], s[2], s[3], s[4], s[5]});
-  return t;
+  using nlohmann::json;
+  json nc;
+  nc["b_m"]                = r.b_m;
+  nc["c_m"]                = r.c_m;
+  nc["alpha"]              = r.alpha;
+  nc["stator_amplitude_m"] = r.stator_amplitude_m;
+  nc["rotor_mean_m"]       = r.rotor_mean_m;
+  nc["rotor_amplitude_m"]  = r.rotor_amplitude_m;
+  nc["power_balance"]      = power_balance_json(r.power);
+  nc["stator_peak_m"]      = r.stator_peak_m;
+  nc["stator_A1_m"]        = r.stator_A1_m;
+  nc["stator_B1_m"]        = r.stator_B1_m;
+  nc["stator_mean_m"]      = r.stator_mean_m;
+  nc["moment_amplitude_n"] = r.moment_amplitude_n;
+  nc["normal_force_integral_n"] = r.normal_force_integral_n;
+  nc["w_s_at_c_m"]         = r.w_s_at_c_m; // stator mid-plane, as the beam's neutral axis
+  nc["iterations"]         = r.iterations;
+  nc["residual_history"]   = r.residual_history;
+  nc["n_dofs"]             = r.n_dofs; // all unknowns of the model (one name in both programs)
+  nc["n_cells"]            = r.n_cells;
+  nc["wall_time_s"]        = r.wall_time_s;
+  nc["assemble_time_s"]    = r.assemble_time_s; // where a Newton run spends its time
+  nc["solve_time_s"]       = r.solve_time_s;
+  json zones = json::array();
+  for (const auto &z : r.zones)
+    zones.push_back({{"x_begin_m", z.x_begin}, {"x_end_m", z.x_end}});
+  nc["zones"] = zones;
+  // the reduced model's Winkler limit at the FE's own stator amplitude (a sinusoidal stator)
+  const double c_w = winkler_contact_half_length(scene, r.stator_amplitude_m);
+  nc["winkler_limit"] = {{"c_m", c_w}, {"alpha", std::min(1.0, 2 * c_w / scene.motor.wavelength_m)}};
+  nc["settings"] = {{"degree", scene.fem->degree},
+                    {"cells_per_wavelength", scene.fem->cells_per_wavelength},
+                    {"stator_cells_through_height", scene.fem->stator_cells_through_height},
+                    {"layer_cells_through_height", scene.fem->layer_cells_through_height},
+                    {"layer_model", scene.fem->layer_model},
+                    {"plane_condition", scene.fem->plane_condition},
+                    {"normal_penalty_factor", scene.fem->normal_penalty_factor}};
+  return nc;
 }
-} // namespace
+
+// the settings structs as summary.json records them: one key per field, named as the field
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NewtonSettings, residual_floor, stagnation_from, stagnation_window, stagnation_ratio,
+                                   round_off_step, round_off_residual, line_search_steps, line_search_factor, armijo,
+                                   state_trace)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ContinuationSettings, step_growth, step_cut, damping_min_step,
+                                   coupling_min_step_continuum, coupling_min_step_point, eps_t_start, eps_t_growth_max,
+                                   eps_t_growth_min, speed_step_cut, speed_min_step_relative, speed_min_step_m_s)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpeedForceSettings, march_step, march_floor_m_s, march_steps, root_tolerance,
+                                   root_iterations)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ResonanceSettings, derivative_step, tolerance_floor, arclength_tolerance,
+                                   corrector_iterations, step_cut, min_step, fold_step_cut, amplitude_change,
+                                   fold_min_step, step_growth, max_step, alpha_end, amplitude_end, range_margin)
+
+nlohmann::json solver_settings_json(const SolverSettings &s)
+{
+  return {{"newton", s.newton}, {"continuation", s.continuation}, {"speed_force", s.speed_force}, {"resonance", s.resonance}};
+}
 
 void check_admissibility(const Scene &scene, NormalContactResult &r)
 {
@@ -156,11 +216,12 @@ std::vector<std::string> studies_run()
   return {"normal_contact", "reference_state", "speed_force", "resonance", "modal"};
 }
 
-nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir, const bool verbose)
+nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir, const SolveOptions &options)
 {
+  const bool verbose = options.verbose;
   auto say = [&](const std::string &m) { if (verbose) progress(m); };
-  SolveOptions quiet_or_not;
-  quiet_or_not.verbose = verbose;
+  SolveOptions quiet_or_not = options;
+  quiet_or_not.vtu_file.clear();
   using nlohmann::json;
   const auto t0 = std::chrono::steady_clock::now();
   if (!scene.fem)
@@ -174,6 +235,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
   summary["model"]     = "fem";
   summary["converged"] = true;
   summary["checks"]    = json::parse(admissibility_limits_json(scene.checks)); // what "converged" was judged by
+  summary["solver_settings"] = solver_settings_json(options.solver); // the constants the results were computed with
   json not_run         = json::array();
 
   if (scene.studies.normal_contact || scene.studies.reference_state)
@@ -181,47 +243,10 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     say("fem planar: normal contact");
     SolveOptions opts = quiet_or_not;
     opts.vtu_file = out_dir + "/normal_contact.vtu";
-    NormalContactResult r = solve_normal_contact(scene, opts);
-    check_admissibility(scene, r);
+    const NormalContactResult r = normal_contact_study(scene, opts);
     if (!r.converged)
       fail_and_throw(out_dir, scene, "normal contact", r.failure, r.iterations, r.residual_history, t0, mark);
-    json nc;
-    nc["b_m"]                = r.b_m;
-    nc["c_m"]                = r.c_m;
-    nc["alpha"]              = r.alpha;
-    nc["stator_amplitude_m"] = r.stator_amplitude_m;
-    nc["rotor_mean_m"]       = r.rotor_mean_m;
-    nc["rotor_amplitude_m"]  = r.rotor_amplitude_m;
-    nc["power_balance"]      = power_json(r.power);
-    nc["stator_peak_m"]      = r.stator_peak_m;
-    nc["stator_A1_m"]        = r.stator_A1_m;
-    nc["stator_B1_m"]        = r.stator_B1_m;
-    nc["stator_mean_m"]      = r.stator_mean_m;
-    nc["moment_amplitude_n"] = r.moment_amplitude_n;
-    nc["normal_force_integral_n"] = r.normal_force_integral_n;
-    nc["w_s_at_c_m"]         = r.w_s_at_c_m;
-    nc["iterations"]         = r.iterations;
-    nc["residual_history"]   = r.residual_history;
-    nc["n_dofs"]             = r.n_dofs; // the name usm-compare uses too
-    nc["n_cells"]            = r.n_cells;
-    nc["wall_time_s"]        = r.wall_time_s;
-    nc["assemble_time_s"]    = r.assemble_time_s; // where a Newton run spends its time
-    nc["solve_time_s"]       = r.solve_time_s;
-    json zones = json::array();
-    for (const auto &z : r.zones)
-      zones.push_back({{"x_begin_m", z.x_begin}, {"x_end_m", z.x_end}});
-    nc["zones"] = zones;
-    // the reduced model's Winkler limit at the FE's own stator amplitude (a sinusoidal stator)
-    const double c_w = winkler_contact_half_length(scene, r.stator_amplitude_m);
-    nc["winkler_limit"] = {{"c_m", c_w}, {"alpha", std::min(1.0, 2 * c_w / scene.motor.wavelength_m)}};
-    nc["settings"] = {{"degree", scene.fem->degree},
-                      {"cells_per_wavelength", scene.fem->cells_per_wavelength},
-                      {"stator_cells_through_height", scene.fem->stator_cells_through_height},
-                      {"layer_cells_through_height", scene.fem->layer_cells_through_height},
-                      {"layer_model", scene.fem->layer_model},
-                      {"plane_condition", scene.fem->plane_condition},
-                      {"normal_penalty_factor", scene.fem->normal_penalty_factor}};
-    summary["normal_contact"] = nc;
+    summary["normal_contact"] = normal_contact_json(scene, r);
 
     Table t({"x_m", "normal_force_n_m", "layer_compression_m", "stator_top_w_m"});
     for (const auto &s : r.samples)
@@ -230,10 +255,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     if (scene.studies.reference_state)
     {
       // App. B (one definition for every model): rigid rotor, elastic layer, the reference frequency
-      const Scene ref = reference_state_scene(scene);
-      SolveOptions o = quiet_or_not;
-      NormalContactResult rs = solve_normal_contact(ref, o);
-      check_admissibility(ref, rs);
+      const NormalContactResult rs = reference_state_study(scene, quiet_or_not);
       if (!rs.converged)
         fail_and_throw(out_dir, scene, "reference state", rs.failure, rs.iterations, rs.residual_history, t0, mark);
       summary["reference_state"] = {{"c_star_m", rs.c_m}, {"w_s_at_c_star_m", rs.w_s_at_c_m},
@@ -245,20 +267,16 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     // stick/slip at the scene's operating speed: distributions F_N, F_T, u_c, v_rel and subzones
     say(fmt::format("fem planar: stick/slip contact at v_r = {} m/s", scene.operating_point.rotor_speed_m_s));
     SolveOptions opts = quiet_or_not;
-    opts.tangential = true;
     opts.vtu_file   = out_dir + "/tangential_contact.vtu";
-    NormalContactResult r = solve_normal_contact(scene, opts);
-    check_admissibility(scene, r);
+    const NormalContactResult r = operating_point_study(scene, opts);
     if (!r.converged)
       fail_and_throw(out_dir, scene, "tangential contact", r.failure, r.iterations, r.residual_history, t0, mark);
-    summary["tangential_contact"] = tangential_json(r);
+    summary["tangential_contact"] = tangential_contact_json(r);
     write_csv(out_dir + "/tangential_contact.csv", tangential_table(r));
 
-    const int    points = scene.fem->speed_force_points;
-    const double beyond = scene.studies.speed_force->beyond_no_load;
-    say(fmt::format("fem planar: speed-force curve, {} points, stall to {} x no-load", points, beyond));
-    SpeedForceResult sf = solve_speed_force(scene, points, beyond, quiet_or_not);
-    check_admissibility(scene, sf);
+    say(fmt::format("fem planar: speed-force curve, {} points, stall to {} x no-load", scene.fem->speed_force_points,
+                    scene.studies.speed_force->beyond_no_load));
+    const SpeedForceResult sf = speed_force_study(scene, quiet_or_not);
     if (!sf.converged)
       fail_and_throw(out_dir, scene, "speed-force", sf.failure, 0, {}, t0, mark);
     json pts = json::array();
@@ -282,7 +300,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     s["tangential_coupling"] = scene.fem->tangential_coupling;
     if (sf.drives_at_stall)
     {
-      s["no_load_state"] = tangential_json(sf.no_load);
+      s["no_load_state"] = tangential_contact_json(sf.no_load);
       write_csv(out_dir + "/tangential_no_load.csv", tangential_table(sf.no_load));
     }
     summary["speed_force"] = s;
@@ -292,13 +310,8 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
   }
   if (scene.studies.resonance)
   {
-    const auto  &q     = *scene.studies.resonance;
-    const double f_min = scene.fem->resonance_frequency_min_hz.value_or(q.frequency_min_hz);
-    const double f_max = scene.fem->resonance_frequency_max_hz.value_or(q.frequency_max_hz);
-    say(fmt::format("fem planar: resonance curve at fixed M^, {:.0f}..{:.0f} Hz", f_min, f_max));
-    Scene rs = scene;
-    rs.fem->cells_per_wavelength = scene.fem->resonance_cells_per_wavelength.value_or(scene.fem->cells_per_wavelength);
-    const ResonanceResult rr = solve_resonance(rs, f_min, f_max, q.max_steps, q.step, quiet_or_not);
+    say("fem planar: resonance curve at fixed M^");
+    const ResonanceResult rr = resonance_study(scene, quiet_or_not);
     if (!rr.converged)
       fail_and_throw(out_dir, scene, "resonance", rr.failure, 0, {}, t0, mark);
     Table t({"frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});
@@ -329,7 +342,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
                             {"low_end", rr.low_end},
                             {"high_end", rr.high_end},
                             {"steps", rr.steps},
-                            {"cells_per_wavelength", rs.fem->cells_per_wavelength},
+                            {"cells_per_wavelength", rr.cells_per_wavelength},
                             {"traces", traces},
                             {"wall_time_s", rr.wall_time_s},
                             {"points", pts}};

@@ -67,8 +67,8 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
 ///            stall_force_n, no_load_speed_m_s, stator_surface_speed_peak_m_s, wall_time_s,
 ///            delta: {...}, delta_relative: {...}, ...}], wall_time_s}
 /// Reduced rows as the reduced model's normal_contact and speed_force studies compute them; FE rows
-/// as the harness's FE normal_contact and speed_force studies (fem::solve_normal_contact and
-/// fem::solve_speed_force, each checked for admissibility). A value not computed is null, never 0.
+/// by the FE drivers the harness's FE studies use (fem::normal_contact_study and
+/// fem::speed_force_study, each checked for admissibility). A value not computed is null, never 0.
 nlohmann::json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress);
 
 /// The report section: the table, and a paragraph generated from the numbers naming the steps

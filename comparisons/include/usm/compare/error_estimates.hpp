@@ -6,6 +6,9 @@
 
 #include <usm/convergence.hpp>
 #include <usm/scene.hpp>
+#ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/planar.hpp>
+#endif
 
 #include <nlohmann/json.hpp>
 
@@ -32,8 +35,14 @@ nlohmann::json estimate_json(const std::vector<double> &values, const std::strin
                              const ConvergenceEstimateSettings &settings = {});
 
 /// FE: `fem` is the harness's FE summary of the scene (models.fem); its values are the middle
-/// members. Returns {quantities: {"<section>/<key>": estimate_json}, wall_time_s}.
-nlohmann::json fem_error_estimates(const Scene &scene, const nlohmann::json &fem, const ProgressFn &progress);
+/// members. Returns {quantities: {"<section>/<key>": estimate_json}, wall_time_s}. `options`: the
+/// program's settings of the FE planar solves (communicator, solver settings; run quiet).
+nlohmann::json fem_error_estimates(const Scene &scene, const nlohmann::json &fem, const ProgressFn &progress
+#ifdef USM_HAVE_FEM_PLANAR
+                                   ,
+                                   const fem::SolveOptions &options = {}
+#endif
+);
 
 /// Reduced model: `reduced` is models.reduced; its values (N = models.reduced.harmonics) are the
 /// coarsest members of N, 2N, 4N.

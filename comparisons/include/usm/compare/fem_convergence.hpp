@@ -19,7 +19,13 @@ Scene convergence_level_scene(const Scene &scene, const StudySettings::FemConver
 /// Runs the study: normal contact (alpha, b, c, M^, peak deflection), stick/slip at probe_speed
 /// (F_motor; skipped if probe_speed is NaN) and the periodic cell's free and full-contact
 /// frequencies. Writes fem_convergence.csv, work_precision.png and fem_convergence.png into
-/// out_dir (if not empty). Returns the `fem` section of convergence_and_cost.
+/// out_dir (if not empty). Returns the `fem` section of convergence_and_cost. `options`: the
+/// program's settings of the FE planar solves (error_estimates.hpp).
 nlohmann::json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergence &q, double probe_speed,
-                                     const std::string &out_dir, const ProgressFn &progress);
+                                     const std::string &out_dir, const ProgressFn &progress
+#ifdef USM_HAVE_FEM_PLANAR
+                                     ,
+                                     const fem::SolveOptions &options = {}
+#endif
+);
 } // namespace usm::compare

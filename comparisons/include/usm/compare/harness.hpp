@@ -4,6 +4,9 @@
 #pragma once
 
 #include <usm/scene.hpp>
+#ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/planar.hpp>
+#endif
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +19,11 @@ struct Options
 {
   std::string out_dir;
   bool        show_progress = true;
+#ifdef USM_HAVE_FEM_PLANAR
+  /// The program's settings of every FE planar solve: its communicator (usm-compare: MPI_COMM_WORLD),
+  /// the solver settings, debugging aids; the harness sets verbose and vtu_file itself.
+  fem::SolveOptions fem;
+#endif
 };
 
 /// Which FE parts this build has (the harness runs without them and says so).

@@ -8,6 +8,7 @@
 
 #include <usm/scene.hpp>
 
+#include <mpi.h>
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -305,10 +306,12 @@ nlohmann::json dispersion_json(const DispersionDiagnostics &diagnostics);
 /// f_alpha.csv / radial_profile.csv into out_dir (rank 0 only). Runs in every MPI process on
 /// MPI_COMM_SELF (the problems are small). Needs MPI/PETSc/SLEPc initialised (ParallelEnvironment
 /// or deal.II's MPI_InitFinalize).
-/// `verbose`: progress lines on stderr (off under --quiet).
+/// `verbose`: progress lines on stderr (off under --quiet). `communicator`: the program's processes;
+/// its rank 0 writes the files (usm-fem passes MPI_COMM_WORLD; the default is one process).
 /// models.fem.modulus_calibration "free_frequency": the whole study runs with the modulus factor
 /// that puts the cell's free frequency on beam_free_frequency_hz (calibration_* keys).
 /// `dispersion`: dispersion_diagnostics for N = models.reduced.harmonics (16 without a reduced
 /// section, at most 32), the strip at the study's (calibrated) factor, the beam at the scene's.
-nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir, bool verbose = true);
+nlohmann::json run_modal_study(const usm::Scene &scene, const std::string &out_dir, bool verbose = true,
+                               MPI_Comm communicator = MPI_COMM_SELF);
 } // namespace usm::fem

@@ -6,10 +6,12 @@
 
 #include <usm/scene.hpp>
 
+#include <mpi.h>
 #include <nlohmann/json.hpp>
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -95,12 +97,92 @@ struct NormalContactResult
   double       assemble_time_s = 0, solve_time_s = 0;
 };
 
+/// The algorithmic constants of the planar solver, one struct per algorithm, defaulted to the values
+/// every baseline was computed with; written into summary.json (`solver_settings`, usm-compare:
+/// `models.fem.solver_settings`) beside the results they produced.
+///
+/// Newton's method (newton.cpp): semi-smooth Newton, backtracking line search, per-body measure.
+struct NewtonSettings
+{
+  double residual_floor     = 1e-3;  ///< each body's force scale: p lambda + this x (E b) |u|_max (round-off floor)
+  int    stagnation_from    = 10;    ///< with F_T fed back, from this iteration on Newton gives up (the caller
+  int    stagnation_window  = 8;     ///< restarts) when |R| fell by less than 1/stagnation_ratio in this many
+  double stagnation_ratio   = 0.5;   ///< iterations
+  double round_off_step     = 1e-13; ///< a step below this x |u|_max at a relative residual below
+  double round_off_residual = 1e-6;  ///< this is accepted (the floor of double precision)
+  int    line_search_steps  = 12;    ///< at most this many step lengths 1, f, f^2, ... (f: line_search_factor)
+  double line_search_factor = 0.5;
+  double armijo             = 1e-4;  ///< sufficient decrease |R_new| < (1 - armijo x step) |R|
+  bool   state_trace        = false; ///< debugging aid: the interface node states per iteration on stderr
+};
+
+/// Step control of the continuations (planar_model.cpp: in d_z; continuation.cpp: in the coupling of
+/// F_T, in eps_T and in v_r). A step grows by step_growth after a success and is cut after a failure
+/// until it falls below its floor, then the continuation fails.
+struct ContinuationSettings
+{
+  double step_growth                 = 2.0;      ///< d_z, coupling and v_r steps after a success
+  double step_cut                    = 0.5;      ///< d_z and coupling steps after a failure
+  double damping_min_step            = 1.0 / 64; ///< d_z factor: smallest step
+  double coupling_min_step_continuum = 1.0 / 8;  ///< coupling: smallest step / target (continuum: eps_T follows)
+  double coupling_min_step_point     = 1.0 / 64; ///< coupling: smallest step / target (point layer)
+  double eps_t_start                 = 1.0 / 16; ///< eps_T continuation: from this fraction of eps_T up,
+  double eps_t_growth_max            = 2.0;      ///< growth factor squared after a success up to this,
+  double eps_t_growth_min            = 1.05;     ///< square-rooted after a failure; below this it fails
+  double speed_step_cut              = 0.25;     ///< v_r step after a failure
+  double speed_min_step_relative     = 1e-3;     ///< smallest v_r step: this x |v_r - v_done|
+  double speed_min_step_m_s          = 1e-9;     ///< + this [m/s]
+};
+
+/// The speed-force curve's no-load search (continuation.cpp, solve_speed_force).
+struct SpeedForceSettings
+{
+  double march_step      = 0.1;  ///< coarse march to the sign change: steps of this x the surface speed estimate
+  double march_floor_m_s = 1e-6; ///< the estimate's floor [m/s]
+  int    march_steps     = 60;   ///< at most this many steps
+  double root_tolerance  = 1e-9; ///< TOMS 748 on the bracket: this x |v_b|
+  int    root_iterations = 60;
+};
+
+/// Pseudo-arclength continuation in the frequency (resonance.cpp).
+struct ResonanceSettings
+{
+  double derivative_step      = 1e-6;      ///< dR/df by central differences, h = this x f
+  double tolerance_floor      = 1e-9;      ///< corrector: relative residual below max(models.fem.tolerance, this)
+  double arclength_tolerance  = 1e-10;     ///< and |arclength equation| below this
+  int    corrector_iterations = 15;        ///< Keller's bordered corrector: at most this many iterations
+  double step_cut             = 0.5;       ///< corrector failure: step x this,
+  double min_step             = 1e-6;      ///< the trace ends below this x the initial step
+  double fold_step_cut        = 0.25;      ///< f reverses or the amplitude changes by more than
+  double amplitude_change     = 0.25;      ///< this fraction inside a step: retaken with step x fold_step_cut
+  double fold_min_step        = 1.0 / 256; ///< down to this x the initial step
+  double step_growth          = 1.3;       ///< after a step: min(max_step x initial step, step_growth x step)
+  double max_step             = 4.0;
+  double alpha_end            = 0.02;      ///< the trace ends where alpha falls below this
+  double amplitude_end        = 10.0;      ///< or the amplitude exceeds this x the start's
+  double range_margin         = 1e-9;      ///< the sweeps from the range ends run in [f_min (1 - m), f_max (1 + m)]
+};
+
+struct SolverSettings
+{
+  NewtonSettings       newton;
+  ContinuationSettings continuation;
+  SpeedForceSettings   speed_force;
+  ResonanceSettings    resonance;
+};
+/// The settings as summary.json records them (`solver_settings`)
+nlohmann::json solver_settings_json(const SolverSettings &settings);
+
 struct SolveOptions
 {
   std::string vtu_file;      ///< empty: no VTU
   bool        verbose = true; ///< progress and Newton history on stderr
   bool        contact = true; ///< false: free stator (no rotor, no preload), linear solve
   bool        tangential = false; ///< stick/slip contact at the scene's rotor speed (stage 3)
+  SolverSettings solver;      ///< the algorithmic constants
+  /// The processes that share the solves (the program's: usm-fem passes MPI_COMM_WORLD); the default
+  /// is one process. Without MPI initialised the model runs as one process whatever this is.
+  MPI_Comm communicator = MPI_COMM_SELF;
 };
 
 /// F_motor(v_r) by continuation in v_r from stall (v_r = 0): a coarse march to the sign change,
@@ -140,6 +222,8 @@ struct ResonanceResult
   std::vector<Trace> traces; ///< from the operating point (down, up), sweep up from f_min, sweep down from f_max
   int         steps = 0;
   double      wall_time_s = 0;
+  double      frequency_min_hz = NAN, frequency_max_hz = NAN; ///< the trace's range
+  int         cells_per_wavelength = 0;                       ///< the trace's mesh
 };
 ResonanceResult solve_resonance(const Scene &scene, double frequency_min_hz, double frequency_max_hz, int max_steps,
                                 double step, const SolveOptions &options = {});
@@ -180,11 +264,39 @@ LayerDissipation layer_dissipation_per_cycle(const Scene &scene);
 void check_admissibility(const Scene &scene, NormalContactResult &result);
 void check_admissibility(const Scene &scene, SpeedForceResult &result);
 
+// One FE driver (study_runs.cpp): one function computes each FE study of a scene, checked for
+// admissibility, and returns its typed result; usm-fem (run_planar_studies) and usm-compare both
+// call these and format the results themselves.
+
+/// The normal contact at the scene's operating point (Sec. 3.3).
+NormalContactResult normal_contact_study(const Scene &scene, const SolveOptions &options);
+/// App. B's reference state, one definition for every model and program: the normal contact of
+/// usm::reference_state_scene(scene) (rigid rotor, elastic layer, f_ref, v_r = 0), checked against
+/// that scene.
+NormalContactResult reference_state_study(const Scene &scene, const SolveOptions &options);
+/// Stick/slip at the scene's rotor speed (the distributions F_N, F_T, u_c, v_rel and the subzones).
+NormalContactResult operating_point_study(const Scene &scene, const SolveOptions &options);
+/// The speed-force curve: models.fem.speed_force_points points from stall to
+/// studies.speed_force.beyond_no_load times the no-load speed, or `points` and `beyond` if given.
+SpeedForceResult speed_force_study(const Scene &scene, const SolveOptions &options, std::optional<int> points = {},
+                                   std::optional<double> beyond = {});
+/// The resonance trace at fixed M^ on the FE's range (models.fem.resonance_frequency_min_hz/_max_hz,
+/// else the study's) and mesh (models.fem.resonance_cells_per_wavelength, else cells_per_wavelength).
+ResonanceResult resonance_study(const Scene &scene, const SolveOptions &options);
+
+/// The summary.json sections of the results (one formatting of each for both programs)
+nlohmann::json power_balance_json(const PowerBalance &power);
+/// normal_contact: zones, amplitudes, n_dofs (the model's unknowns), timings, the mesh settings
+nlohmann::json normal_contact_json(const Scene &scene, const NormalContactResult &result);
+/// tangential_contact: subzones, transition points, forces, power balance
+nlohmann::json tangential_contact_json(const NormalContactResult &result);
+
 /// The studies run_planar_studies (and usm-fem's modal part) compute.
 std::vector<std::string> studies_run();
 
 /// Runs the scene's FE studies (normal_contact; the others are reported as not run) and writes
 /// summary.json, CSVs and VTU into out_dir. Returns the summary. Throws usm::NotConvergedError when a
 /// solve does not converge or fails its admissibility check (nothing that looks converged is written then).
-nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir, bool verbose = true);
+/// options: verbosity, solver settings and communicator of every solve (their vtu_file is ignored).
+nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir, const SolveOptions &options = {});
 } // namespace usm::fem
