@@ -1,0 +1,67 @@
+// Tests of the planar FE model (fem/planar), continuation (stage 4): the speed-force curve by continuation in v_r, the resonance trace at fixed M^
+// by pseudo-arclength continuation through the turning points.
+#define BOOST_TEST_MODULE fem_planar_continuation
+#include "planar_fixtures.hpp"
+
+using namespace planar_test;
+
+// Speed-force curve by continuation in v_r: stall at mu F_axial, F_motor decreasing in |v_r|,
+// and at the no-load speed int F_T = 0 with stick between slip zones of both signs.
+BOOST_AUTO_TEST_CASE(speed_force_curve_continuation)
+{
+  json j = reference_json();
+  const usm::Scene s = scene_from(j);
+  const auto sf = usm::fem::solve_speed_force(s, 6, 1.2, quiet());
+  BOOST_REQUIRE(sf.converged);
+  BOOST_TEST(sf.drives_at_stall);
+  BOOST_TEST(std::abs(sf.stall_force_n - 90.0) < 1e-7);
+  BOOST_TEST(sf.no_load_speed_m_s < 0);
+  BOOST_TEST(std::abs(sf.no_load.tangential.motor_force_n) < 1e-6);
+  for (std::size_t i = 1; i < sf.points.size(); ++i)
+    BOOST_TEST(sf.points[i].tangential.motor_force_n < sf.points[i - 1].tangential.motor_force_n);
+  BOOST_TEST(sf.points.back().tangential.motor_force_n < 0); // beyond the no-load speed: brakes
+  int states = 0;
+  for (const auto &z : sf.no_load.tangential.subzones)
+    states |= z.state == 0 ? 1 : z.state > 0 ? 2 : 4;
+  BOOST_TEST(states == 7);
+  BOOST_TEST_MESSAGE("no-load speed " << sf.no_load_speed_m_s << " m/s, " << sf.solves << " solves, "
+                                      << sf.wall_time_s << " s");
+}
+
+// A slender strip with the beam's EI and rho A (a 2D stand-in for the paper's beam): the trace
+// at fixed M^ turns back at folds. Each fold is checked independently of the continuation: at
+// the fold frequency, the amplitude-controlled solve (M^ unknown) needs M^(A) = the held M^ at
+// the fold amplitude, and M^(A) is extremal there (both neighbours on the same side).
+BOOST_AUTO_TEST_CASE(resonance_folds_are_level_set_extrema)
+{
+  json j = reference_json();
+  const double h = 0.0234 / 20, hs = 0.00654;
+  j["motor"]["stator"]["height_m"]          = h;
+  j["motor"]["stator"]["youngs_modulus_pa"] = 1.1e11 * std::pow(hs / h, 3);
+  j["motor"]["stator"]["density_kg_m3"]     = 8800 * hs / h;
+  j["operating_point"]["frequency_hz"]      = 41500.0;
+  const usm::Scene s  = scene_from(j);
+  const auto       rr = usm::fem::solve_resonance(s, 40000, 46000, 400, 0.02, quiet());
+  BOOST_REQUIRE(rr.converged);
+  BOOST_TEST_MESSAGE("resonance: M^ " << rr.moment_amplitude_n << " N m, " << rr.folds.size() << " folds, sweep-up jump "
+                                      << rr.sweep_up_jump_hz << " Hz, " << rr.steps << " steps, " << rr.wall_time_s << " s");
+  BOOST_REQUIRE(!rr.folds.empty());
+  BOOST_TEST(!std::isnan(rr.sweep_up_jump_hz));
+  for (const auto &fold : rr.folds)
+  {
+    auto moment_for = [&](double amplitude) {
+      json q = j;
+      q["operating_point"]["frequency_hz"]       = fold[0];
+      q["operating_point"]["stator_amplitude_m"] = amplitude;
+      const auto r = usm::fem::solve_normal_contact(scene_from(q), quiet());
+      BOOST_REQUIRE(r.converged);
+      return r.moment_amplitude_n;
+    };
+    const double m0 = moment_for(fold[1]), m_lo = moment_for(0.97 * fold[1]), m_hi = moment_for(1.03 * fold[1]);
+    const double M  = rr.moment_amplitude_n;
+    BOOST_TEST_MESSAGE("fold " << fold[0] << " Hz, amplitude " << fold[1] << ": M^(A) " << m0 << ", at 0.97 A " << m_lo
+                               << ", at 1.03 A " << m_hi << " (held " << M << ")");
+    BOOST_TEST(std::abs(std::abs(m0) - std::abs(M)) < 1e-3 * std::abs(M));
+    BOOST_TEST((std::abs(m_lo) - std::abs(M)) * (std::abs(m_hi) - std::abs(M)) > 0);
+  }
+}
