@@ -71,8 +71,8 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
 /// reduced N, 2N, 4N); each change its bar `delta_error_estimate` (the two rows' bars summed) and
 /// `delta_resolved` (|delta| larger than that bar).
 /// Reduced rows as the reduced model's normal_contact and speed_force studies compute them; FE rows
-/// as the harness's FE normal_contact and speed_force studies (fem::solve_normal_contact and
-/// fem::solve_speed_force, each checked for admissibility). A value not computed is null, never 0.
+/// by the FE drivers the harness's FE studies use (fem::normal_contact_study and
+/// fem::speed_force_study, each checked for admissibility). A value not computed is null, never 0.
 nlohmann::json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress);
 
 /// Assumption 1 of the audit split by the rows (issue 11 §2), as audit items {assumption, test,
