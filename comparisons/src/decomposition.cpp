@@ -549,6 +549,8 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
       r                  = solved.at(st.same_as);
       r["wall_time_s"]   = 0.0;
       r["cpu_time_s"]    = 0.0;
+      if (r.contains("error_estimates_wall_time_s")) // its bar is the solved row's, not solved again either
+        r["error_estimates_wall_time_s"] = r["error_estimates_cpu_time_s"] = 0.0;
       r["same_as"]       = st.same_as;
       r.erase("solves");
     }

@@ -311,6 +311,7 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
       BOOST_TEST(r["same_as"] == "3");
       BOOST_TEST(r["change"].get<std::string>().rfind("no change (scene has ", 0) == 0u);
       BOOST_TEST(r["wall_time_s"].get<double>() == 0.0);
+      BOOST_TEST(r.value("error_estimates_wall_time_s", 0.0) == 0.0); // the bar is not solved again either
       BOOST_TEST(!r.contains("solves")); // nothing solved for it
       for (const char *q : {"alpha", "c_m", "stall_force_n", "no_load_speed_m_s"})
         BOOST_TEST_CONTEXT(q) { BOOST_TEST(r[q] == rows[4][q]); }
