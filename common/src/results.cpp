@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -158,7 +159,13 @@ std::string gnuplot_quoted(const std::string &text)
 }
 } // namespace
 
-bool write_plot(const std::string &png_path, const Plot &plot)
+namespace
+{
+/// Runs a gnuplot script in a private scratch folder with fixed names: no output path or scene text
+/// reaches gnuplot's command language, and a killed run leaves nothing half-made in the output
+/// folder. gnuplot is started with an argument vector, never a shell. `body(dir)` writes the data
+/// files into dir and returns the script after the terminal and output lines.
+bool render_png(const std::string &png_path, const std::function<std::string(const std::string &)> &body)
 {
   if (!writer)
     return false;
@@ -171,30 +178,10 @@ bool write_plot(const std::string &png_path, const Plot &plot)
     warned = true;
     return false;
   }
-  // Data, script and the PNG being drawn live in a private scratch folder with fixed names: no
-  // output path or scene text reaches gnuplot's command language, and a killed run leaves nothing
-  // half-made in the output folder. gnuplot is started with an argument vector, never a shell.
   const ScratchDirectory scratch;
   const std::string      dir = scratch.path();
-  std::string script = fmt::format(
-    "set terminal pngcairo size 900,600 noenhanced font 'sans,11'\nset output {}\n"
-    "set title {}\nset xlabel {}\nset ylabel {}\nset grid\nset key outside right\n{}\nplot ",
-    gnuplot_quoted(dir + "/plot.png"), gnuplot_quoted(plot.title), gnuplot_quoted(plot.x_label),
-    gnuplot_quoted(plot.y_label), plot.extra);
-  for (std::size_t i = 0; i < plot.curves.size(); ++i)
-  {
-    const Curve &c = plot.curves[i];
-    const std::string data = fmt::format("{}/curve{}.dat", dir, i);
-    std::string body = fmt::format("# {} {}\n", c.x, c.y);
-    const auto xs = c.table->column(c.x), ys = c.table->column(c.y);
-    for (std::size_t j = 0; j < xs.size(); ++j)
-      body += std::isfinite(ys[j]) ? fmt::format("{:.10g} {:.10g}\n", xs[j] * c.x_scale, ys[j] * c.y_scale)
-                                   : std::string("\n");
-    std::ofstream(data) << body;
-    script += fmt::format("{}{} using 1:2 with {} lw 2 title {}", i ? ", " : "", gnuplot_quoted(data), c.style,
-                          gnuplot_quoted(c.title));
-  }
-  script += "\n";
+  const std::string script = fmt::format("set terminal pngcairo size 900,600 noenhanced font 'sans,11'\nset output {}\n",
+                                         gnuplot_quoted(dir + "/plot.png")) + body(dir) + "\n";
   const std::string script_path = dir + "/plot.gp";
   std::ofstream(script_path) << script;
   if (run_process({"gnuplot", script_path}).exit_status != 0 || !fs::exists(dir + "/plot.png"))
@@ -204,6 +191,47 @@ bool write_plot(const std::string &png_path, const Plot &plot)
   bytes << png.rdbuf();
   write_atomically(png_path, bytes.str());
   return true;
+}
+} // namespace
+
+bool write_plot(const std::string &png_path, const Plot &plot)
+{
+  return render_png(png_path, [&](const std::string &dir) {
+    std::string script = fmt::format("set title {}\nset xlabel {}\nset ylabel {}\nset grid\nset key outside right\n{}\nplot ",
+                                      gnuplot_quoted(plot.title), gnuplot_quoted(plot.x_label),
+                                      gnuplot_quoted(plot.y_label), plot.extra);
+    for (std::size_t i = 0; i < plot.curves.size(); ++i)
+    {
+      const Curve &c = plot.curves[i];
+      const std::string data = fmt::format("{}/curve{}.dat", dir, i);
+      std::string body = fmt::format("# {} {}\n", c.x, c.y);
+      const auto xs = c.table->column(c.x), ys = c.table->column(c.y);
+      for (std::size_t j = 0; j < xs.size(); ++j)
+        body += std::isfinite(ys[j]) ? fmt::format("{:.10g} {:.10g}\n", xs[j] * c.x_scale, ys[j] * c.y_scale)
+                                     : std::string("\n");
+      std::ofstream(data) << body;
+      script += fmt::format("{}{} using 1:2 with {} lw 2 title {}", i ? ", " : "", gnuplot_quoted(data), c.style,
+                            gnuplot_quoted(c.title));
+    }
+    return script;
+  });
+}
+
+bool write_heat_map(const std::string &png_path, const HeatMap &map)
+{
+  return render_png(png_path, [&](const std::string &dir) {
+    const std::string data = dir + "/map.dat";
+    std::string body = fmt::format("# {} {} {}\n", map.x, map.y, map.z);
+    const auto xs = map.table->column(map.x), ys = map.table->column(map.y), zs = map.table->column(map.z);
+    for (std::size_t j = 0; j < xs.size(); ++j)
+      if (std::isfinite(zs[j]))
+        body += fmt::format("{:.10g} {:.10g} {:.10g}\n", xs[j] * map.x_scale, ys[j] * map.y_scale, zs[j] * map.z_scale);
+    std::ofstream(data) << body;
+    return fmt::format("set title {}\nset xlabel {}\nset ylabel {}\nset cblabel {}\nset palette rgb 33,13,10\n"
+                       "unset key\nplot {} using 1:2:3 with points pt 5 ps 0.6 lc palette z",
+                       gnuplot_quoted(map.title), gnuplot_quoted(map.x_label), gnuplot_quoted(map.y_label),
+                       gnuplot_quoted(map.colour_label), gnuplot_quoted(data));
+  });
 }
 
 void progress(const std::string &message)

@@ -209,35 +209,7 @@ json settings_json(const DecompositionStep &st)
   return j;
 }
 
-/// The change of each quantity against the previous row (absent where either is absent), with
-/// the bar of the change: the sum of the two rows' bars (conservative: rows on one mesh family
-/// share part of their discretisation error), and whether the change is larger than that bar.
-void add_deltas(json &row, const json &previous)
-{
-  json d = json::object(), dr = json::object(), de = json::object(), resolved = json::object();
-  for (const auto &q : quantities())
-  {
-    const json &a = row[q], &b = previous[q];
-    d[q] = dr[q] = de[q] = resolved[q] = nullptr;
-    if (!a.is_number() || !b.is_number())
-      continue;
-    const double x = a.get<double>(), y = b.get<double>();
-    d[q]  = x - y;
-    // (x - y) / y: for a negative no-load speed, + means faster (the magnitude grows)
-    dr[q] = num(y != 0 ? (x - y) / y : NAN);
-    const json &ea = row.value(q + "_error_estimate", json()), &eb = previous.value(q + "_error_estimate", json());
-    if (ea.is_number() && eb.is_number())
-    {
-      const double bar = ea.get<double>() + eb.get<double>();
-      de[q]            = bar;
-      resolved[q]      = std::abs(x - y) > bar;
-    }
-  }
-  row["delta"]                = d;
-  row["delta_relative"]       = dr;
-  row["delta_error_estimate"] = de;
-  row["delta_resolved"]       = resolved;
-}
+void add_deltas(json &row, const json &previous) { add_row_deltas(row, previous, quantities()); }
 
 /// The family a row's error bar comes from (coarsest first) and which member the row itself is.
 struct RowFamily
@@ -514,6 +486,53 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
   return chain;
 }
 
+void add_row_deltas(json &row, const json &previous, const std::vector<std::string> &names)
+{
+  json d = json::object(), dr = json::object(), de = json::object(), resolved = json::object();
+  for (const auto &q : names)
+  {
+    const json &a = row[q], &b = previous[q];
+    d[q] = dr[q] = de[q] = resolved[q] = nullptr;
+    if (!a.is_number() || !b.is_number())
+      continue;
+    const double x = a.get<double>(), y = b.get<double>();
+    d[q]  = x - y;
+    // (x - y) / y: for a negative no-load speed, + means faster (the magnitude grows)
+    dr[q] = num(y != 0 ? (x - y) / y : NAN);
+    const json &ea = row.value(q + "_error_estimate", json()), &eb = previous.value(q + "_error_estimate", json());
+    if (ea.is_number() && eb.is_number())
+    {
+      const double bar = ea.get<double>() + eb.get<double>();
+      de[q]            = bar;
+      resolved[q]      = std::abs(x - y) > bar;
+    }
+  }
+  row["delta"]                = d;
+  row["delta_relative"]       = dr;
+  row["delta_error_estimate"] = de;
+  row["delta_resolved"]       = resolved;
+}
+
+json solve_decomposition_row(const DecompositionStep &st, const std::string &error_bars)
+{
+  json r;
+  if (st.model == "reduced")
+    r = reduced_row(st.scene);
+#ifdef USM_HAVE_FEM_PLANAR
+  else
+    r = fem_row(st.scene);
+#else
+  else
+  {
+    r = blank_row();
+    r["failure"] = "this build has no FE planar model";
+  }
+#endif
+  if (r.value("converged", false) && error_bars != "none")
+    add_error_bars(r, st, error_bars);
+  return r;
+}
+
 json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress)
 {
   const auto t0  = Clock::now();
@@ -563,21 +582,13 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
     }
     else
     {
-      say(fmt::format("decomposition: row {} ({}): {}", st.step, st.model, st.change));
-      if (st.model == "reduced")
-        r = reduced_row(st.scene);
-#ifdef USM_HAVE_FEM_PLANAR
-      else
-        r = fem_row(st.scene);
-#endif
+      say(fmt::format("decomposition: row {} ({}): {}{}", st.step, st.model, st.change,
+                      scene.studies.decomposition_error_bars == "none"
+                        ? std::string()
+                        : ", with error bars (" + (st.model == "reduced" ? std::string("truncation") : scene.studies.decomposition_error_bars + " mesh") + " family)"));
+      r = solve_decomposition_row(st, scene.studies.decomposition_error_bars);
       if (!r.value("converged", false))
         say(fmt::format("decomposition: row {} not computed: {}", st.step, r.value("failure", std::string())));
-      else if (scene.studies.decomposition_error_bars != "none")
-      {
-        say(fmt::format("decomposition: row {}: error bars ({} family)", st.step,
-                        st.model == "reduced" ? std::string("truncation") : scene.studies.decomposition_error_bars + " mesh"));
-        add_error_bars(r, st, scene.studies.decomposition_error_bars);
-      }
     }
     r["step"]       = st.step;
     r["change"]     = st.change;

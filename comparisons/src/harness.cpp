@@ -12,6 +12,10 @@
 #ifdef USM_HAVE_FEM_MODAL
 #include <usm/fem/modal.hpp>
 #endif
+#ifdef USM_HAVE_FEM_ANNULAR
+#include <usm/fem/annular.hpp>
+#endif
+#include <usm/compare/radial_variation.hpp>
 
 #include <fmt/format.h>
 
@@ -260,6 +264,8 @@ public:
     }
     out["models"] = models;
     out["comparison"] = comparison_rows();
+    if (scene_.studies.annular) // the annular model and assumption 7 measured (radial_variation.cpp)
+      run_annular(out);
     if (scene_.studies.decomposition) // FE rows only where this build has the FE models (decomposition.cpp)
     {
       // contracts.md: `decomposition` is the array of rows; the study's other facts beside it.
@@ -286,6 +292,29 @@ public:
   }
 
 private:
+  void run_annular(json &out)
+  {
+#ifdef USM_HAVE_FEM_ANNULAR
+    say("annular model (stator annulus by circumferential harmonics)");
+    try
+    {
+      json a = fem::run_annular_study(scene_, o_.out_dir + "/fem_annular", o_.show_progress);
+      a["converged"] = true;
+      out["models"]["fem"]["annular"] = a;
+      annular_ = a;
+    }
+    catch (const std::exception &e)
+    {
+      out["models"]["fem"]["annular"] = {{"converged", false}, {"failure", e.what()}};
+      return;
+    }
+    out["radial_variation"] = run_radial_variation(scene_, annular_, [this](const std::string &m) { say(m); });
+    radial_variation_       = out["radial_variation"];
+#else
+    out["not_run"].push_back("annular: usm-compare was built without fem/annular");
+#endif
+  }
+
 #ifdef USM_HAVE_FEM_PLANAR
   /// The settings of the harness's FE solves: the program's (communicator, solver settings), quiet
   fem::SolveOptions fem_options() const
@@ -714,6 +743,8 @@ private:
            ReducedPoint{}, NAN,
            std::isfinite(get(f, "/modal/radial_profile_ratio")) ? fmt::format("ratio {:.4f}", get(f, "/modal/radial_profile_ratio"))
                                                                 : "FE modal not run");
+    for (const auto &part : assumption_7_items(radial_variation_)) // measured on contact values when the annular study ran
+      items.push_back(part);
     {
       const auto v = reduced_point(with(scene_, [](Scene &s) { s.reduced->normal_at_rotor_speed = true; }), true, n);
       effect("8. normal state computed at v_r = 0", "reduced, normal problem re-solved at each v_r", v, NAN, v.converged ? "" : v.error);
@@ -881,6 +912,8 @@ private:
   json    reduced_;
   json    fem_;
   json    decomposition_rows_ = json::array(); ///< the decomposition study's rows, when it ran
+  json    annular_;          ///< the annular study's summary, when it ran
+  json    radial_variation_; ///< assumption 7 measured (radial_variation.hpp), when the annular study ran
   Table   fem_samples_{{"x_m", "normal_force_n_m", "compression_m", "stator_top_m"}};
   Table   fem_speed_force_{{"rotor_speed_m_s", "motor_force_n", "subzones"}};
   std::vector<Table> fem_resonance_;
@@ -901,6 +934,9 @@ Capabilities capabilities()
 #endif
 #ifdef USM_HAVE_FEM_MODAL
   c.fem_modal = true;
+#endif
+#ifdef USM_HAVE_FEM_ANNULAR
+  c.fem_annular = true;
 #endif
   return c;
 }

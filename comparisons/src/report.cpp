@@ -1,5 +1,6 @@
 // The validation report: Markdown beside the PNGs, with the exact inputs of every run.
 #include <usm/compare/decomposition.hpp>
+#include <usm/compare/radial_variation.hpp>
 #include <usm/compare/report_dispersion.hpp>
 #include <usm/compare/harness.hpp>
 #include <usm/results.hpp>
@@ -171,6 +172,16 @@ std::string scene_section(const json &r, const std::string &top)
     d["rows"] = r["decomposition"];
     md += decomposition_markdown(d);
   }
+  if (r.contains("models") && r["models"].contains("fem") && r["models"]["fem"].contains("annular"))
+  {
+    md += "#" + annular_markdown(r["models"]["fem"]["annular"]);
+    for (const auto &[f, c] : std::vector<std::pair<std::string, std::string>>{
+           {"annular_torque_speed.png", "annular model: torque-speed"}, {"annular_normal_force_map.png", "annular model: F_N over (r, r theta~)"},
+           {"annular_half_no_load_slip_map.png", "annular model: stick/slip at half the no-load speed"}})
+      md += image(top, name + "/fem_annular/" + f, c);
+  }
+  if (r.contains("radial_variation"))
+    md += "#" + radial_variation_markdown(r["radial_variation"]);
   if (r.contains("convergence_and_cost"))
   {
     const json &c = r["convergence_and_cost"];
@@ -283,7 +294,7 @@ void write_report(const std::vector<json> &scenes, const std::string &out_dir)
                    "model, Sec. 3) beside the deal.II finite-element models, on the scenes below. Every number is computed "
                    "in this run; the paper's values are quoted for comparison only.\n\n";
   const Capabilities cap = capabilities();
-  md += fmt::format("Build: FE planar model {}, FE modal model {}.\n\n", cap.fem_planar ? "yes" : "no", cap.fem_modal ? "yes" : "no");
+  md += fmt::format("Build: FE planar model {}, FE modal model {}, FE annular model {}.\n\n", cap.fem_planar ? "yes" : "no", cap.fem_modal ? "yes" : "no", cap.fem_annular ? "yes" : "no");
   md += R"(## Inconsistencies found in the seed paper
 
 Each is handled as stated; the numbers behind them are in the scene sections below.

@@ -159,3 +159,35 @@ BOOST_AUTO_TEST_CASE(stall_torque_converges_in_the_harmonics)
   BOOST_TEST(std::abs(torque[2] - torque[1]) < 0.5 * std::abs(torque[1] - torque[0]));
   BOOST_TEST(std::abs(end[2] - end[1]) < 0.02 * end[2]);
 }
+
+BOOST_AUTO_TEST_CASE(uniform_drive_copies_one_stations_wave_and_keeps_the_compliances)
+{
+  // Assumption 7's kinematic part: with_drive_of_station(j) puts station j's drive response at
+  // every station. Under a small axial force (100 N instead of 900 N, so that the contact force's
+  // share of the surface motion is small) every station's first harmonic then nearly equals the
+  // target amplitude, while the model as computed varies across the strip.
+  usm::fem::AnnularProblem p = usm::fem::annular_problem(coarse_scene());
+  p.harmonics     = 2;
+  p.axial_force_n = 100.0;
+  const usm::fem::AnnularModel m(p);
+  const auto uniform = m.with_drive_of_station(m.target_station());
+  const auto as_is = m.solve_normal(2), flat = uniform->solve_normal(2);
+  BOOST_TEST(as_is.converged);
+  BOOST_TEST(flat.converged);
+  const double target = p.target_amplitude_m;
+  double lo = 1e9, hi = 0, spread = 0;
+  for (unsigned int j = 0; j < m.station_radii().size(); ++j)
+  {
+    const double a = std::hypot(as_is.u_z[j][1], as_is.u_z[j][2]);
+    lo = std::min(lo, a), hi = std::max(hi, a);
+    spread = std::max(spread, std::abs(std::hypot(flat.u_z[j][1], flat.u_z[j][2]) / target - 1));
+  }
+  // measured on this mesh: hi / lo 1.082 as computed; the uniform drive's spread 1.8e-3 at 100 N
+  // (8.1e-3 at 900 N, 4.3e-4 at 20 N: the contact force's share, linear in F_axial)
+  BOOST_TEST(hi / lo > 1.05);              // the drive as computed varies across the strip
+  BOOST_TEST(spread < 0.03 * (hi / lo - 1)); // the uniform drive does not
+  // the same eigenstrain drives both (the target station's response is unchanged)
+  BOOST_TEST(std::abs(std::hypot(flat.excitation_cos, flat.excitation_sin) /
+                        std::hypot(as_is.excitation_cos, as_is.excitation_sin) - 1) < 1e-2);
+  BOOST_CHECK_THROW(m.with_drive_of_station(m.station_radii().size()), std::invalid_argument);
+}

@@ -66,6 +66,19 @@ struct Plot
 /// and the data files are still written. Returns whether a PNG was written.
 bool write_plot(const std::string &png_path, const Plot &plot);
 
+/// A scattered heat map: the points (x, y) of a table coloured by a third column (samples on no
+/// common grid, e.g. a contact zone that differs per radius).
+struct HeatMap
+{
+  std::string  title, x_label, y_label, colour_label;
+  const Table *table;
+  std::string  x, y, z;
+  double       x_scale = 1.0, y_scale = 1.0, z_scale = 1.0;
+};
+
+/// Renders a HeatMap as PNG through gnuplot (best effort, as write_plot).
+bool write_heat_map(const std::string &png_path, const HeatMap &map);
+
 /// Progress line on stderr (long runs show what they do).
 void progress(const std::string &message);
 } // namespace usm

@@ -61,7 +61,21 @@ AnnularModel::AnnularModel(const AnnularProblem &problem) : impl(std::make_uniqu
   build_compliance(*impl);
 }
 
+AnnularModel::AnnularModel(std::unique_ptr<Impl> i) : impl(std::move(i)) {}
+
 AnnularModel::~AnnularModel() = default;
+
+std::unique_ptr<AnnularModel> AnnularModel::with_drive_of_station(const unsigned int j) const
+{
+  if (j >= impl->radii.size())
+    throw std::invalid_argument(fmt::format("annular model: station {} outside 0..{}", j, impl->radii.size() - 1));
+  auto copy = std::make_unique<Impl>(*impl);
+  HarmonicCompliance &c = copy->compliance[1]; // the drive is the first harmonic's (eigenstrain) response
+  c.ez.setConstant(c.ez(j));
+  c.er.setConstant(c.er(j));
+  c.et.setConstant(c.et(j));
+  return std::unique_ptr<AnnularModel>(new AnnularModel(std::move(copy)));
+}
 
 const AnnularProblem &AnnularModel::problem() const { return impl->problem; }
 const std::vector<AnnularHarmonic> &AnnularModel::harmonics() const { return impl->info; }

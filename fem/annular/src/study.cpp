@@ -87,6 +87,143 @@ nlohmann::json error_json(const std::vector<double> &values, const double ratio,
           {"observed_order", std::isfinite(e.observed_order) ? nlohmann::json(e.observed_order) : nlohmann::json()},
           {"family", values}};
 }
+
+/// The longest contact segment of station j as arc lengths [-b, c] about the crest phi = 0;
+/// b = c = 0: no contact there; b = c = pi r / n_w: contact all round.
+std::array<double, 2> zone_at(const AnnularModel &model, const AnnularNormalState &n, const unsigned int j)
+{
+  std::array<double, 2> best{{0, 0}};
+  for (const auto &sg : n.segments[j])
+    if (sg[1] - sg[0] > best[1] - best[0])
+      best = sg;
+  const double r = model.station_radii()[j], nw = model.problem().n_waves;
+  return {{-best[0] * r / nw, best[1] * r / nw}};
+}
+
+/// The contact values that carry error bars: stall torque, no-load speed, and the zone's arc
+/// lengths at the strip's mean radius (the target station) and at r_a (the last station).
+struct ContactValues
+{
+  static constexpr std::array<const char *, 6> keys{{"stall_torque_n_m", "no_load_speed_rad_s", "b_mean_radius_m",
+                                                      "c_mean_radius_m", "b_outer_radius_m", "c_outer_radius_m"}};
+  std::array<double, 6> v{};
+};
+
+ContactValues contact_values(const AnnularModel &model, const Headlines &h)
+{
+  const auto mean = zone_at(model, h.normal, model.target_station()),
+             outer = zone_at(model, h.normal, model.station_radii().size() - 1);
+  return {{{h.stall.torque_n_m, h.no_load_rad_s, mean[0], mean[1], outer[0], outer[1]}}};
+}
+
+/// Member `level` of the (r, z) mesh family: level -1 has half the cells in every direction (one
+/// global refinement less where the scene refines), +1 one global refinement more.
+AxisymmetricProblem mesh_member(AxisymmetricProblem q, const int level)
+{
+  if (level > 0)
+    q.refinements += level;
+  for (int l = level; l < 0; ++l)
+  {
+    if (q.refinements > 0)
+      --q.refinements;
+    else
+    {
+      q.radial_cells = std::max(1u, q.radial_cells / 2), q.strip_cells = std::max(1u, q.strip_cells / 2);
+      q.height_cells = std::max(1u, q.height_cells / 2);
+    }
+  }
+  return q;
+}
+
+/// Every contact value of the model as given and of the uniform-drive copy (the target station's
+/// drive at every station) at M harmonics.
+std::array<ContactValues, 2> both_drives(const usm::Scene &scene, const AnnularModel &model, const unsigned int M)
+{
+  const auto uniform = model.with_drive_of_station(model.target_station());
+  return {{contact_values(model, headlines(scene, model, M)), contact_values(*uniform, headlines(scene, *uniform, M))}};
+}
+
+/// The mesh family of the contact values: the scene's (r, z) mesh coarsened by 4 and by 2 in
+/// every direction (the scene's is the finest and reported) where the coarsest member keeps at least
+/// 4 cells across the strip and through the height; else {coarsened by 2, the scene's, refined by
+/// 2} (a pre-asymptotic coarsest member gave bars that were too small in the planar model, issue 11).
+struct MeshFamily
+{
+  std::vector<int> levels;
+  unsigned int     reported = 0;
+  std::string      description;
+};
+
+MeshFamily mesh_family(const AxisymmetricProblem &q)
+{
+  MeshFamily f;
+  const bool coarse_enough = q.refinements >= 2 || (q.strip_cells >= 16 && q.height_cells >= 16);
+  if (coarse_enough)
+    f.levels = {-2, -1, 0}, f.reported = 2;
+  else
+    f.levels = {-1, 0, 1}, f.reported = 1;
+  for (std::size_t i = 0; i < f.levels.size(); ++i)
+  {
+    const AxisymmetricProblem m = mesh_member(q, f.levels[i]);
+    f.description += fmt::format("{}({} + {}) x {} cells, {} refinement(s){}", i ? "; " : "", m.radial_cells,
+                                 m.strip_cells, m.height_cells, m.refinements, i == f.reported ? " (the study's)" : "");
+  }
+  return f;
+}
+
+/// values[level][drive]: the families of every contact value as JSON estimates, with the bar the
+/// harmonics' family gives (same drive) added: `error` = harmonics' + mesh's (conservative).
+nlohmann::json contact_estimates(const std::vector<std::array<ContactValues, 2>> &harmonic_family, const unsigned int h_middle,
+                                 const std::vector<std::array<ContactValues, 2>> &mesh_values, const MeshFamily &mf,
+                                 const unsigned int drive)
+{
+  nlohmann::json out = nlohmann::json::object();
+  for (std::size_t k = 0; k < ContactValues::keys.size(); ++k)
+  {
+    std::vector<double> by_m, by_mesh;
+    for (const auto &c : harmonic_family)
+      by_m.push_back(c[drive].v[k]);
+    for (const auto &c : mesh_values)
+      by_mesh.push_back(c[drive].v[k]);
+    nlohmann::json em = error_json(by_m, 2, h_middle), eh = error_json(by_mesh, 2, mf.reported);
+    const double total = em["error"].get<double>() + eh["error"].get<double>();
+    out[ContactValues::keys[k]] = {{"value", em["value"]}, {"error", std::isfinite(total) ? nlohmann::json(total) : nlohmann::json()},
+                                   {"harmonics", em}, {"mesh", eh}};
+  }
+  return out;
+}
+
+/// F_N and stick/slip over (r, r theta~) at rotor speed omega_r: the march's steps, arc length
+/// about the crest.
+usm::Table contact_map(const AnnularModel &model, const AnnularNormalState &n, const double omega_r)
+{
+  usm::Table map({"radius_m", "arc_m", "normal_force_pa", "slip"});
+  const AnnularTangentialState maps = model.solve_tangential(n, omega_r, true);
+  const auto &radii = model.station_radii();
+  const unsigned int steps = model.problem().theta_steps, nw = model.problem().n_waves;
+  for (unsigned int j = 0; j < radii.size(); ++j)
+  {
+    std::size_t step = 0;
+    for (const auto &[a, b] : n.segments[j])
+      for (unsigned int i = 1; i <= steps && step < maps.slip_map[j].size(); ++i, ++step)
+      {
+        const double phi = b - i * (b - a) / steps;
+        map.add({radii[j], phi * radii[j] / nw, std::max(0.0, model.normal_force(n, j, phi)), maps.slip_map[j][step]});
+      }
+  }
+  return map;
+}
+
+/// A heat map over (arc length, radius) as PNG: scattered points coloured by the value (every
+/// station has its own zone, so the samples lie on no common grid).
+void write_contact_map(const std::string &png, const std::string &title, const usm::Table &map, const std::string &column)
+{
+  const bool force = column == "normal_force_pa";
+  const std::string label = force ? "F_N [MPa]" : "0 stick, 1 slip";
+  usm::HeatMap h{title + ": " + label, "arc length r theta~ about the crest [mm]", "radius [mm]", label,
+                 &map, "arc_m", "radius_m", column, 1e3, 1e3, force ? 1e-6 : 1.0};
+  usm::write_heat_map(png, h);
+}
 } // namespace
 
 nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out_dir, const bool verbose)
@@ -102,7 +239,7 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
   const AnnularModel model(p);
   const double setup_s = model.setup_time_s();
 
-  say("annular: operating point and no-load speed, M/2, M, 2M");
+  say("annular: operating point and no-load speed, M/2, M, 2M, drive as computed and uniform across the strip");
   std::vector<Headlines> family;
   std::vector<unsigned int> Ms;
   if (M_lo >= 1 && 2 * M_lo == M)
@@ -111,14 +248,37 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
   Ms.push_back(2 * M);
   const unsigned int middle = Ms.size() == 3 ? 1 : 0;
   double op_s = 0;
+  const auto uniform = model.with_drive_of_station(model.target_station());
+  std::vector<std::array<ContactValues, 2>> harmonic_values;
   for (const unsigned int m : Ms)
   {
     const auto t = clock_type::now();
     family.push_back(headlines(scene, model, m));
     if (m == M)
       op_s = seconds_since(t);
+    harmonic_values.push_back({{contact_values(model, family.back()), contact_values(*uniform, headlines(scene, *uniform, m))}});
   }
   const Headlines &H = family[middle];
+
+  // The contact values' mesh family (M harmonics): the other members' compliances are built here.
+  const MeshFamily mf = mesh_family(p.stator);
+  say("annular: contact values on the mesh family " + mf.description);
+  std::vector<std::array<ContactValues, 2>> mesh_values;
+  for (std::size_t i = 0; i < mf.levels.size(); ++i)
+  {
+    if (i == mf.reported)
+    {
+      mesh_values.push_back(harmonic_values[middle]);
+      continue;
+    }
+    AnnularProblem q = p;
+    q.harmonics = M;
+    q.stator    = mesh_member(p.stator, mf.levels[i]);
+    const AnnularModel member(q);
+    mesh_values.push_back(both_drives(scene, member, M));
+  }
+  const json e_contact = contact_estimates(harmonic_values, middle, mesh_values, mf, 0),
+             e_uniform = contact_estimates(harmonic_values, middle, mesh_values, mf, 1);
 
   say("annular: torque-speed curve");
   const auto t_curve = clock_type::now();
@@ -144,39 +304,20 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     AxisymmetricProblem q = p.stator;
     q.harmonic = p.n_waves;
     q.solver.n_eigenpairs = 4;
-    AxisymmetricProblem coarse = q;
-    coarse.radial_cells = std::max(1u, q.radial_cells / 2), coarse.strip_cells = std::max(1u, q.strip_cells / 2);
-    coarse.height_cells = std::max(1u, q.height_cells / 2);
-    AxisymmetricProblem fine = q;
-    fine.refinements += 1;
-    if (q.refinements > 0)
-      coarse = q, coarse.refinements -= 1;
-    f_free.push_back(solve_axisymmetric(coarse).modes[0].frequency_hz);
+    f_free.push_back(solve_axisymmetric(mesh_member(q, -1)).modes[0].frequency_hz);
     f_free.push_back(model.harmonics()[1].lowest_free_hz);
-    f_free.push_back(solve_axisymmetric(fine).modes[0].frequency_hz);
+    f_free.push_back(solve_axisymmetric(mesh_member(q, 1)).modes[0].frequency_hz);
   }
+  const json e_free = error_json(f_free, 2, 1);
 
-  std::vector<double> stall, no_load;
-  for (const auto &h : family)
-    stall.push_back(h.stall.torque_n_m), no_load.push_back(h.no_load_rad_s);
-  const json e_stall = error_json(stall, 2, middle), e_speed = error_json(no_load, 2, middle),
-             e_free = error_json(f_free, 2, 1);
-
-  // zone per radius: the longest contact segment, as arc lengths [-b, c] about the crest phi = 0;
-  // b = c = 0: no contact at that station; b = c = pi r / n_w: contact all round
   json zone = json::array();
   usm::Table zone_table({"radius_m", "b_m", "c_m", "segments", "mean_force_pa"});
   const auto &radii = model.station_radii();
   for (unsigned int j = 0; j < radii.size(); ++j)
   {
-    const auto &seg = H.normal.segments[j];
-    std::array<double, 2> best{{0, 0}};
-    for (const auto &sg : seg)
-      if (sg[1] - sg[0] > best[1] - best[0])
-        best = sg;
-    const double b = -best[0] * radii[j] / p.n_waves, c = best[1] * radii[j] / p.n_waves;
-    zone.push_back({{"radius_m", radii[j]}, {"b_m", b}, {"c_m", c}});
-    zone_table.add({radii[j], b, c, double(seg.size()), H.normal.force[j][0]});
+    const auto bc = zone_at(model, H.normal, j);
+    zone.push_back({{"radius_m", radii[j]}, {"b_m", bc[0]}, {"c_m", bc[1]}});
+    zone_table.add({radii[j], bc[0], bc[1], double(H.normal.segments[j].size()), H.normal.force[j][0]});
   }
   json harmonics = json::array();
   for (const auto &h : model.harmonics())
@@ -185,26 +326,42 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
                          {"lowest_free_hz", std::isfinite(h.lowest_free_hz) ? json(h.lowest_free_hz) : json()},
                          {"eigen_residual", std::isfinite(h.eigen_residual) ? json(h.eigen_residual) : json()}, {"setup_time_s", h.setup_time_s}, {"rank", h.rank}});
   const AnnularTangentialState &st = H.stall;
+  const double r_mean = radii[model.target_station()], r_outer = radii.back();
+  // the uniform-drive row: one change against the model as given (its values and bars)
+  json uniform_drive = {{"change", "the drive's surface wave of the mean-radius station copied to every station "
+                                   "(compliances to the contact force unchanged)"}};
+  json radial_variation = json::object();
+  for (const auto &[name, e] : {std::pair<std::string, const json &>{"as_computed", e_contact}, {"uniform_drive", e_uniform}})
+  {
+    json row = json::object();
+    for (const auto *k : ContactValues::keys)
+      row[k] = e[k]["value"], row[std::string(k) + "_error_estimate"] = e[k]["error"];
+    row["alpha_mean_radius"] = (e["b_mean_radius_m"]["value"].get<double>() + e["c_mean_radius_m"]["value"].get<double>()) /
+                               (2 * M_PI * r_mean / p.n_waves);
+    row["alpha_outer_radius"] = (e["b_outer_radius_m"]["value"].get<double>() + e["c_outer_radius_m"]["value"].get<double>()) /
+                                (2 * M_PI * r_outer / p.n_waves);
+    radial_variation[name] = row;
+  }
+  uniform_drive.update(radial_variation["uniform_drive"]);
   json summary = {
     {"model", "stator annulus in 3D elasticity by circumferential harmonics in the wave frame, clamped at r_i; rigid "
               "rotor ring with the point Kelvin-Voigt layer; normal zone per radial station (layer at the rotor at "
               "rest, Sec. 3.3); stick/slip with the Coulomb circle, F_T not fed back to the stator"},
     {"harmonics", M},
+    {"n_waves", p.n_waves},
     {"harmonic_family", Ms},
     {"harmonic_compliances", harmonics},
     {"n_dofs", model.n_dofs()},
     {"stations", radii.size()},
-    {"target_radius_m", radii[model.target_station()]},
+    {"target_radius_m", r_mean},
+    {"mean_radius_m", r_mean},
+    {"outer_radius_m", r_outer},
     {"excitation", "in-plane piezo eigenstrain eps_rr = eps_tt = a cos(n_w theta~) in the bottom quarter of the base"},
     {"excitation_eigenstrain", std::hypot(H.normal.excitation_cos, H.normal.excitation_sin)},
     {"f_free_hz", e_free["value"]},
     {"f_free_hz_error_estimate", e_free["error"]},
-    {"stall_torque_n_m", e_stall["value"]},
-    {"stall_torque_n_m_error_estimate", e_stall["error"]},
     {"coulomb_torque_n_m", st.coulomb_torque_n_m},
     {"stall_slip_fraction", st.slip_fraction},
-    {"no_load_speed_rad_s", e_speed["value"]},
-    {"no_load_speed_rad_s_error_estimate", e_speed["error"]},
     {"no_load_speed_rpm", H.no_load_rad_s * 60 / (2 * M_PI)},
     {"rotor_position_m", H.normal.rotor_position_m},
     {"axial_force_n", H.normal.axial_force_n},
@@ -212,32 +369,23 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     {"newton_iterations", H.normal.iterations},
     {"zone", zone},
     {"torque_speed", torque_speed},
+    {"uniform_drive", uniform_drive},
     {"stall_power_w", {{"input", st.input_w}, {"normal_dissipation", st.normal_dissipation_w},
                        {"tangential_dissipation", st.tangential_dissipation_w}, {"slip", st.slip_dissipation_w},
                        {"convected", st.convected_w}, {"output", st.output_w}, {"balance_relative", st.balance_relative}}},
-    {"error_estimates", {{"f_free_hz", e_free}, {"stall_torque_n_m", e_stall}, {"no_load_speed_rad_s", e_speed}}},
+    {"mesh_family", mf.description},
     {"timings_s", {{"compliance_setup", setup_s}, {"operating_point", op_s}, {"torque_speed_curve", curve_s},
                    {"total", seconds_since(t0)}}},
     {"left_out", {"F_T fed back to the stator", "stator loss (eta_s) and the scene's foundation k_s (the clamp at r_i "
                   "supports the annulus, as in the modal model)", "normal layer rate at the rotor's speed (the slope "
-                  "work F_N omega_r du_z/dtheta~)", "flexible rotor", "layer relaxation outside the zone",
-                  "contact values' mesh-family error (their estimates are from M only)"}}};
-  // F_N and stick/slip over (r, theta~) at stall: the march's steps, arc length r theta~ about the crest
-  usm::Table map({"radius_m", "arc_m", "normal_force_pa", "slip"});
-  {
-    const AnnularTangentialState maps = model.solve_tangential(H.normal, 0.0, true);
-    for (unsigned int j = 0; j < radii.size(); ++j)
-    {
-      std::size_t step = 0;
-      for (const auto &[a, b] : H.normal.segments[j])
-        for (unsigned int i = 1; i <= p.theta_steps && step < maps.slip_map[j].size(); ++i, ++step)
-        {
-          const double phi = b - i * (b - a) / p.theta_steps;
-          map.add({radii[j], phi * radii[j] / p.n_waves, std::max(0.0, model.normal_force(H.normal, j, phi)),
-                   maps.slip_map[j][step]});
-        }
-    }
-  }
+                  "work F_N omega_r du_z/dtheta~)", "flexible rotor", "layer relaxation outside the zone"}}};
+  // headline contact values with their bars (harmonics' + mesh's), as computed
+  summary.update(radial_variation["as_computed"]);
+  json estimates = e_contact;
+  estimates["f_free_hz"] = e_free;
+  summary["error_estimates"] = estimates;
+  // F_N and stick/slip over (r, theta~): at stall (all slip there) and at half the no-load speed
+  const usm::Table map = contact_map(model, H.normal, 0.0), half_map = contact_map(model, H.normal, 0.5 * H.no_load_rad_s);
   if (usm::is_writer())
   {
     std::filesystem::create_directories(out_dir);
@@ -247,6 +395,11 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     usm::Plot plot{"annular model: torque-speed", "rotor speed [rad/s]", "torque [N m]",
                    {{&curve, "rotor_speed_rad_s", "torque_n_m", "annular", 1.0, 1.0, "linespoints"}}, ""};
     usm::write_plot(out_dir + "/annular_torque_speed.png", plot);
+    write_contact_map(out_dir + "/annular_normal_force_map.png", "annular model", map, "normal_force_pa");
+    write_contact_map(out_dir + "/annular_stall_slip_map.png", "annular model at stall", map, "slip");
+    usm::write_csv(out_dir + "/annular_half_no_load_map.csv", half_map);
+    write_contact_map(out_dir + "/annular_half_no_load_slip_map.png",
+                      fmt::format("annular model at omega_r = {:.3g} rad/s (half no-load)", 0.5 * H.no_load_rad_s), half_map, "slip");
   }
   say(fmt::format("annular: f_free {:.1f} Hz, stall torque {:.4g} N m, no-load {:.4g} rad/s ({:.1f} s)",
                   f_free[1], H.stall.torque_n_m, H.no_load_rad_s, seconds_since(t0)));

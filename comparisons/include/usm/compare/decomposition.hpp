@@ -75,6 +75,17 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
 /// fem::speed_force_study, each checked for admissibility). A value not computed is null, never 0.
 nlohmann::json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress);
 
+/// The change of each quantity `names` of `row` against `previous` (absent where either is
+/// absent): delta, delta_relative, and the bar of the change delta_error_estimate, the sum of the
+/// two rows' "<q>_error_estimate" (conservative: rows on one mesh family share part of their
+/// discretisation error), with delta_resolved = |delta| larger than that bar.
+void add_row_deltas(nlohmann::json &row, const nlohmann::json &previous, const std::vector<std::string> &names);
+
+/// One row solved as run_decomposition solves it (the reduced model's or the FE's studies, values
+/// as the rows above), with its error bars from the family `error_bars` (coarsened | bracketing |
+/// none; reduced rows: N, 2N, 4N). For other chains of one change at a time (radial_variation.hpp).
+nlohmann::json solve_decomposition_row(const DecompositionStep &step, const std::string &error_bars);
+
 /// Assumption 1 of the audit split by the rows (issue 11 §2), as audit items {assumption, test,
 /// contact_length, stall_force, no_load_speed (relative changes), resonance_frequency (null),
 /// note}: 1a the model change at matched free k-mode (row 1 against 0b), 1b the excitation's

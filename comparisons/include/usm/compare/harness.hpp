@@ -29,7 +29,7 @@ struct Options
 /// Which FE parts this build has (the harness runs without them and says so).
 struct Capabilities
 {
-  bool fem_planar = false, fem_modal = false;
+  bool fem_planar = false, fem_modal = false, fem_annular = false;
 };
 Capabilities capabilities();
 

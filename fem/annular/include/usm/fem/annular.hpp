@@ -128,14 +128,24 @@ public:
   AnnularTangentialState solve_tangential(const AnnularNormalState &s, double rotor_speed_rad_s,
                                           bool keep_maps = false) const;
 
+  /// The same model with the piezo drive's surface response (u_z, u_r, u_theta per unit
+  /// eigenstrain) of station j copied to every station: the travelling wave made uniform across the
+  /// strip, the compliances to the contact force (and so the stator's stiffness, clamp and radial
+  /// coupling) unchanged. One change against this model: the radial variation of the drive
+  /// (assumption 7's kinematic part). No new factorisation.
+  std::unique_ptr<AnnularModel> with_drive_of_station(unsigned int j) const;
+
   struct Impl;
 
 private:
+  explicit AnnularModel(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl;
 };
 
 /// The `annular` study: the summary section `annular` (contracts.md) and annular_zone.csv,
-/// annular_torque_speed.csv, annular_torque_speed.png, annular_stall_map.csv (F_N and stick/slip
+/// annular_torque_speed.csv, annular_torque_speed.png, annular_normal_force_map.png,
+/// annular_stall_slip_map.png, annular_half_no_load_slip_map.png (heat maps over (r, r theta~)),
+/// annular_half_no_load_map.csv, annular_stall_map.csv (F_N and stick/slip
 /// over (r, r theta~) at stall; rank 0 writes). Every rank must call it (the
 /// harmonics are distributed). Throws usm::NotConvergedError if a solve does not converge or fails
 /// its admissibility check (nothing written).
