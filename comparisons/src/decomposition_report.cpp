@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -19,19 +20,27 @@ using support::num;
 json assumption_1_parts(const json &rows)
 {
   json items = json::array();
-  auto row   = [&](const std::string &step) -> const json * {
-    for (const auto &r : rows)
-      if (r.value("step", std::string()) == step)
-        return &r;
+  // the row of a step, and the row before it (the one its delta is against)
+  auto row = [&](const std::string &step, const json **previous) -> const json * {
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (rows[i].value("step", std::string()) == step)
+      {
+        *previous = i > 0 ? &rows[i - 1] : nullptr;
+        return &rows[i];
+      }
     return nullptr;
   };
   auto part = [&](const std::string &name, const std::string &from, const std::string &to, const std::string &note) {
-    const json *a = row(from), *b = row(to);
+    const json *before = nullptr, *ignored = nullptr;
+    const json *a = row(from, &ignored), *b = row(to, &before);
     if (!a || !b || !a->value("converged", false) || !b->value("converged", false))
       return;
+    if (before != a) // the parts read the later row's delta (add_deltas: against the row above it)
+      throw std::logic_error(fmt::format("assumption_1_parts: decomposition row {} does not follow row {}", to, from));
     json        item{{"assumption", name}, {"test", fmt::format("decomposition row {} against row {}", to, from)},
                      {"resonance_frequency", nullptr}};
     std::string unresolved;
+    const json  resolved = b->value("delta_resolved", json::object()), delta = b->value("delta", json::object());
     for (const auto &[key, q] : {std::pair<std::string, std::string>{"contact_length", "alpha"},
                                  {"stall_force", "stall_force_n"},
                                  {"no_load_speed", "no_load_speed_m_s"}})
@@ -39,8 +48,9 @@ json assumption_1_parts(const json &rows)
       const double x = (*b).value(q, json()).is_number() ? (*b)[q].get<double>() : NAN;
       const double y = (*a).value(q, json()).is_number() ? (*a)[q].get<double>() : NAN;
       item[key]      = num(std::isfinite(x) && std::isfinite(y) && y != 0 ? (x - y) / std::abs(y) : NAN);
-      const json ex = (*b).value(q + "_error_estimate", json()), ey = (*a).value(q + "_error_estimate", json());
-      if (ex.is_number() && ey.is_number() && x != y && std::abs(x - y) <= ex.get<double>() + ey.get<double>())
+      // a computed change the two rows' bars do not resolve (the row's own flag, decomposition.cpp)
+      const json r = resolved.value(q, json()), d = delta.value(q, json());
+      if (r.is_boolean() && !r.get<bool>() && d.is_number() && d.get<double>() != 0)
         unresolved += (unresolved.empty() ? "" : ", ") + key;
     }
     item["note"] = note + (unresolved.empty() ? "" : "; within the rows' error bars (no claim): " + unresolved);

@@ -419,3 +419,39 @@ BOOST_AUTO_TEST_CASE(a_failed_row_is_null_with_its_reason)
   const std::string md = usm::compare::decomposition_markdown(d);
   BOOST_TEST(md.find("- row 0: not computed (—): normal contact: ") != std::string::npos);
 }
+
+// The audit's assumption 1 reads each part's "within bars" from the later row's own flag
+// (delta_resolved, against the row above it), not from a test of its own: rows written here by hand.
+BOOST_AUTO_TEST_CASE(assumption_1_parts_read_the_rows_resolved_flags)
+{
+  auto row = [](const std::string &step, double alpha, double no_load) {
+    return json{{"step", step},  {"converged", true}, {"alpha", alpha}, {"stall_force_n", 90.0}, {"no_load_speed_m_s", no_load},
+                {"alpha_error_estimate", 0.05}, {"stall_force_n_error_estimate", 0.1}, {"no_load_speed_m_s_error_estimate", 0.05}};
+  };
+  json rows = json::array({row("0", 0.30, -0.40), row("0b", 0.31, -0.41), row("1", 0.32, -0.42), row("2", 0.33, -0.43),
+                           row("3", 0.34, -0.44)});
+  for (std::size_t i = 1; i < rows.size(); ++i)
+  {
+    json &r = rows[i], &p = rows[i - 1];
+    for (const char *q : {"alpha", "stall_force_n", "no_load_speed_m_s"})
+    {
+      r["delta"][q]          = r[q].get<double>() - p[q].get<double>();
+      r["delta_resolved"][q] = true; // the flags say resolved although |delta| is within the bars written above
+    }
+  }
+  rows[2]["delta_resolved"]["alpha"]             = false; // 1 against 0b: alpha not resolved
+  rows[4]["delta_resolved"]["no_load_speed_m_s"] = false; // 3 against 2: no-load speed not resolved
+  rows[3]["delta_resolved"]["stall_force_n"]     = false; // 2 against 1: no change of the stall force: no mark
+  const json parts = usm::compare::assumption_1_parts(rows);
+  BOOST_REQUIRE(parts.size() == 3u);
+  const std::string within = "; within the rows' error bars (no claim): ";
+  BOOST_TEST(parts[0]["note"].get<std::string>().find(within + "contact_length") != std::string::npos);
+  BOOST_TEST(parts[1]["note"].get<std::string>().find(within) == std::string::npos);
+  BOOST_TEST(parts[2]["note"].get<std::string>().find(within + "no_load_speed") != std::string::npos);
+  BOOST_TEST(parts[2]["note"].get<std::string>().find("contact_length") == std::string::npos);
+
+  // a part whose rows are not neighbours has no delta between them: a programming error, named
+  json swapped = rows;
+  std::swap(swapped[0], swapped[1]); // 0b, 0, 1: row 1 follows row 0, not 0b
+  BOOST_CHECK_THROW(usm::compare::assumption_1_parts(swapped), std::logic_error);
+}

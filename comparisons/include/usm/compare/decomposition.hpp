@@ -79,8 +79,9 @@ nlohmann::json run_decomposition(const Scene &scene, const std::function<void(co
 /// contact_length, stall_force, no_load_speed (relative changes), resonance_frequency (null),
 /// note}: 1a the model change at matched free k-mode (row 1 against 0b), 1b the excitation's
 /// harmonics at matched k-mode (2 against 1), 1c the dispersion mismatch of the modulus factor (3
-/// against 2). A change not larger than the two rows' bars is named in the note. Missing or
-/// failed rows: no item.
+/// against 2). A change the later row's `delta_resolved` marks as not larger than the two rows'
+/// bars is named in the note (each part's rows are neighbours in the chain; if not, logic_error).
+/// Missing or failed rows: no item.
 nlohmann::json assumption_1_parts(const nlohmann::json &rows);
 
 /// The report section: the table, and a paragraph generated from the numbers naming the steps
