@@ -267,7 +267,10 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
   const usm::Scene  scene = scene_from(cheap_json());
   const std::string out   = (std::filesystem::temp_directory_path() / "usm_test_decomposition").string();
   std::filesystem::remove_all(out);
-  const json result = usm::compare::compare_scene(scene, {out, false});
+  usm::compare::Options options; // quiet, the FE solves with the default settings
+  options.out_dir       = out;
+  options.show_progress = false;
+  const json result = usm::compare::compare_scene(scene, options);
   std::filesystem::remove_all(out);
 
   // contracts.md: the summary's `decomposition` is the array of rows; the rest beside it
