@@ -1,6 +1,6 @@
 # The planar FE model's tests, one small program per stage (as the deal.II test suite does), the
 # shared scenes and helpers in planar_fixtures.hpp
-foreach(stage bodies normal_contact stick_slip power_balance continuation)
+foreach(stage bodies normal_contact stick_slip stick_transition power_balance continuation)
   set(sources test_planar_${stage}.cpp)
   if(stage STREQUAL bodies)
     list(APPEND sources test_polynomials.cpp) # a unit test of an internal room (fem/planar/src/polynomials.h)

@@ -217,8 +217,18 @@ private:
     double              t = 1, A = 0;
     bool                entry = false;
     std::vector<double> dA;
+    /// stick resumes at t inside the segment after the material slipped from t_slip (the next
+    /// node or C) with F_T = slip_sign mu F_N (resume_stick); then g (g at t) and dA include the
+    /// slip path's dependence on U, and dg_up = dG/dg_up for G = g - A / v_d
+    bool   resumed = false;
+    double t_slip = 1, g = 0, dg_up = 1;
+    int    slip_sign = 0;
   };
   UpstreamEnd upstream_end(const PairState &ps, const InterfaceNode &node) const;
+  /// A stick node whose material arrives slipping at the upstream end ue (g_e: g there): the
+  /// slip path (eq. 50 relaxed along the material, F linear) to where its stick trial meets
+  /// mu F_N, stick from there; ue becomes that point. False (ue unchanged): no slip arrives.
+  bool resume_stick(const PairState &ps, const InterfaceNode &node, double g_e, UpstreamEnd &ue) const;
   mutable std::vector<NodeState> node_states;
   double tangential_integral = 0; ///< int F_T dx over the wavelength, sub-segment exact [N]
   double tangential_stator_power = 0; ///< int F_T (-v_w du_x/dx)(stator top) dx, sub-segment exact [W]

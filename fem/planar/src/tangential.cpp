@@ -4,6 +4,8 @@
 #include "planar_model.h"
 #include "polynomials.h"
 
+#include <usm/roots.hpp>
+
 #include <deal.II/base/quadrature_lib.h>
 
 #include <algorithm>
@@ -130,7 +132,22 @@ void PlanarModel::assemble_node_equations(const bool with_jacobian)
       const double g_tr  = g_up - K / v_d;
       const double F_tr  = k_t * g_tr + d_t * vrel0;
       st.margin = mu * F_N - std::abs(F_tr);
-      if (st.margin >= 0)
+      UpstreamEnd rs = ue;
+      if (st.margin >= 0 && resume_stick(ps, node, g_up, rs))
+      { // stick from the point where the material arriving in slip sticks again (not from the
+        // upstream end: that put an O(h) error into g at the slip -> stick transition, carried
+        // through the whole stick zone)
+        st.state  = 1;
+        const double Kr = rs.A - (dot(qj) - v_r * node.x);
+        r(ig)     = w_g * (g_j - rs.g + Kr / v_d);
+        A(ig, ig) = w_g;
+        if (!entry)
+          A(ig, iu) = -w_g * rs.dg_up;
+        for (unsigned int k = 0; k < n; ++k)
+          A(ig, k) = w_g * (rs.dA[k] - qj[k]) / v_d;
+        st.F_T = k_t * g_j + d_t * vrel0;
+      }
+      else if (st.margin >= 0)
       { // stick: v_rel = 0, eq. (48)
         st.state  = 1;
         r(ig)     = w_g * (g_j - g_up + K / v_d);
@@ -224,6 +241,11 @@ std::vector<double> PlanarModel::tangential_cuts(const std::size_t j, const Pair
     V.gauss_jordan();
     V.vmult(Tc, Tv);
   }
+  if (ue.resumed)
+  {
+    cuts.push_back(ue.t);
+    sj.x_transition = ps.x0 + ue.t * ps.dx;
+  }
   for (int sign : {1, -1})
   {
     std::vector<double> c(std::max<std::size_t>(m, ps.ff.size()), 0.0);
@@ -232,7 +254,7 @@ std::vector<double> PlanarModel::tangential_cuts(const std::size_t j, const Pair
     for (std::size_t k = 0; k < ps.ff.size(); ++k)
       c[k] -= sign * mu * ps.ff[k];
     for (double t : roots_in_unit_interval(c))
-      if (t > node.t && t < node.t_up)
+      if (t > node.t && t < (ue.resumed ? ue.t : node.t_up)) // upstream of a resume point: slip
       {
         cuts.push_back(t);
         if (sj.state != 0 && node_states[up].state != 0 && sj.state != node_states[up].state)
@@ -277,8 +299,10 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
     l.push_back(i_g0 + up);
     FullMatrix<double> A(n + 2, n + 2);
     Vector<double>     r(n + 2);
-    const UpstreamEnd ue  = upstream_end(ps, node);
-    const double      g_e = ue.entry ? 0.0 : solution(i_g0 + up);
+    UpstreamEnd ue  = upstream_end(ps, node);
+    double      g_e = ue.entry ? 0.0 : solution(i_g0 + up);
+    if (sj.state == 1 && resume_stick(ps, node, g_e, ue)) // as the node equation: slip, then stick
+      g_e = ue.g;
     auto trial = [&](double t) { return stick_trial(ps, ue, g_e, t, qv, dqv); }; // leaves the rows at t in qv, dqv
     const std::vector<double> cuts    = tangential_cuts(j, ps, ue, g_e);
     const std::vector<double> c_roots = roots_in_unit_interval(ps.cc); // the same values as in the cuts
@@ -290,9 +314,10 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
         continue;
       double F_N_mid = 0;
       normal_force_at(ps, tm, F_N_mid, dFN);
-      const double T_mid = trial(tm);
-      const bool   stick = std::abs(T_mid) <= mu * F_N_mid;
-      const int    sign  = T_mid > 0 ? 1 : -1;
+      const double T_mid  = trial(tm);
+      const bool   sliding = ue.resumed && tm > ue.t; // the slip part of a resumed segment
+      const bool   stick = !sliding && std::abs(T_mid) <= mu * F_N_mid;
+      const int    sign  = sliding ? ue.slip_sign : T_mid > 0 ? 1 : -1;
       for (unsigned int q = 0; q < seg_quad.size(); ++q)
       {
         const double t = ta + (tb - ta) * seg_quad.point(q)[0], w = (tb - ta) * seg_quad.weight(q) * ps.dx;
@@ -302,7 +327,7 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
         {
           F_T = trial(t);
           if (!ue.entry)
-            dFT[iu] = k_t;
+            dFT[iu] = k_t * (ue.resumed ? ue.dg_up : 1.0);
           for (unsigned int k = 0; k < n; ++k)
             dFT[k] = k_t * (qv[k] - ue.dA[k]) / v_d + d_t * dqv[k];
         }
@@ -405,6 +430,127 @@ PlanarModel::UpstreamEnd PlanarModel::upstream_end(const PairState &ps, const In
   return ue;
 }
 
+bool PlanarModel::resume_stick(const PairState &ps, const InterfaceNode &node, const double g_e, UpstreamEnd &ue) const
+{
+  // The material arrives at the upstream end t_e slipping when its stick trial there, with the g it
+  // carries, exceeds mu F_N. It slips on, g relaxing along the path s = x_e - x as in the slip
+  // node equation (k_t g + d_t v_d g' = sign mu F_N, F linear between x_e and x), until the stick
+  // trial T_s(t) = k_t g_s(t) + d_t v_rel0(t) meets the bound at t_r; from there it sticks. The
+  // node equation and F_T then carry stick from t_r with g = g_s(t_r) instead of from t_e (which
+  // snapped the transition to the node: an error in g of the order of the distance from t_r to
+  // t_e, carried through the whole stick zone). At t_r the slip and stick rates agree, so g is
+  // continuous in U when t_r reaches either end. Needs a damped layer (ell > 0).
+  if (!(d_t > 0) || ue.resumed)
+    return false;
+  const double ell = std::abs(v_d_now) * d_t / k_t;
+  const double t_e = ue.t, v_r = v_r_now, dx = ps.dx;
+  const unsigned int n = ps.l.size();
+  std::vector<double> q, dq, dFN, phi, dphi;
+  auto vrel0_at = [&](double t) {
+    kinematic_rows(ps, t, q, dq);
+    return pair_dot(ps, dq) - v_r;
+  };
+  double F0 = 0;
+  normal_force_at(ps, t_e, F0, dFN);
+  if (ue.entry) // F_N at C (eq. 41), the element's polynomial there
+    F0 = std::max(0.0, poly(ps.ff, t_e));
+  const double T_e = k_t * g_e + d_t * vrel0_at(t_e);
+  if (!(std::abs(T_e) > mu * F0))
+    return false;
+  const int    sg = T_e > 0 ? 1 : -1;
+  const double f0 = sg * mu * F0 / k_t;
+  // g on the slip path at t < t_e
+  auto g_slip = [&](double t, double &F1, double &E, double &beta) {
+    const double Delta = (t_e - t) * dx;
+    F1 = std::max(0.0, poly(ps.ff, t));
+    if (!(Delta > 0))
+    {
+      E = 1, beta = 1;
+      return g_e;
+    }
+    E = std::exp(-Delta / ell), beta = ell / Delta * (1 - E);
+    const double f1 = sg * mu * F1 / k_t;
+    return f1 * (1 - beta) + f0 * (beta - E) + g_e * E;
+  };
+  auto phi_at = [&](double t) {
+    double F1, E, beta;
+    const double g = g_slip(t, F1, E, beta);
+    return sg * (k_t * g + d_t * vrel0_at(t)) - mu * F1;
+  };
+  const double phi_j = phi_at(node.t);
+  double       t_r   = node.t; // slip through the segment: the slip path to the node itself
+  if (phi_j < 0)
+  {
+    const double phi_e = sg * T_e - mu * F0;
+    t_r = bracketed_root(phi_at, node.t, phi_j, t_e, phi_e, 1e-13, 200);
+  }
+  // the slip path at t_r and its derivatives
+  double       F1, E, beta;
+  const double g     = g_slip(t_r, F1, E, beta);
+  const double Delta = (t_e - t_r) * dx;
+  const double f1    = sg * mu * F1 / k_t;
+  const double dbeta = Delta > 0 ? (E - beta) / Delta : 0.0, dE = -E / ell;
+  const double dg_dDelta = -f1 * dbeta + f0 * (dbeta - dE) + g_e * dE;
+  // rows of F_N at t_r and at t_e (with the motion of C, as the slip node equation)
+  std::vector<double> dF1(n, 0.0), dF0(n, 0.0), dte(n, 0.0);
+  {
+    double F;
+    normal_force_at(ps, t_r, F, dF1);
+  }
+  if (ue.entry)
+  {
+    compression_rows(ps, t_e, phi, dphi);
+    const double slope_e = dpoly(ps.cc, t_e);
+    for (unsigned int k = 0; k < n; ++k)
+      dte[k] = slope_e != 0 ? -phi[k] / slope_e : 0.0;
+  }
+  if (F0 > 0)
+  {
+    compression_rows(ps, t_e, phi, dphi);
+    const double dF0_dt = ue.entry ? dpoly(ps.ff, t_e) : 0.0;
+    for (unsigned int k = 0; k < n; ++k)
+      dF0[k] = force_row(ps, k, phi, dphi) + dF0_dt * dte[k];
+  }
+  // partials of g at fixed t_r: U (through F_N at both ends and, at C, the path length), g_e
+  std::vector<double> dg(n);
+  for (unsigned int k = 0; k < n; ++k)
+    dg[k] = (1 - beta) * sg * mu * dF1[k] / k_t + (beta - E) * sg * mu * dF0[k] / k_t + dg_dDelta * dx * dte[k];
+  const double dg_dge = E;
+  const double dg_dt  = (1 - beta) * sg * mu * (F1 > 0 ? dpoly(ps.ff, t_r) : 0.0) / k_t - dg_dDelta * dx;
+  // A = Q(t_r) - v_r x_r and G = g - A / v_d, the stick trial's constant from t_r on
+  const double vr0 = vrel0_at(t_r); // leaves q, dq at t_r
+  std::vector<double> qr = q, dqr = dq;
+  const double A_r = pair_dot(ps, qr) - v_r * (ps.x0 + t_r * dx);
+  const double dG_dt = dg_dt - dx * vr0 / v_d_now;
+  // the motion of t_r (a root of phi inside the segment): dt_r = -(dphi/dU) / (dphi/dt)
+  std::vector<double> dtr(n, 0.0);
+  double              dtr_dge = 0;
+  if (t_r > node.t && t_r < t_e)
+  {
+    const double h  = 1e-7;
+    const double a1 = vrel0_at(std::min(t_r + h, 1.0)), a0 = vrel0_at(std::max(t_r - h, 0.0));
+    const double dvrel_dt = (a1 - a0) / (std::min(t_r + h, 1.0) - std::max(t_r - h, 0.0));
+    const double phi_t = sg * (k_t * dg_dt + d_t * dvrel_dt) - mu * (F1 > 0 ? dpoly(ps.ff, t_r) : 0.0);
+    if (phi_t != 0)
+    {
+      for (unsigned int k = 0; k < n; ++k)
+        dtr[k] = -(sg * (k_t * dg[k] + d_t * dqr[k]) - mu * dF1[k]) / phi_t;
+      dtr_dge = -sg * k_t * dg_dge / phi_t;
+    }
+  }
+  ue.resumed   = true;
+  ue.t_slip    = t_e;
+  ue.slip_sign = sg;
+  ue.t         = t_r;
+  ue.g         = g;
+  ue.A         = A_r;
+  ue.dg_up     = ue.entry ? 0.0 : dg_dge + dG_dt * dtr_dge;
+  ue.dA.assign(n, 0.0);
+  for (unsigned int k = 0; k < n; ++k) // dA_eff = -v_d dG/dU: the stick trial k_t (G + (Q - v_r x) / v_d)
+    ue.dA[k] = -v_d_now * (dg[k] - qr[k] / v_d_now + dG_dt * dtr[k]);
+  return true;
+}
+
 void PlanarModel::postprocess_tangential()
 {
   assemble(false); // node states at the converged solution
@@ -497,7 +643,21 @@ void PlanarModel::postprocess_subzones()
     return;
   auto state_of = [&](std::size_t j) { return node_states[j].state == 1 ? 0 : node_states[j].state == 2 ? 1 : -1; };
   t.transition_points_m.push_back(c);
-  Subzone z{c, -b, state_of(order[0])};
+  {
+    // the material entering at C slips and sticks again inside the first node's segment
+    // (resume_stick): a slip subzone from C to that point
+    const std::size_t j0 = order[0];
+    const PairState   ps = pair_state(nodes[j0].pair);
+    UpstreamEnd       ue = upstream_end(ps, nodes[j0]);
+    if (node_states[j0].state == 1 && ue.entry && resume_stick(ps, nodes[j0], 0.0, ue))
+    {
+      const double x = ps.x0 + ue.t * ps.dx;
+      const double xr = x > c ? x - L : x;
+      t.subzones.push_back(Subzone{c, xr, ue.slip_sign});
+      t.transition_points_m.push_back(xr);
+    }
+  }
+  Subzone z{t.subzones.empty() ? c : t.transition_points_m.back(), -b, state_of(order[0])};
   for (std::size_t k = 1; k < order.size(); ++k)
   {
     const std::size_t a = order[k - 1], bb = order[k];
