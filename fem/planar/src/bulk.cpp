@@ -30,33 +30,35 @@ void add_bulk_cell_matrix(const Elastic &e, const FEValues<2> &fv, FullMatrix<do
   }
 }
 
-void PlanarModel::assemble(const bool with_jacobian)
+AssemblyResults PlanarModel::assemble(const bool with_jacobian)
 {
   const auto t0 = std::chrono::steady_clock::now();
   if (with_jacobian)
     jacobian_matrix = 0;
   residual = 0;
+  AssemblyResults out;
 
   // Under mpirun each process assembles a contiguous block of the bulk cells and of the contact
   // pairs (the mesh is replicated: one wavelength is small); the residual is then summed over the
   // processes and the Jacobian parts are summed by the solver. The remaining terms (the viscous
   // operator, the extra rows, the interface nodes, the amplitude row) are cheap and computed by
   // every process (the node states are needed everywhere); only the first adds their Jacobian.
-  jacobian_here = with_jacobian && rank == 0;
+  const bool replicated_jacobian = with_jacobian && rank == 0;
 
   assemble_bulk(with_jacobian);
   // contact: integrate exactly on the sub-segments between the roots of the compression c(x)
   // and (foundation) of the Kelvin-Voigt force, eq. (40); F_N = H(c) <k_z c + d_z dc/dt>_+
-  if (contact_on)
+  if (now.contact)
     assemble_normal_contact(with_jacobian);
   if (n_proc > 1)
     Utilities::MPI::sum(ArrayView<const double>(residual.begin(), residual.size()), opts.communicator,
                         ArrayView<double>(residual.begin(), residual.size())); // in place
-  assemble_extra_rows();
+  assemble_extra_rows(replicated_jacobian);
   if (!nodes.empty()) // without contact the rows hold g = 0
-    assemble_tangential(with_jacobian);
-  assemble_amplitude_row();
+    assemble_tangential(replicated_jacobian, out);
+  out.harmonic = assemble_amplitude_row(replicated_jacobian);
   t_assemble += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
 }
 
 void PlanarModel::assemble_bulk(const bool with_jacobian)
@@ -70,19 +72,19 @@ void PlanarModel::assemble_bulk(const bool with_jacobian)
   const FEValuesExtractors::Vector disp(0);
 
   const Elastic es = elastic(m.stator.effective_modulus_pa(), m.stator.poisson_ratio, m.stator.width_m,
-                             m.stator.density_kg_m3, v_w_now, plane_stress);
+                             m.stator.density_kg_m3, now.v_w, plane_stress);
   // massless layer by default (T_c = 0, Sec. 2.2.1); optional convected inertia with v_d
   const Elastic el = elastic(m.layer.youngs_modulus_pa, m.layer.poisson_ratio, m.contact_width_m,
-                             scene.fem->layer_inertia ? m.layer.density_kg_m3 : 0.0, v_d_now, plane_stress);
+                             scene.fem->layer_inertia ? m.layer.density_kg_m3 : 0.0, now.v_d, plane_stress);
   const Elastic er = elastic(m.rotor.youngs_modulus_pa, m.rotor.poisson_ratio, m.rotor.width_m,
-                             m.rotor.density_kg_m3, v_d_now, plane_stress);
+                             m.rotor.density_kg_m3, now.v_d, plane_stress);
   const double hs = m.stator.height_m;
   // rotor foundation k_r on the fluctuation u_z - w_r0 of the rotor top (Sec. 3.3: all of the
   // preload goes through the contact); without contact the rotor is held by k_r (or, for k_r = 0,
   // by a weak spring: it carries no load then) and w_r0 = 0
-  const double k_rotor = contact_on ? m.rotor.foundation_n_m2
+  const double k_rotor = now.contact ? m.rotor.foundation_n_m2
                                     : std::max(m.rotor.foundation_n_m2, 1e-6 * kappa_wr / m.wavelength_m);
-  const double p_line = contact_on ? preload_total / m.wavelength_m : 0.0; // preload per unit length
+  const double p_line = now.contact ? preload_total / m.wavelength_m : 0.0; // preload per unit length
 
   std::vector<types::global_dof_index> idx(nd);
 
@@ -129,7 +131,7 @@ void PlanarModel::assemble_bulk(const bool with_jacobian)
           for (unsigned int j = 0; j < nd; ++j)
             A(i, j) += k_rotor * vi * ffv[disp].value(j, q)[1] * JxW;
           A(i, nd + 1) -= k_rotor * vi * JxW;
-          if (contact_on)
+          if (now.contact)
             A(nd + 1, i) -= kappa_wr * vi * JxW;
           r(i) += p_line * vi * JxW; // eq. (26): the preload p as a pressure on the rotor top
         }
@@ -154,14 +156,14 @@ void PlanarModel::assemble_bulk(const bool with_jacobian)
   }
 }
 
-void PlanarModel::assemble_extra_rows()
+void PlanarModel::assemble_extra_rows(const bool jacobian_here)
 {
   const auto &m = scene.motor;
-  if (have_viscous && damping_scale > 0) // Kelvin-Voigt layer, linear in U
+  if (have_viscous && now.damping_scale > 0) // Kelvin-Voigt layer, linear in U
   {
     Vector<double> r(n_total);
     viscous_matrix.vmult(r, solution);
-    const double scale = damping_scale * v_d_now;
+    const double scale = now.damping_scale * now.v_d;
     residual.add(scale, r);
     if (jacobian_here)
       for (types::global_dof_index i = 0; i < n_total; ++i)
@@ -169,7 +171,7 @@ void PlanarModel::assemble_extra_rows()
           jacobian_matrix.add(i, it->column(), scale * it->value());
   }
 
-  if (contact_on)
+  if (now.contact)
   {
     if (!flexible())
       residual(i_wr) += preload_total; // eq. (26): the preload p over one wavelength
@@ -182,13 +184,13 @@ void PlanarModel::assemble_extra_rows()
     if (jacobian_here)
       jacobian_matrix.add(i_wr, i_wr, kappa_wr * m.wavelength_m);
   }
-  else if (!contact_on && !continuum())
+  else if (!now.contact && !continuum())
   {
     residual(i_wr) += solution(i_wr); // no contact: w_r0 = 0, decoupled
     if (jacobian_here)
       jacobian_matrix.add(i_wr, i_wr, 1.0);
   }
-  else if (!contact_on)
+  else if (!now.contact)
   {
     // no contact, continuum layer: the layer hangs on the rotor; hold w_r0 = 0
     residual(i_wr) += kappa_A * solution(i_wr);

@@ -17,14 +17,14 @@ namespace planar
 bool PlanarModel::continue_coupling(const double target)
 {
   const ContinuationSettings &c = opts.solver.continuation;
-  double done_s = coupling_scale, ds = target - coupling_scale;
+  double done_s = now.coupling_scale, ds = target - now.coupling_scale;
   Vector<double> last = solution;
   bool ok = true;
   while (ok && done_s < target)
   {
-    coupling_scale = std::min(target, done_s + ds);
-    if (newton(fmt::format("stick/slip, F_T on the bodies x {:.3g}", coupling_scale)))
-      done_s = coupling_scale, last = solution, ds = std::min(target, c.step_growth * ds);
+    now.coupling_scale = std::min(target, done_s + ds);
+    if (newton(fmt::format("stick/slip, F_T on the bodies x {:.3g}", now.coupling_scale)))
+      done_s = now.coupling_scale, last = solution, ds = std::min(target, c.step_growth * ds);
     else if (ds > target * (continuum() ? c.coupling_min_step_continuum // the continuum has the eps_T
                                         : c.coupling_min_step_point))   // continuation to fall back on
       solution = last, ds *= c.step_cut;
@@ -34,20 +34,26 @@ bool PlanarModel::continue_coupling(const double target)
   return ok;
 }
 
+bool PlanarModel::solve_decoupled_then_coupled(const std::string &stage)
+{
+  const SolveStateScope decoupled(now); // the coupling back to its value
+  const double          target = now.coupling_scale;
+  now.coupling_scale           = 0.0;
+  return newton(stage) && continue_coupling(target);
+}
+
 bool PlanarModel::restart_decoupled(const Vector<double> &start)
 {
   // With F_T fed back the stick/slip problem need not have a unique solution, and the node states
   // followed from the last speed may belong to a branch that has ended (Newton then stagnates
   // with the states frozen). The decoupled problem's states follow from the upwind sweep alone:
   // restart there from the last converged state and continue in the coupling, as a cold start does.
-  if (!tangential_on || coupling_scale == 0)
+  if (!now.tangential || now.coupling_scale == 0)
     return false;
-  const double target = coupling_scale;
-  solution = start, coupling_scale = 0.0;
+  solution = start;
   if (opts.verbose)
-    std::cerr << fmt::format("  [v_r = {:.5g} m/s] restart from the decoupled problem\n", v_r_now);
-  bool ok = newton("stick/slip, decoupled") && continue_coupling(target);
-  coupling_scale = target;
+    std::cerr << fmt::format("  [v_r = {:.5g} m/s] restart from the decoupled problem\n", now.v_r);
+  bool ok = solve_decoupled_then_coupled("stick/slip, decoupled");
   if (!ok)
     ok = continue_tangential_penalty(start);
   return ok;
@@ -59,22 +65,23 @@ bool PlanarModel::continue_tangential_penalty(const Vector<double> &start)
   // eps_T grows, see the tests); the coupled problem is much better conditioned for a soft one.
   // Solve there (decoupled, then coupled) and raise eps_T to its value from converged states,
   // rescaling g = F_T / eps_T with it.
-  if (!continuum() || !tangential_on || coupling_scale == 0)
+  if (!continuum() || !now.tangential || now.coupling_scale == 0)
     return false;
   const ContinuationSettings &c = opts.solver.continuation;
-  const double k_target = k_t, target = coupling_scale;
+  // eps_T back to its value on return (reached when converged; the caller restores the solution)
+  const SolveStateScope soft(now);
+  double &k_t = now.slip_penalty;
+  const double k_target = k_t;
   auto set_penalty = [&](double k) { // and rescale the current g to the same F_T
     for (std::size_t j = 0; j < nodes.size(); ++j)
       solution(i_g0 + j) *= k_t / k;
-    set_slip_penalty(k);
+    k_t = k;
   };
   solution = start; // its g belong to the target penalty
   set_penalty(k_target * c.eps_t_start);
-  coupling_scale = 0.0;
   if (opts.verbose)
-    std::cerr << fmt::format("  [v_r = {:.5g} m/s] continuation in eps_T from {:g} of its value\n", v_r_now, c.eps_t_start);
-  bool ok = newton("stick/slip, soft eps_T, decoupled") && continue_coupling(target);
-  coupling_scale = target;
+    std::cerr << fmt::format("  [v_r = {:.5g} m/s] continuation in eps_T from {:g} of its value\n", now.v_r, c.eps_t_start);
+  bool ok = solve_decoupled_then_coupled("stick/slip, soft eps_T, decoupled");
   double growth = c.eps_t_growth_max, k_last = k_t;
   Vector<double> last = solution;
   while (ok && k_t < k_target)
@@ -83,12 +90,10 @@ bool PlanarModel::continue_tangential_penalty(const Vector<double> &start)
     if (newton(fmt::format("stick/slip, eps_T x {:.3g}", k_t / k_target)))
       last = solution, k_last = k_t, growth = std::min(c.eps_t_growth_max, growth * growth);
     else if (growth > c.eps_t_growth_min)
-      set_slip_penalty(k_last), solution = last, growth = std::sqrt(growth);
+      k_t = k_last, solution = last, growth = std::sqrt(growth);
     else
       ok = false;
   }
-  if (!ok) // leave the target penalty in place (the caller restores its own state)
-    set_slip_penalty(k_target);
   return ok;
 }
 
@@ -100,13 +105,13 @@ bool PlanarModel::solve_at_speed(const double v_r)
   // continuation in v_r: on failure, cut the step from the last converged speed
   const ContinuationSettings &c = opts.solver.continuation;
   const Vector<double> start = solution;
-  double v_done = v_r_now, step = v_r - v_r_now;
+  double v_done = now.v_r, step = v_r - now.v_r;
   Vector<double> last = solution;
   bool ok = true;
   while (ok && v_done != v_r)
   {
     const double v = std::abs(v_r - v_done) <= std::abs(step) ? v_r : v_done + step;
-    v_r_now = v, v_d_now = v - v_w_now;
+    now.set_rotor_speed(v);
     if (newton(fmt::format("v_r = {:.5g} m/s", v)) || restart_decoupled(last))
       v_done = v, last = solution, step *= c.step_growth; // grow the step again after a retaken one
     else if (std::abs(step) > c.speed_min_step_relative * std::abs(v_r - v_done) + c.speed_min_step_m_s)
@@ -115,7 +120,7 @@ bool PlanarModel::solve_at_speed(const double v_r)
       ok = false;
   }
   if (!ok)
-    solution = start, v_r_now = v_done, v_d_now = v_done - v_w_now;
+    solution = start, now.set_rotor_speed(v_done); // at the last converged speed
   finish(ok);
   return ok;
 }

@@ -19,7 +19,6 @@ void PlanarModel::setup_system()
     make_interface_nodes();
     i_g0 = n_total;
     n_total += nodes.size();
-    set_slip_penalty(k_t);
   }
   make_sparsity_pattern();
 }

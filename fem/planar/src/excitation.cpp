@@ -18,16 +18,18 @@ double PlanarModel::moment_shape(const double x) const
   return std::abs(x) < 0.25 * scene.motor.wavelength_m ? 1.0 : -1.0;
 }
 
-void PlanarModel::assemble_amplitude_row()
+PlanarModel::HarmonicRows PlanarModel::stator_harmonic_rows() const
 {
-  // amplitude row: first harmonic of the mid-plane u_z (formulation §2)
+  // first harmonic of the mid-plane u_z (formulation §2)
   const auto        &m  = scene.motor;
   const unsigned int nd = fe.n_dofs_per_cell();
   std::vector<types::global_dof_index> idx(nd);
   const QGauss<1> aq(std::max(8, 2 * degree + 4));
   std::vector<double> a_val, a_d;
-  A1 = B1 = 0;
-  std::vector<std::vector<double>> ca(mid_cells.size()), sa(mid_cells.size());
+  HarmonicRows h;
+  double &A1 = h.harmonic.A1, &B1 = h.harmonic.B1;
+  auto   &ca = h.ca, &sa = h.sa;
+  ca.resize(mid_cells.size()), sa.resize(mid_cells.size());
   for (std::size_t c = 0; c < mid_cells.size(); ++c)
   {
     const auto  &cell = mid_cells[c];
@@ -47,11 +49,22 @@ void PlanarModel::assemble_amplitude_row()
     for (unsigned int j = 0; j < nd; ++j)
       A1 += ca[c][j] * solution(idx[j]), B1 += sa[c][j] * solution(idx[j]);
   }
+  return h;
+}
+
+StatorHarmonic PlanarModel::assemble_amplitude_row(const bool jacobian_here)
+{
+  // amplitude row: the target on the first harmonic of the mid-plane u_z, or M^ given
+  const unsigned int nd = fe.n_dofs_per_cell();
+  std::vector<types::global_dof_index> idx(nd);
+  const HarmonicRows h  = stator_harmonic_rows();
+  const double       A1 = h.harmonic.A1, B1 = h.harmonic.B1;
+  const auto        &ca = h.ca, &sa = h.sa;
   const auto &op = scene.operating_point;
-  if (op.stator_amplitude_m && !fixed_moment)
+  if (op.stator_amplitude_m && !now.fixed_moment)
   {
     const double amp = std::hypot(A1, B1);
-    const bool   lin = amplitude_linear || amp == 0;
+    const bool   lin = now.amplitude_linear || amp == 0;
     residual(i_M) += kappa_amp * ((lin ? A1 : amp) - *op.stator_amplitude_m);
     if (jacobian_here)
       for (std::size_t c = 0; c < mid_cells.size(); ++c)
@@ -67,10 +80,11 @@ void PlanarModel::assemble_amplitude_row()
   }
   else
   {
-    residual(i_M) += kappa_A * (solution(i_M) - (fixed_moment ? *fixed_moment : *op.moment_amplitude_n));
+    residual(i_M) += kappa_A * (solution(i_M) - (now.fixed_moment ? *now.fixed_moment : *op.moment_amplitude_n));
     if (jacobian_here)
       jacobian_matrix.add(i_M, i_M, kappa_A);
   }
+  return h.harmonic;
 }
 
 double PlanarModel::excitation_power() const
@@ -98,7 +112,7 @@ double PlanarModel::excitation_power() const
         {
           const double x = fv.quadrature_point(q)[0], z = fv.quadrature_point(q)[1];
           const double dsigma = 12.0 * M * z / (hs * hs * hs) * (-d.k * std::sin(d.k * x));
-          P += -v_w_now * dsigma * grad[q][0][0] * fv.JxW(q);
+          P += -now.v_w * dsigma * grad[q][0][0] * fv.JxW(q);
         }
       }
     return P;
@@ -126,7 +140,7 @@ double PlanarModel::excitation_power() const
           for (unsigned int q = 0; q < pts.size(); ++q)
           {
             const double z = fv.quadrature_point(q)[1];
-            P += -v_w_now * jump * 12.0 * M * z / (hs * hs * hs) * 0.5 * grad[q][0][0] * zq.weight(q) * dz;
+            P += -now.v_w * jump * 12.0 * M * z / (hs * hs * hs) * 0.5 * grad[q][0][0] * zq.weight(q) * dz;
           }
         }
   return P;

@@ -130,9 +130,9 @@ LayerDissipation PlanarModel::layer_dissipation()
   material_derivative.vmult(Pu, solution);
   viscous_matrix.vmult(VU, solution);
   LayerDissipation r;
-  r.power_w         = v_d_now * v_d_now * (Pu * VU);
+  r.power_w         = now.v_d * now.v_d * (Pu * VU);
   r.stored_energy_j = U;
-  const double omega = d.k * std::abs(v_d_now), period = m.wavelength_m / std::abs(v_d_now);
+  const double omega = d.k * std::abs(now.v_d), period = m.wavelength_m / std::abs(now.v_d);
   r.loss_factor = r.power_w * period / (4 * M_PI * U);
   r.expected    = d.theta_c * m.layer.normal_damping_factor * omega;
   r.n_dofs      = n_total;

@@ -14,7 +14,7 @@ namespace usm::fem::planar
 // over a wavelength plus a round-off floor 1e-3 (E b) |u|_max of that body (so the tolerance
 // asks for ~1e-13 of its internal forces; this matters for very stiff stators). The rigid rotor's
 // equilibrium, eq. (26), is checked on its own against p lambda.
-double PlanarModel::residual_measure()
+double PlanarModel::residual_measure() const
 {
   double r2[3] = {0, 0, 0}, u_max[3] = {0, 0, 0};
   for (types::global_dof_index i = 0; i < n_total; ++i)
@@ -30,10 +30,10 @@ double PlanarModel::residual_measure()
   const double es = kappa_A, el = m.layer.youngs_modulus_pa * m.contact_width_m,
                er = m.rotor.youngs_modulus_pa * m.rotor.width_m;
   const double floor = opts.solver.newton.residual_floor;
-  residual_scale = preload_total + floor * es * u_max[0];
+  const double residual_scale = preload_total + floor * es * u_max[0];
   double rel = std::max({std::sqrt(r2[0]) / residual_scale, std::sqrt(r2[1]) / (preload_total + floor * el * u_max[1]),
                          std::sqrt(r2[2]) / (preload_total + floor * er * u_max[2])});
-  if (contact_on && !flexible())
+  if (now.contact && !flexible())
     rel = std::max(rel, std::abs(residual(i_wr)) / preload_total);
   return rel;
 }
@@ -43,7 +43,7 @@ bool PlanarModel::newton(const std::string &stage)
   const int    max_it = scene.fem->max_iterations;
   const double tol    = scene.fem->tolerance;
   const NewtonSettings &ns = opts.solver.newton;
-  assemble(true);
+  AssemblyResults at = assemble(true); // the last assembly with the Jacobian
   double r0 = residual.l2_norm();
   auto measure = [&]() { return residual_measure(); };
 
@@ -57,8 +57,8 @@ bool PlanarModel::newton(const std::string &stage)
     {
       std::string states;
       for (std::size_t j = 0; j < nodes.size(); ++j)
-        if (node_states[j].state != 0)
-          states += fmt::format("{}{} ", j, ".s+-"[node_states[j].state]);
+        if (at.node_states[j].state != 0)
+          states += fmt::format("{}{} ", j, ".s+-"[at.node_states[j].state]);
       std::cerr << "    states: " << states << "\n";
     }
     if (rel < tol)
@@ -66,7 +66,7 @@ bool PlanarModel::newton(const std::string &stage)
     // stagnation with F_T fed back (the states frozen on an ended branch, see restart_decoupled):
     // give up early, the caller restarts
     const auto &h = result.residual_history;
-    if (tangential_on && coupling_scale > 0 && it >= ns.stagnation_from &&
+    if (now.tangential && now.coupling_scale > 0 && it >= ns.stagnation_from &&
         rel > ns.stagnation_ratio * h[h.size() - 1 - ns.stagnation_window])
     {
       if (opts.verbose)
@@ -107,7 +107,7 @@ bool PlanarModel::newton(const std::string &stage)
     }
     if (step < 1 && opts.verbose)
       std::cerr << fmt::format("  [{}]   line search: step {:.3g}\n", stage, step);
-    assemble(true);
+    at = assemble(true);
     r0 = residual.l2_norm();
   }
   const double rel = measure();

@@ -34,14 +34,14 @@ PlanarModel::PairState PlanarModel::pair_state(const std::size_t p) const
     ps.cu[0] = solution(i_wr);
   ps.cc.resize(degree + 1);
   ps.ff.resize(degree + 1);
-  const double dz_coef = damping_scale * d_z_eff;
+  const double dz_coef = now.damping_scale * d_z_eff;
   for (int k = 0; k <= degree; ++k)
   {
     ps.cc[k] = ps.cs[k] - ps.cu[k];
     // layer material derivative of the compression, eqs. (15), (47): -v_w w_s' - v_d w_u'
     const double ds = k < degree ? (k + 1) * ps.cs[k + 1] / ps.dx : 0.0;
     const double du = k < degree ? (k + 1) * ps.cu[k + 1] / ps.dx : 0.0;
-    ps.ff[k] = continuum() ? penalty * ps.cc[k] : k_z_eff * ps.cc[k] + dz_coef * (-v_w_now * ds - v_d_now * du);
+    ps.ff[k] = continuum() ? penalty * ps.cc[k] : k_z_eff * ps.cc[k] + dz_coef * (-now.v_w * ds - now.v_d * du);
   }
   return ps;
 }
@@ -71,8 +71,8 @@ double PlanarModel::force_row(const PairState &, const unsigned int j, const std
   if (continuum())
     return penalty * phi[j];
   // eq. (40): k_z c + d_z (-v_w w_s' - v_d w_u'); the upper trace's derivative enters with v_d
-  const double dz_coef = damping_scale * d_z_eff;
-  return k_z_eff * phi[j] + dz_coef * (j < fe.n_dofs_per_cell() ? -v_w_now * dphi[j] : -v_d_now * dphi[j]);
+  const double dz_coef = now.damping_scale * d_z_eff;
+  return k_z_eff * phi[j] + dz_coef * (j < fe.n_dofs_per_cell() ? -now.v_w * dphi[j] : -now.v_d * dphi[j]);
 }
 
 bool PlanarModel::normal_force_at(const PairState &ps, const double t, double &F, std::vector<double> &dF) const

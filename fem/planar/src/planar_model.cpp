@@ -77,24 +77,24 @@ PlanarModel::PlanarModel(const Scene &scene_, const SolveOptions &options)
   // amplitude row weight: the contact stiffness over a wavelength (N/m), so that the curvature
   // of |A1, B1| at B1 = 0 does not dominate the line search merit for very stiff stators
   kappa_amp = std::min(kappa_A, d.k_z * m.wavelength_m);
-  contact_on = opts.contact;
-  v_r_now    = d.v_r;
-  v_d_now    = d.v_d;
-  v_w_now    = d.v_w;
-  mu         = m.friction_coefficient;
-  coupling_scale = scene.fem->tangential_coupling ? 1.0 : 0.0;
+  now.contact = opts.contact;
+  now.v_r     = d.v_r;
+  now.v_d     = d.v_d;
+  now.v_w     = d.v_w;
+  mu          = m.friction_coefficient;
+  now.coupling_scale = scene.fem->tangential_coupling ? 1.0 : 0.0;
   if (continuum())
   { // eps_T in units of the layer's own shear stiffness s G_c / h_c; the layer's damping is in the bulk
-    k_t = scene.fem->tangential_penalty_factor * m.contact_width_m * d.shear_modulus_c / m.layer.height_m;
+    now.slip_penalty = scene.fem->tangential_penalty_factor * m.contact_width_m * d.shear_modulus_c / m.layer.height_m;
     d_t = 0.0;
   }
   else
   { // the paper's point Kelvin-Voigt layer, eq. (49)
-    k_t = d.k_x;
+    now.slip_penalty = d.k_x;
     d_t = d.d_x;
   }
   if (opts.tangential)
-    require(k_t > 0, "usm-fem: tangential contact needs a positive tangential stiffness "
+    require(now.slip_penalty > 0, "usm-fem: tangential contact needs a positive tangential stiffness "
                      "(motor.layer.tangential_stiffness_factor / models.fem.tangential_penalty_factor)");
 }
 
@@ -109,54 +109,59 @@ NormalContactResult PlanarModel::run()
                              scene.fem->plane_condition);
 
   // 1. free stator (linear): the excitation that gives the target A_1, no contact
-  const bool want_contact = contact_on;
-  contact_on       = false;
-  amplitude_linear = true;
-  bool ok          = newton("free stator");
-  amplitude_linear = false;
-  if (ok && scene.operating_point.stator_amplitude_m)
-    ok = newton("free stator |A1,B1|");
-  if (ok && want_contact)
+  bool ok = false;
+  {
+    const SolveStateScope free_stator(now); // contact back to opts.contact afterwards
+    now.contact = false;
+    {
+      const SolveStateScope linear(now);
+      now.amplitude_linear = true;
+      ok = newton("free stator");
+    }
+    if (ok && scene.operating_point.stator_amplitude_m)
+      ok = newton("free stator |A1,B1|");
+  }
+  if (ok && now.contact)
   {
     // 2. start: stator moved by -p/k_s, rotor from the Winkler estimate (initial_contact_state)
     initial_contact_state();
-    contact_on    = true;
-    damping_scale = 0.0;
-    ok            = newton("contact, elastic layer");
+    now.damping_scale = 0.0;
+    ok                = newton("contact, elastic layer");
     // 3. continuation in d_z from the symmetric elastic solution (Sec. 3.3)
     if (ok && (continuum() ? have_viscous : d_z_eff > 0))
-    {
-      const ContinuationSettings &c = opts.solver.continuation;
-      double done_s = 0, ds = 1.0;
-      Vector<double> last = solution;
-      while (ok && done_s < 1.0)
-      {
-        damping_scale = std::min(1.0, done_s + ds);
-        if (newton(fmt::format("contact, d_z x {:.3g}", damping_scale)))
-          done_s = damping_scale, last = solution, ds = std::min(1.0, c.step_growth * ds);
-        else if (ds > c.damping_min_step)
-          solution = last, ds *= c.step_cut;
-        else
-          ok = false;
-      }
-    }
+      ok = continue_damping();
   }
-  if (ok && opts.tangential && want_contact)
+  if (ok && opts.tangential && now.contact)
   {
     // 4. stick/slip on the converged normal state: first decoupled (the recurrences alone),
     //    then with F_T acting on the bodies, by continuation in that coupling if needed
-    tangential_on = true;
-    const double target = coupling_scale;
+    now.tangential = true;
     const Vector<double> normal_state = solution;
-    coupling_scale = 0.0;
-    ok = newton("stick/slip, decoupled");
-    if (ok && target > 0)
-      ok = continue_coupling(target);
-    if (!ok && target > 0)
-      coupling_scale = target, ok = continue_tangential_penalty(normal_state);
+    ok = solve_decoupled_then_coupled("stick/slip, decoupled");
+    if (!ok && now.coupling_scale > 0)
+      ok = continue_tangential_penalty(normal_state);
   }
   finish(ok);
   return result;
+}
+
+bool PlanarModel::continue_damping()
+{
+  const ContinuationSettings &c = opts.solver.continuation;
+  double done_s = 0, ds = 1.0;
+  Vector<double> last = solution;
+  bool ok = true;
+  while (ok && done_s < 1.0)
+  {
+    now.damping_scale = std::min(1.0, done_s + ds);
+    if (newton(fmt::format("contact, d_z x {:.3g}", now.damping_scale)))
+      done_s = now.damping_scale, last = solution, ds = std::min(1.0, c.step_growth * ds);
+    else if (ds > c.damping_min_step)
+      solution = last, ds *= c.step_cut;
+    else
+      ok = false;
+  }
+  return ok;
 }
 
 void PlanarModel::initial_contact_state()
@@ -164,7 +169,7 @@ void PlanarModel::initial_contact_state()
   // 2. start: stator moved by -p/k_s, rotor from the Winkler estimate of a sinusoidal stator
   //    (sin th - th cos th = p lambda k / (2 k_eff w^), Sec. 4 of the brief / reduced model)
   const auto  &m   = scene.motor;
-  const double w   = std::max(std::hypot(A1, B1), 1e-12);
+  const double w   = std::max(stator_harmonic().amplitude(), 1e-12);
   const double k_e = continuum() ? d.k_z / (1 + 1 / scene.fem->normal_penalty_factor) : d.k_z;
   const double rhs = preload_total * d.k / (2 * k_e * w);
   double th = M_PI;
@@ -214,9 +219,9 @@ void PlanarModel::finish(const bool ok)
   }
   else
   {
-    postprocess();
-    if (tangential_on)
-      postprocess_tangential();
+    postprocess(stator_harmonic());
+    if (now.tangential)
+      postprocess_tangential(assemble(false)); // node states at the converged solution
     output_results();
   }
   result.n_dofs          = n_total;

@@ -38,6 +38,7 @@
 
 #include "direct_solver.h"
 #include "materials.h"
+#include "solve_state.h"
 
 #include <usm/derived.hpp>
 #include <usm/fem/planar.hpp>
@@ -90,16 +91,27 @@ private:
   void number_dofs();
   void make_constraints();
   void make_sparsity_pattern();
-  /// Residual R(U) and, if jacobian, J = dR/dU (semi-smooth where the contact set changes).
-  void assemble(bool jacobian);
+  /// Residual R(U) and, if jacobian, J = dR/dU (semi-smooth where the contact set changes), in
+  /// the solve state `now`; returns what the assembly finds at U besides R and J.
+  AssemblyResults assemble(bool jacobian);
   void assemble_bulk(bool jacobian);
   void assemble_normal_contact(bool jacobian);
-  void assemble_extra_rows(); ///< the viscous layer, w_r0 and lambda_xr rows (replicated terms)
-  void assemble_amplitude_row(); ///< first harmonic A1, B1 and the row of M^
+  /// The replicated terms (the viscous layer, the w_r0 and lambda_xr rows); their Jacobian if
+  /// jacobian_here (this process adds it: the first one, in an assembly with the Jacobian)
+  void assemble_extra_rows(bool jacobian_here);
+  StatorHarmonic assemble_amplitude_row(bool jacobian_here); ///< the row of M^ (replicated); returns A1, B1
+  /// The stator mid-plane's first harmonic and, per mid cell, its rows dA1/dU_j (ca), dB1/dU_j (sa)
+  struct HarmonicRows
+  {
+    std::vector<std::vector<double>> ca, sa;
+    StatorHarmonic                   harmonic;
+  };
+  HarmonicRows stator_harmonic_rows() const;
   bool newton(const std::string &stage);
-  double residual_measure(); ///< relative residual of the last assembly (per body, see newton)
-  void postprocess();
-  double postprocess_stator(); ///< mid-plane mean, harmonic, peak; flexible rotor's harmonic; returns the mean
+  double residual_measure() const; ///< relative residual of the last assembly (per body, see newton)
+  void postprocess(const StatorHarmonic &harmonic);
+  /// mid-plane mean, harmonic, peak; flexible rotor's harmonic; returns the mean
+  double postprocess_stator(const StatorHarmonic &harmonic);
   void postprocess_contact(double stator_mean);
   void output_results() const;
 
@@ -193,22 +205,9 @@ private:
   };
   std::vector<InterfaceNode> nodes;
   types::global_dof_index    i_g0 = 0;
-  bool   tangential_on = false;  ///< false: g = 0 (the normal problem alone)
-  double coupling_scale = 1.0;   ///< F_T on the bodies (0: the paper's decoupling, eq. 36 without F_T')
-  double k_t = 0, d_t = 0, mu = 0, w_g = 0;
-  void   set_slip_penalty(double k) // and the slip rows' weight, in force units: k_t g times the
-  {                                 // node spacing compares with p lambda
-    k_t = k, w_g = k * scene.motor.wavelength_m / nodes.size();
-  }
-  double v_r_now = 0, v_d_now = 0, v_w_now = 0; ///< current rotor, layer and wave speeds (continuation)
-  std::optional<double> fixed_moment;            ///< resonance: M^ held fixed, the frequency varies
-  struct NodeState
-  {
-    int    state = 0; ///< 0 out of contact, 1 stick, 2 slip with F_T > 0, 3 slip with F_T < 0
-    double F_N = 0, F_T = 0, v_rel = 0, margin = 0; ///< margin = mu F_N - |F_T trial|
-    int    sign = 0;
-    double x_transition = NAN; ///< stick/slip change inside [x, x_up] when the states differ (NaN: none)
-  };
+  double d_t = 0, mu = 0; ///< the layer's tangential damping (point layer) and the friction coefficient
+  /// The slip rows' weight, in force units: k_t g times the node spacing compares with p lambda
+  double slip_weight() const { return now.slip_penalty * scene.motor.wavelength_m / nodes.size(); }
   /// The upstream end of a node's segment: the next node, or the entry point C inside the segment
   /// when the contact starts there (sub-node accuracy); A = Q(x_e) - v_r x_e and its rows dA/dU
   /// over the pair (with the motion of x_e as the compression's root at C).
@@ -219,28 +218,29 @@ private:
     std::vector<double> dA;
   };
   UpstreamEnd upstream_end(const PairState &ps, const InterfaceNode &node) const;
-  mutable std::vector<NodeState> node_states;
-  double tangential_integral = 0; ///< int F_T dx over the wavelength, sub-segment exact [N]
-  double tangential_stator_power = 0; ///< int F_T (-v_w du_x/dx)(stator top) dx, sub-segment exact [W]
   double excitation_power() const;    ///< power of the travelling eigenstress on the stator [W per wavelength]
   void make_interface_nodes();
-  void assemble_tangential(bool jacobian);
+  /// The node equations and F_T (replicated: their Jacobian if jacobian_here); the node states, int F_T
+  /// and its power on the stator into out
+  void assemble_tangential(bool jacobian_here, AssemblyResults &out);
   /// The node equations for g (stick: the recurrence of eq. (48); slip: eq. (50) relaxed along the
   /// material path) and the node states
-  void assemble_node_equations(bool jacobian);
-  /// F_T on the bodies, integrated on the sub-segments of each node's segment
-  void assemble_tangential_force(bool jacobian);
+  void assemble_node_equations(bool jacobian, std::vector<NodeState> &node_states);
+  /// F_T on the bodies, integrated on the sub-segments of each node's segment (the transitions
+  /// inside them into out.node_states, the integrals into out)
+  void assemble_tangential_force(bool jacobian, AssemblyResults &out);
   /// The stick trial T(t) = k_t (g_e + (Q(t) - v_r x - A_e) / v_d) + d_t (Q'(t) - v_r) on a node's
   /// segment from its upstream end ue (g_e: g there); leaves the kinematic rows at t in q, dq
   double stick_trial(const PairState &ps, const UpstreamEnd &ue, double g_e, double t, std::vector<double> &q,
                      std::vector<double> &dq) const;
   /// The integration cuts of node j's segment in (t, t_up): roots of c, of f (point layer) and the
   /// kinks of F_T (where T meets +-mu F_N; there the node's x_transition)
-  std::vector<double> tangential_cuts(std::size_t j, const PairState &ps, const UpstreamEnd &ue, double g_e) const;
-  bool jacobian_here = true; ///< this process adds the Jacobian of the replicated terms (the first one)
-  void postprocess_tangential();
+  std::vector<double> tangential_cuts(std::size_t j, const PairState &ps, const UpstreamEnd &ue, double g_e,
+                                      std::vector<NodeState> &node_states) const;
+  /// The tangential results from an assembly at the converged solution
+  void postprocess_tangential(const AssemblyResults &at);
   /// Subzones and transition points of the main zone from the node states
-  void postprocess_subzones();
+  void postprocess_subzones(const std::vector<NodeState> &node_states);
 
 public:
   /// The Jacobian against the residual's difference quotient at the current solution: defect
@@ -259,40 +259,40 @@ public:
   /// Continuation in v_r from the current converged state (speed-force curves).
   bool solve_at_speed(double v_r);
   const NormalContactResult &last_result() const { return result; }
+  /// A converged state to come back to: the solution and the solve state it belongs to
   struct Checkpoint
   {
     Vector<double> solution;
-    double         rotor_speed, wave_speed;
+    SolveState     state;
   };
-  Checkpoint checkpoint() const { return {solution, v_r_now, v_w_now}; }
-  void       restore(const Checkpoint &c)
-  {
-    solution = c.solution, v_r_now = c.rotor_speed, v_w_now = c.wave_speed, v_d_now = v_r_now - v_w_now;
-  }
+  Checkpoint checkpoint() const { return {solution, now}; }
+  void       restore(const Checkpoint &c) { solution = c.solution, now = c.state; }
   /// One direction of the pseudo-arclength trace of R(U, f) = 0 at fixed M^ (secant predictor,
-  /// Keller's bordered corrector). Appends {f, amplitude, alpha, peak} per step.
-  void trace_frequency(int direction, double f_min, double f_max, int max_steps, double step,
-                       std::vector<std::array<double, 4>> &points, std::string &end, int &steps);
-  void hold_moment() { fixed_moment = solution(i_M); }
-  double frequency_hz() const { return v_w_now * d.k / (2 * M_PI); }
+  /// Keller's bordered corrector). Appends {f, amplitude, alpha, peak} per step. The arclength
+  /// norm scales the unknowns with the stator harmonic `scale`; returns the harmonic of the
+  /// trace's last assembly.
+  StatorHarmonic trace_frequency(int direction, const StatorHarmonic &scale, double f_min, double f_max,
+                                 int max_steps, double step, std::vector<std::array<double, 4>> &points,
+                                 std::string &end, int &steps);
+  void hold_moment() { now.fixed_moment = solution(i_M); }
+  double frequency_hz() const { return now.v_w * d.k / (2 * M_PI); }
+  StatorHarmonic stator_harmonic() const { return stator_harmonic_rows().harmonic; } ///< of the solution
   std::array<double, 4> branch_point()
   {
     result.samples.clear();
     result.zones.clear();
-    postprocess();
-    return {{frequency_hz(), std::hypot(A1, B1), result.alpha, result.stator_peak_m}};
+    const StatorHarmonic h = stator_harmonic();
+    postprocess(h);
+    return {{frequency_hz(), h.amplitude(), result.alpha, result.stator_peak_m}};
   }
-  double surface_speed_estimate() const
-  { // peak stator surface speed (h_s/2) v_w k^2 w^ of a sinusoidal stator, eq. (12)
-    return 0.5 * scene.motor.stator.height_m * v_w_now * d.k * d.k * std::hypot(A1, B1);
-  }
+  double surface_speed_estimate() const { return surface_speed_estimate(stator_harmonic()); }
 private:
-  // resonance (resonance.cpp): the frequency as an unknown
-  void set_frequency(double f)
-  {
-    v_w_now = 2 * M_PI * f / d.k;
-    v_d_now = v_r_now - v_w_now;
+  double surface_speed_estimate(const StatorHarmonic &h) const
+  { // peak stator surface speed (h_s/2) v_w k^2 w^ of a sinusoidal stator, eq. (12)
+    return 0.5 * scene.motor.stator.height_m * now.v_w * d.k * d.k * h.amplitude();
   }
+  // resonance (resonance.cpp): the frequency as an unknown
+  void set_frequency(double f) { now.set_wave_speed(2 * M_PI * f / d.k); }
   /// dR/df by central differences (R is linear in v_w^2 and v_w: exact up to round-off)
   void frequency_derivative(double f, Vector<double> &Rf);
   /// The arclength's weighted inner product: the unknowns relative to u_ref2 (M^ left out), the
@@ -304,18 +304,15 @@ private:
     double dot(const Vector<double> &a, double af, const Vector<double> &b, double bf) const;
   };
   /// Keller's bordered corrector from the predictor (Xp, fp) with the tangent (tU, tf); true if
-  /// converged, the corrected state in solution and fc
+  /// converged, the corrected state in solution and fc; the harmonic of its last assembly in last
   bool correct_on_arclength(const ArclengthNorm &norm, const Vector<double> &Xp, double fp,
-                            const Vector<double> &tU, double tf, double &fc);
+                            const Vector<double> &tU, double tf, double &fc, StatorHarmonic &last);
 
-  // current physical switches (continuation)
-  double damping_scale = 1.0; ///< d_z multiplier during continuation from the elastic state
-  bool   contact_on = true;
-  bool   amplitude_linear = false; ///< first solve: target on A_1 (linear) instead of |A_1, B_1|
+  /// The solve state the assembly reads: set by the stages of run() and the continuations (in a
+  /// SolveStateScope where they put it back)
+  SolveState now;
 
   double k_z_eff = 0, d_z_eff = 0, penalty = 0, kappa_x = 0, kappa_A = 0, kappa_amp = 0, preload_total = 0;
-  double A1 = 0, B1 = 0;
-  double residual_scale = 1;
   std::vector<unsigned char> body_of_dof; ///< 0 stator, 1 layer, 2 rotor (per-body convergence measure)
   double kappa_xr = 0, kappa_wr = 0; ///< rotor mean-u_x multiplier weight; rotor mean-u_z row weight
   /// Kelvin-Voigt layer (continuum): V = theta K_l P with the discrete material velocity
@@ -331,7 +328,12 @@ private:
   void finish(bool ok);
   /// The start of the contact solve: stator moved by -p/k_s, rotor from the Winkler estimate
   void initial_contact_state();
+  /// Continuation in d_z from the elastic layer (damping_scale 0) to its value; true if converged
+  bool continue_damping();
   bool continue_coupling(double target);
+  /// Stick/slip decoupled (coupling 0), then by continuation in the coupling up to its value in
+  /// `now`, which is kept; true if converged
+  bool solve_decoupled_then_coupled(const std::string &stage);
   /// Stick/slip at the current speed from `start`, first decoupled, then by continuation in the
   /// coupling (the fallback when Newton from a neighbouring speed fails); true if converged.
   bool restart_decoupled(const Vector<double> &start);

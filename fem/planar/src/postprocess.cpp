@@ -9,17 +9,17 @@
 
 namespace usm::fem::planar
 {
-void PlanarModel::postprocess()
+void PlanarModel::postprocess(const StatorHarmonic &harmonic)
 {
-  const double mean = postprocess_stator();
+  const double mean = postprocess_stator(harmonic);
   // contact zones, F_N samples
-  if (contact_on)
+  if (now.contact)
     postprocess_contact(mean);
   result.n_dofs  = n_total;
   result.n_cells = triangulation.n_active_cells();
 }
 
-double PlanarModel::postprocess_stator()
+double PlanarModel::postprocess_stator(const StatorHarmonic &harmonic)
 {
   const double L = scene.motor.wavelength_m;
   // mid-plane: mean, harmonic, peak
@@ -41,9 +41,9 @@ double PlanarModel::postprocess_stator()
     peak = std::max(peak, std::abs(w - mean));
   result.stator_mean_m      = mean;
   result.stator_peak_m      = peak;
-  result.stator_A1_m        = A1;
-  result.stator_B1_m        = B1;
-  result.stator_amplitude_m = std::hypot(A1, B1);
+  result.stator_A1_m        = harmonic.A1;
+  result.stator_B1_m        = harmonic.B1;
+  result.stator_amplitude_m = harmonic.amplitude();
   result.moment_amplitude_n = solution(i_M);
   result.rotor_mean_m       = solution(i_wr) - mean;
   if (flexible())
@@ -100,15 +100,15 @@ void PlanarModel::postprocess_contact(const double mean)
           // upper side); into the point layer: the dashpot d_z c_dot^2 and the elastic energy
           // carried across the ends (c_dot = -v_w c')
           const QGauss<1> pq(degree + 2);
-          const double    dz_coef = damping_scale * d_z_eff;
+          const double    dz_coef = now.damping_scale * d_z_eff;
           for (unsigned int q = 0; q < pq.size(); ++q)
           {
             const double t = cuts[s] + (cuts[s + 1] - cuts[s]) * pq.point(q)[0];
-            const double w = (cuts[s + 1] - cuts[s]) * pq.weight(q) * dx, v_sz = -v_w_now * dpoly(cs, t) / dx;
+            const double w = (cuts[s + 1] - cuts[s]) * pq.weight(q) * dx, v_sz = -now.v_w * dpoly(cs, t) / dx;
             p_normal += poly(ff, t) * v_sz * w;
             p_damp += dz_coef * v_sz * v_sz * w;
           }
-          p_relax += 0.5 * v_w_now * k_z_eff * (std::pow(poly(cc, cuts[s]), 2) - std::pow(poly(cc, cuts[s + 1]), 2));
+          p_relax += 0.5 * now.v_w * k_z_eff * (std::pow(poly(cc, cuts[s]), 2) - std::pow(poly(cc, cuts[s + 1]), 2));
         }
       }
     }

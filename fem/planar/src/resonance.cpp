@@ -35,7 +35,7 @@ void PlanarModel::frequency_derivative(const double f, Vector<double> &Rf)
 }
 
 bool PlanarModel::correct_on_arclength(const ArclengthNorm &norm, const Vector<double> &Xp, const double fp,
-                                       const Vector<double> &tU, const double tf, double &fc)
+                                       const Vector<double> &tU, const double tf, double &fc, StatorHarmonic &last)
 {
   const ResonanceSettings &rs = opts.solver.resonance;
   const double   tol = std::max(scene.fem->tolerance, rs.tolerance_floor);
@@ -43,7 +43,7 @@ bool PlanarModel::correct_on_arclength(const ArclengthNorm &norm, const Vector<d
   for (int it = 0; it < rs.corrector_iterations; ++it)
   {
     frequency_derivative(fc, Rf);
-    assemble(true);
+    last = assemble(true).harmonic;
     const double rel = residual_measure();
     Vector<double> dX = solution;
     dX -= Xp;
@@ -68,21 +68,23 @@ bool PlanarModel::correct_on_arclength(const ArclengthNorm &norm, const Vector<d
   return false;
 }
 
-void PlanarModel::trace_frequency(const int direction, const double f_min, const double f_max, const int max_steps,
-                                  const double step, std::vector<std::array<double, 4>> &points, std::string &end,
-                                  int &steps)
+StatorHarmonic PlanarModel::trace_frequency(const int direction, const StatorHarmonic &scale, const double f_min,
+                                            const double f_max, const int max_steps, const double step,
+                                            std::vector<std::array<double, 4>> &points, std::string &end, int &steps)
 {
   // weighted norm: the unknowns relative to the start's stator amplitude (the mean shift -p/k_s
   // does not move with f; M^ is held), the frequency relative to the start frequency
   const ResonanceSettings &rs = opts.solver.resonance;
   const double        f0 = frequency_hz();
-  const ArclengthNorm norm{double(n_dofs) * std::max(1e-30, A1 * A1 + B1 * B1), 1.0 / (f0 * f0), i_M};
+  const ArclengthNorm norm{double(n_dofs) * std::max(1e-30, scale.A1 * scale.A1 + scale.B1 * scale.B1), 1.0 / (f0 * f0),
+                           i_M};
   // first tangent from J dU/df = -dR/df at the start
   Vector<double> tU(n_total), Rf(n_total);
   double         tf = 1.0;
+  StatorHarmonic last; // of the last assembly
   {
     frequency_derivative(f0, Rf);
-    assemble(true);
+    last = assemble(true).harmonic;
     linear_solver.factorize(jacobian_matrix);
     tU = Rf;
     tU *= -1.0;
@@ -94,7 +96,7 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
   }
   double         ds = step, f = f0;
   Vector<double> U = solution;
-  const double   amp0 = std::hypot(A1, B1);
+  const double   amp0 = last.amplitude();
   end = "maximum number of steps";
   for (int k = 0; k < max_steps; ++k)
   {
@@ -105,7 +107,7 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
     solution        = Xp;
     set_frequency(fp);
     double fc = fp;
-    if (!correct_on_arclength(norm, Xp, fp, tU, tf, fc))
+    if (!correct_on_arclength(norm, Xp, fp, tU, tf, fc, last))
     {
       solution = U;
       set_frequency(f);
@@ -124,7 +126,7 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
     const double dfs = fc - f, nrm = std::sqrt(norm.dot(dU, dfs, dU, dfs));
     // a turning point inside the step (f reverses): retake it with smaller steps, so that the
     // points are dense around every fold and its refinement is accurate
-    const double amp_new = std::hypot(A1, B1), amp_old = points.empty() ? amp0 : points.back()[1];
+    const double amp_new = last.amplitude(), amp_old = points.empty() ? amp0 : points.back()[1];
     if ((dfs * tf < 0 || std::abs(amp_new - amp_old) > rs.amplitude_change * amp_old) && ds > step * rs.fold_min_step)
     {
       solution = U;
@@ -161,6 +163,7 @@ void PlanarModel::trace_frequency(const int direction, const double f_min, const
     }
     ds = std::min(rs.max_step * step, rs.step_growth * ds);
   }
+  return last;
 }
 } // namespace planar
 
@@ -193,10 +196,13 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
       model.hold_moment();
       const auto cp = model.checkpoint();
       const auto p0 = model.branch_point();
-      model.trace_frequency(-1, f_min, f_max, max_steps, step, down, out.low_end, out.steps);
+      const planar::StatorHarmonic last_down =
+        model.trace_frequency(-1, model.stator_harmonic(), f_min, f_max, max_steps, step, down, out.low_end, out.steps);
       model.restore(cp);
       model.hold_moment();
-      model.trace_frequency(+1, f_min, f_max, max_steps, step, up, out.high_end, out.steps);
+      // the upward trace's norm scales with the harmonic of the downward trace's last assembly,
+      // not the operating point's (as before the solve state was made explicit: results unchanged)
+      model.trace_frequency(+1, last_down, f_min, f_max, max_steps, step, up, out.high_end, out.steps);
       out.points.assign(down.rbegin(), down.rend());
       out.points.push_back(p0);
       out.points.insert(out.points.end(), up.begin(), up.end());
@@ -221,7 +227,8 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
         model.hold_moment();
         t.points.push_back(model.branch_point());
         const double m = options.solver.resonance.range_margin;
-        model.trace_frequency(dir, f_min * (1 - m), f_max * (1 + m), max_steps, step, t.points, t.end, out.steps);
+        model.trace_frequency(dir, model.stator_harmonic(), f_min * (1 - m), f_max * (1 + m), max_steps, step, t.points,
+                              t.end, out.steps);
       }
       out.traces.push_back(t);
     }

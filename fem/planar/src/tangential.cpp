@@ -20,12 +20,12 @@ void PlanarModel::kinematic_rows(const PairState &ps, const double t, std::vecto
   q.assign(n, 0.0), dq.assign(n, 0.0);
   basis_at(trx_top, t, v, dv);
   for (unsigned int k = 0; k < nd; ++k)
-    q[k] = -v_w_now * v[k], dq[k] = -v_w_now * dv[k] / ps.dx;
+    q[k] = -now.v_w * v[k], dq[k] = -now.v_w * dv[k] / ps.dx;
   if (upper_mesh())
   {
     basis_at(trx_bottom, t, v, dv);
     for (unsigned int k = 0; k < nd; ++k)
-      q[nd + k] = -v_d_now * v[k], dq[nd + k] = -v_d_now * dv[k] / ps.dx;
+      q[nd + k] = -now.v_d * v[k], dq[nd + k] = -now.v_d * dv[k] / ps.dx;
   }
 }
 
@@ -73,20 +73,20 @@ void PlanarModel::make_interface_nodes()
       nodes.push_back(node);
     }
   }
-  node_states.assign(nodes.size(), NodeState{});
 }
 
-void PlanarModel::assemble_tangential(bool with_jacobian)
+void PlanarModel::assemble_tangential(const bool with_jacobian, AssemblyResults &out)
 {
-  with_jacobian = with_jacobian && jacobian_here; // replicated terms: the first process adds their Jacobian
-  assemble_node_equations(with_jacobian);
-  assemble_tangential_force(with_jacobian);
+  // replicated terms: with_jacobian on the first process only
+  out.node_states.assign(nodes.size(), NodeState{});
+  assemble_node_equations(with_jacobian, out.node_states);
+  assemble_tangential_force(with_jacobian, out);
 }
 
-void PlanarModel::assemble_node_equations(const bool with_jacobian)
+void PlanarModel::assemble_node_equations(const bool with_jacobian, std::vector<NodeState> &node_states)
 {
   const std::size_t  nn = nodes.size();
-  const double       v_r = v_r_now, v_d = v_d_now;
+  const double       v_r = now.v_r, v_d = now.v_d, k_t = now.slip_penalty, w_g = slip_weight();
   std::vector<double> dFN, phi, dphi;
   for (std::size_t j = 0; j < nn; ++j)
   {
@@ -103,9 +103,9 @@ void PlanarModel::assemble_node_equations(const bool with_jacobian)
     st = NodeState{};
     const double g_j = solution(i_g0 + j);
     double       F_N = 0;
-    const bool   in_contact = contact_on && normal_force_at(ps, node.t, F_N, dFN);
+    const bool   in_contact = now.contact && normal_force_at(ps, node.t, F_N, dFN);
     st.F_N = F_N;
-    if (!tangential_on || !in_contact)
+    if (!now.tangential || !in_contact)
     { // the layer enters the contact undeformed, eq. (41)/(44): g = 0 outside
       r(ig)     = w_g * g_j;
       A(ig, ig) = w_g;
@@ -189,11 +189,12 @@ double PlanarModel::stick_trial(const PairState &ps, const UpstreamEnd &ue, cons
                                std::vector<double> &q, std::vector<double> &dq) const
 {
   kinematic_rows(ps, t, q, dq);
-  return k_t * (g_e + (pair_dot(ps, q) - v_r_now * (ps.x0 + t * ps.dx) - ue.A) / v_d_now) + d_t * (pair_dot(ps, dq) - v_r_now);
+  return now.slip_penalty * (g_e + (pair_dot(ps, q) - now.v_r * (ps.x0 + t * ps.dx) - ue.A) / now.v_d) +
+         d_t * (pair_dot(ps, dq) - now.v_r);
 }
 
 std::vector<double> PlanarModel::tangential_cuts(const std::size_t j, const PairState &ps, const UpstreamEnd &ue,
-                                                 const double g_e) const
+                                                 const double g_e, std::vector<NodeState> &node_states) const
 {
   const InterfaceNode &node = nodes[j];
   const std::size_t    up   = (j + 1) % nodes.size();
@@ -243,7 +244,7 @@ std::vector<double> PlanarModel::tangential_cuts(const std::size_t j, const Pair
   return cuts;
 }
 
-void PlanarModel::assemble_tangential_force(const bool with_jacobian)
+void PlanarModel::assemble_tangential_force(const bool with_jacobian, AssemblyResults &out)
 {
   // F_T(x) on each segment [x_j, x_up], integrated exactly on the sub-segments where F_N > 0 (the
   // zone boundaries inside an element, as for F_N). F_T is the Coulomb projection of the stick
@@ -258,11 +259,13 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
   // +F_T e_x (eq. 23).
   const unsigned int nd = fe.n_dofs_per_cell();
   const std::size_t  nn = nodes.size();
-  const double       v_d = v_d_now;
+  const double       v_d = now.v_d, k_t = now.slip_penalty, coupling_scale = now.coupling_scale;
   const QGauss<1> seg_quad(degree + 2);
+  std::vector<NodeState> &node_states = out.node_states;
+  double &tangential_integral = out.tangential_integral, &tangential_stator_power = out.tangential_stator_power;
   tangential_integral = tangential_stator_power = 0;
   std::vector<double> dFN, ux_s, dux_s, ux_l, dux_l, qv, dqv;
-  for (std::size_t j = 0; tangential_on && j < nn; ++j)
+  for (std::size_t j = 0; now.tangential && j < nn; ++j)
   {
     const InterfaceNode &node = nodes[j];
     const std::size_t    up   = (j + 1) % nn;
@@ -280,7 +283,7 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
     const UpstreamEnd ue  = upstream_end(ps, node);
     const double      g_e = ue.entry ? 0.0 : solution(i_g0 + up);
     auto trial = [&](double t) { return stick_trial(ps, ue, g_e, t, qv, dqv); }; // leaves the rows at t in qv, dqv
-    const std::vector<double> cuts    = tangential_cuts(j, ps, ue, g_e);
+    const std::vector<double> cuts    = tangential_cuts(j, ps, ue, g_e, node_states);
     const std::vector<double> c_roots = roots_in_unit_interval(ps.cc); // the same values as in the cuts
     std::vector<double> dFT(n + 2), phi, dphi;
     for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
@@ -319,7 +322,7 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian)
         {
           double v_sx = 0; // stator top's lab-frame x velocity -v_w du_x/dx
           for (unsigned int i = 0; i < nd; ++i)
-            v_sx += -v_w_now * dux_s[i] / ps.dx * solution(ps.l[i]);
+            v_sx += -now.v_w * dux_s[i] / ps.dx * solution(ps.l[i]);
           tangential_stator_power += F_T * v_sx * w;
         }
         if (coupling_scale == 0)
@@ -393,26 +396,27 @@ PlanarModel::UpstreamEnd PlanarModel::upstream_end(const PairState &ps, const In
       }
   std::vector<double> dq;
   kinematic_rows(ps, ue.t, ue.dA, dq);
-  ue.A = pair_dot(ps, ue.dA) - v_r_now * (ps.x0 + ue.t * ps.dx);
+  ue.A = pair_dot(ps, ue.dA) - now.v_r * (ps.x0 + ue.t * ps.dx);
   if (ue.entry) // dx_e/dU = -dx (dc/dU) / c'(t_e), and dA/dx_e = v_rel of stick at x_e
   {
     std::vector<double> phi, dphi;
     compression_rows(ps, ue.t, phi, dphi);
-    const double slope = dpoly(ps.cc, ue.t), vrel_e = pair_dot(ps, dq) - v_r_now;
+    const double slope = dpoly(ps.cc, ue.t), vrel_e = pair_dot(ps, dq) - now.v_r;
     for (unsigned int k = 0; k < ps.l.size(); ++k)
       ue.dA[k] += vrel_e * (-ps.dx * phi[k] / slope);
   }
   return ue;
 }
 
-void PlanarModel::postprocess_tangential()
+void PlanarModel::postprocess_tangential(const AssemblyResults &at)
 {
-  assemble(false); // node states at the converged solution
+  const std::vector<NodeState> &node_states = at.node_states;
+  const double v_r = now.v_r, v_w = now.v_w, v_d = now.v_d, k_t = now.slip_penalty;
   const auto  &m = scene.motor;
   const double L = m.wavelength_m;
   TangentialResult &t = result.tangential;
   t.solved          = true;
-  t.rotor_speed_m_s = v_r_now;
+  t.rotor_speed_m_s = v_r;
   double integral = 0, power = 0;
   for (std::size_t j = 0; j < nodes.size(); ++j)
   {
@@ -429,22 +433,23 @@ void PlanarModel::postprocess_tangential()
     {
       const auto  &node = nodes[j];
       const double dx   = contact_pairs[node.pair].first->vertex(1)[0] - contact_pairs[node.pair].first->vertex(0)[0];
-      v_s[j] = -v_w_now * dpoly(cell_trace(contact_pairs[node.pair].first, trx_top), node.t) / dx;
+      v_s[j] = -v_w * dpoly(cell_trace(contact_pairs[node.pair].first, trx_top), node.t) / dx;
       t.stator_surface_speed_peak_m_s = std::max(t.stator_surface_speed_peak_m_s, v_s[j]);
       if (flexible())
       {
-        const double sr = v_d_now * dpoly(rotor_bottom_trace(node.pair, 0), node.t) / dx;
+        const double sr = v_d * dpoly(rotor_bottom_trace(node.pair, 0), node.t) / dx;
         t.rotor_surface_speed_peak_m_s = std::max(t.rotor_surface_speed_peak_m_s, std::abs(sr));
       }
     }
-    t.beam_surface_speed_peak_m_s = surface_speed_estimate();
+    t.beam_surface_speed_peak_m_s = surface_speed_estimate(at.harmonic);
     if (flexible())
-      t.rotor_beam_surface_speed_peak_m_s = (0.5 * m.rotor.height_m + m.layer.height_m) * std::abs(v_d_now) * d.k * d.k *
+      t.rotor_beam_surface_speed_peak_m_s = (0.5 * m.rotor.height_m + m.layer.height_m) * std::abs(v_d) * d.k * d.k *
                                             result.rotor_amplitude_m;
   }
+  const double tangential_integral = at.tangential_integral;
   t.tangential_force_integral_n = tangential_integral;
-  result.power.stator_to_layer_tangential = tangential_stator_power;
-  result.power.output                     = v_r_now * tangential_integral;
+  result.power.stator_to_layer_tangential = at.tangential_stator_power;
+  result.power.output                     = v_r * tangential_integral;
   if (!upper_mesh() && d_t > 0)
   { // the layer tip's balance, node by node: v_d g' from the tip's force balance
     // F_T = k_t g + d_t v_d g' (stick: v_d g' = v_s - v_r), v_rel = v_s - v_r - v_d g'
@@ -455,11 +460,11 @@ void PlanarModel::postprocess_tangential()
       const NodeState &s = node_states[j];
       if (s.state == 0)
         continue;
-      const double g = solution(i_g0 + j), vg = (s.F_T - k_t * g) / d_t, v_rel = v_s[j] - v_r_now - vg;
+      const double g = solution(i_g0 + j), vg = (s.F_T - k_t * g) / d_t, v_rel = v_s[j] - v_r - vg;
       pb.friction += nodes[j].weight * s.F_T * v_rel;
       pb.tangential_damping += nodes[j].weight * d_t * vg * vg;
       if (node_states[(j + nodes.size() - 1) % nodes.size()].state == 0) // the material leaves the zone here
-        pb.tangential_relaxation += 0.5 * std::abs(v_d_now) * k_t * g * g;
+        pb.tangential_relaxation += 0.5 * std::abs(v_d) * k_t * g * g;
     }
   }
   t.nodal_force_integral_n      = integral;
@@ -469,10 +474,10 @@ void PlanarModel::postprocess_tangential()
   t.stator_reaction_n = -kappa_x * solution(i_lx) * m.stator.height_m * L;
   // the load on the flexible rotor through its mean-u_x multiplier (= -int F_T when coupled)
   t.rotor_reaction_n = flexible() ? -kappa_xr * solution(i_rx) * m.rotor.height_m * L : 0.0;
-  postprocess_subzones();
+  postprocess_subzones(node_states);
 }
 
-void PlanarModel::postprocess_subzones()
+void PlanarModel::postprocess_subzones(const std::vector<NodeState> &node_states)
 {
   // subzones of the main zone [-b~, c~] in material order (decreasing x~), transitions where F_T's
   // projection changes branch inside the segment, else by linear interpolation of the stick margin
