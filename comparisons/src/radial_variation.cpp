@@ -232,7 +232,18 @@ std::string annular_markdown(const json &a)
   md += a.value("model", std::string()) + ". Excitation: " + a.value("excitation", std::string()) +
         fmt::format(". M = {} harmonics, {} stations across the strip, {} unknowns; mesh family: {}.\n\n", a.value("harmonics", 0),
                     a.value("stations", 0), a.value("n_dofs", 0), a.value("mesh_family", std::string()));
-  md += "| quantity | value | error bar (harmonics + mesh) |\n| --- | --- | --- |\n";
+  md += "| quantity | value | error bar (harmonics + mesh) | observed order in M | observed order in the mesh |\n"
+        "| --- | --- | --- | --- | --- |\n";
+  // the observed order of a family, or its behaviour where it has none
+  const auto order = [&](const std::string &key, const std::string &family) {
+    const json &e = a.value("error_estimates", json::object());
+    if (!e.contains(key))
+      return std::string("-");
+    const json &f = family.empty() ? e[key] : e[key].value(family, json::object());
+    if (f.contains("observed_order") && f["observed_order"].is_number())
+      return fmt::format("{:.2f}", f["observed_order"].get<double>());
+    return f.value("behaviour", std::string("-"));
+  };
   for (const auto &[key, label, scale] :
        std::vector<std::tuple<std::string, std::string, double>>{{"f_free_hz", "free frequency, order n_w [kHz]", 1e-3},
                                                                  {"stall_torque_n_m", "stall torque [N m]", 1},
@@ -241,9 +252,10 @@ std::string annular_markdown(const json &a)
                                                                  {"c_mean_radius_m", "c at the mean radius [mm]", 1e3},
                                                                  {"b_outer_radius_m", "b at r_a [mm]", 1e3},
                                                                  {"c_outer_radius_m", "c at r_a [mm]", 1e3}})
-    md += fmt::format("| {} | {:.6g} | {:.2g} |\n", label, number(a, key) * scale, number(a, key + "_error_estimate") * scale);
-  md += fmt::format("| Coulomb torque mu n_w int int F_N r^2 (all slip, circumferential) [N m] | {:.6g} | |\n"
-                    "| no-load speed [rpm] | {:.5g} | |\n| power balance at stall (relative) | {:.2g} | |\n\n",
+    md += fmt::format("| {} | {:.6g} | {:.2g} | {} | {} |\n", label, number(a, key) * scale, number(a, key + "_error_estimate") * scale,
+                      key == "f_free_hz" ? std::string("-") : order(key, "harmonics"), key == "f_free_hz" ? order(key, "") : order(key, "mesh"));
+  md += fmt::format("| Coulomb torque mu n_w int int F_N r^2 (all slip, circumferential) [N m] | {:.6g} | | | |\n"
+                    "| no-load speed [rpm] | {:.5g} | | | |\n| power balance at stall (relative) | {:.2g} | | | |\n\n",
                     number(a, "coulomb_torque_n_m"), number(a, "no_load_speed_rpm"),
                     a.contains("stall_power_w") ? number(a["stall_power_w"], "balance_relative") : NAN);
   if (a.contains("zone") && a["zone"].is_array() && !a["zone"].empty())

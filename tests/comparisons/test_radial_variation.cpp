@@ -75,3 +75,17 @@ BOOST_AUTO_TEST_CASE(audit_items_name_the_changes_within_the_bars)
   BOOST_TEST(md.find("| a1 |") != std::string::npos);
   BOOST_TEST(usm::compare::assumption_7_items(json::object()).empty());
 }
+
+BOOST_AUTO_TEST_CASE(annular_section_shows_values_bars_and_observed_orders)
+{
+  json a{{"converged", true}, {"model", "m"}, {"excitation", "e"}, {"harmonics", 8}, {"stations", 3}, {"n_dofs", 10},
+         {"mesh_family", "f"}, {"n_waves", 11}, {"mean_radius_m", 0.0272},
+         {"stall_torque_n_m", -2.2794}, {"stall_torque_n_m_error_estimate", 1.6e-5},
+         {"error_estimates", {{"stall_torque_n_m", {{"harmonics", {{"observed_order", 4.19}}}, {"mesh", {{"behaviour", "oscillatory"}}}}}}},
+         {"zone", json::array({{{"radius_m", 0.0244}, {"b_m", 0.002}, {"c_m", 0.003}}, {{"radius_m", 0.03}, {"b_m", 0.001}, {"c_m", 0.001}}})}};
+  const std::string md = usm::compare::annular_markdown(a);
+  BOOST_TEST(md.find("| stall torque [N m] | -2.2794 | 1.6e-05 | 4.19 | oscillatory |") != std::string::npos);
+  // alpha = (b + c) / (2 pi r / n_w) at r_a: 2 mm over 17.14 mm
+  BOOST_TEST(md.find("| 30.00 | 1.0000 | 1.0000 | 0.1167 |") != std::string::npos);
+  BOOST_TEST(usm::compare::annular_markdown(json{{"converged", false}, {"failure", "why"}}).find("not computed: why") != std::string::npos);
+}
