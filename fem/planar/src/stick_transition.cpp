@@ -1,0 +1,162 @@
+// The upstream end of an interface node's segment and the stick/slip transition inside it
+// (fem/planar, stage 3, formulation §5): where the stick recurrence starts from (the next node
+// upstream, or the entry C), and, where the material arrives there still slipping, the slip path
+// followed to the point where its stick trial meets mu F_N (resume_stick), so that the transition
+// is not snapped to a node (docs/noload_mesh_order.md).
+#include "planar_model.h"
+#include "polynomials.h"
+
+#include <usm/roots.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace usm::fem::planar
+{
+PlanarModel::UpstreamEnd PlanarModel::upstream_end(const PairState &ps, const InterfaceNode &node) const
+{
+  UpstreamEnd ue;
+  ue.t = node.t_up;
+  if (poly(ps.cc, node.t_up) <= 0) // the compression's root C inside the segment (not a touch)
+    for (double t : simple_roots_in_unit_interval(ps.cc))
+      if (t > node.t + 1e-12 && t < node.t_up)
+      {
+        ue.t = t, ue.entry = true;
+        break;
+      }
+  std::vector<double> dq;
+  kinematic_rows(ps, ue.t, ue.dA, dq);
+  ue.A = pair_dot(ps, ue.dA) - now.v_r * (ps.x0 + ue.t * ps.dx);
+  if (ue.entry) // dx_e/dU = -dx (dc/dU) / c'(t_e), and dA/dx_e = v_rel of stick at x_e
+  {
+    std::vector<double> phi, dphi;
+    compression_rows(ps, ue.t, phi, dphi);
+    const double slope = dpoly(ps.cc, ue.t), vrel_e = pair_dot(ps, dq) - now.v_r;
+    for (unsigned int k = 0; k < ps.l.size(); ++k)
+      ue.dA[k] += vrel_e * (-ps.dx * phi[k] / slope);
+  }
+  return ue;
+}
+
+bool PlanarModel::resume_stick(const PairState &ps, const InterfaceNode &node, const double g_e, UpstreamEnd &ue) const
+{
+  // The material arrives at the upstream end t_e slipping when its stick trial there, with the g it
+  // carries, exceeds mu F_N. It slips on, g relaxing along the path s = x_e - x as in the slip
+  // node equation (k_t g + d_t v_d g' = sign mu F_N, F linear between x_e and x), until the stick
+  // trial T_s(t) = k_t g_s(t) + d_t v_rel0(t) meets the bound at t_r; from there it sticks. The
+  // node equation and F_T then carry stick from t_r with g = g_s(t_r) instead of from t_e (which
+  // snapped the transition to the node: an error in g of the order of the distance from t_r to
+  // t_e, carried through the whole stick zone). At t_r the slip and stick rates agree, so g is
+  // continuous in U when t_r reaches either end. Needs a damped layer (ell > 0).
+  if (!(d_t > 0) || ue.resumed)
+    return false;
+  const double k_t = now.slip_penalty, v_d_now = now.v_d;
+  const double ell = std::abs(v_d_now) * d_t / k_t;
+  const double t_e = ue.t, v_r = now.v_r, dx = ps.dx;
+  const unsigned int n = ps.l.size();
+  std::vector<double> q, dq, dFN, phi, dphi;
+  auto vrel0_at = [&](double t) {
+    kinematic_rows(ps, t, q, dq);
+    return pair_dot(ps, dq) - v_r;
+  };
+  double F0 = 0;
+  normal_force_at(ps, t_e, F0, dFN);
+  if (ue.entry) // F_N at C (eq. 41), the element's polynomial there
+    F0 = std::max(0.0, poly(ps.ff, t_e));
+  const double T_e = k_t * g_e + d_t * vrel0_at(t_e);
+  if (!(std::abs(T_e) > mu * F0))
+    return false;
+  const int    sg = T_e > 0 ? 1 : -1;
+  const double f0 = sg * mu * F0 / k_t;
+  // g on the slip path at t < t_e
+  auto g_slip = [&](double t, double &F1, double &E, double &beta) {
+    const double Delta = (t_e - t) * dx;
+    F1 = std::max(0.0, poly(ps.ff, t));
+    if (!(Delta > 0))
+    {
+      E = 1, beta = 1;
+      return g_e;
+    }
+    E = std::exp(-Delta / ell), beta = ell / Delta * (1 - E);
+    const double f1 = sg * mu * F1 / k_t;
+    return f1 * (1 - beta) + f0 * (beta - E) + g_e * E;
+  };
+  auto phi_at = [&](double t) {
+    double F1, E, beta;
+    const double g = g_slip(t, F1, E, beta);
+    return sg * (k_t * g + d_t * vrel0_at(t)) - mu * F1;
+  };
+  const double phi_j = phi_at(node.t);
+  double       t_r   = node.t; // slip through the segment: the slip path to the node itself
+  if (phi_j < 0)
+  {
+    const double phi_e = sg * T_e - mu * F0;
+    t_r = bracketed_root(phi_at, node.t, phi_j, t_e, phi_e, 1e-13, 200);
+  }
+  // the slip path at t_r and its derivatives
+  double       F1, E, beta;
+  const double g     = g_slip(t_r, F1, E, beta);
+  const double Delta = (t_e - t_r) * dx;
+  const double f1    = sg * mu * F1 / k_t;
+  const double dbeta = Delta > 0 ? (E - beta) / Delta : 0.0, dE = -E / ell;
+  const double dg_dDelta = -f1 * dbeta + f0 * (dbeta - dE) + g_e * dE;
+  // rows of F_N at t_r and at t_e (with the motion of C, as the slip node equation)
+  std::vector<double> dF1(n, 0.0), dF0(n, 0.0), dte(n, 0.0);
+  {
+    double F;
+    normal_force_at(ps, t_r, F, dF1);
+  }
+  if (ue.entry)
+  {
+    compression_rows(ps, t_e, phi, dphi);
+    const double slope_e = dpoly(ps.cc, t_e);
+    for (unsigned int k = 0; k < n; ++k)
+      dte[k] = slope_e != 0 ? -phi[k] / slope_e : 0.0;
+  }
+  if (F0 > 0)
+  {
+    compression_rows(ps, t_e, phi, dphi);
+    const double dF0_dt = ue.entry ? dpoly(ps.ff, t_e) : 0.0;
+    for (unsigned int k = 0; k < n; ++k)
+      dF0[k] = force_row(ps, k, phi, dphi) + dF0_dt * dte[k];
+  }
+  // partials of g at fixed t_r: U (through F_N at both ends and, at C, the path length), g_e
+  std::vector<double> dg(n);
+  for (unsigned int k = 0; k < n; ++k)
+    dg[k] = (1 - beta) * sg * mu * dF1[k] / k_t + (beta - E) * sg * mu * dF0[k] / k_t + dg_dDelta * dx * dte[k];
+  const double dg_dge = E;
+  const double dg_dt  = (1 - beta) * sg * mu * (F1 > 0 ? dpoly(ps.ff, t_r) : 0.0) / k_t - dg_dDelta * dx;
+  // A = Q(t_r) - v_r x_r and G = g - A / v_d, the stick trial's constant from t_r on
+  const double vr0 = vrel0_at(t_r); // leaves q, dq at t_r
+  std::vector<double> qr = q, dqr = dq;
+  const double A_r = pair_dot(ps, qr) - v_r * (ps.x0 + t_r * dx);
+  const double dG_dt = dg_dt - dx * vr0 / v_d_now;
+  // the motion of t_r (a root of phi inside the segment): dt_r = -(dphi/dU) / (dphi/dt)
+  std::vector<double> dtr(n, 0.0);
+  double              dtr_dge = 0;
+  if (t_r > node.t && t_r < t_e)
+  {
+    const double h  = 1e-7;
+    const double a1 = vrel0_at(std::min(t_r + h, 1.0)), a0 = vrel0_at(std::max(t_r - h, 0.0));
+    const double dvrel_dt = (a1 - a0) / (std::min(t_r + h, 1.0) - std::max(t_r - h, 0.0));
+    const double phi_t = sg * (k_t * dg_dt + d_t * dvrel_dt) - mu * (F1 > 0 ? dpoly(ps.ff, t_r) : 0.0);
+    if (phi_t != 0)
+    {
+      for (unsigned int k = 0; k < n; ++k)
+        dtr[k] = -(sg * (k_t * dg[k] + d_t * dqr[k]) - mu * dF1[k]) / phi_t;
+      dtr_dge = -sg * k_t * dg_dge / phi_t;
+    }
+  }
+  ue.resumed   = true;
+  ue.t_slip    = t_e;
+  ue.slip_sign = sg;
+  ue.t         = t_r;
+  ue.g         = g;
+  ue.A         = A_r;
+  ue.dg_up     = ue.entry ? 0.0 : dg_dge + dG_dt * dtr_dge;
+  ue.dA.assign(n, 0.0);
+  for (unsigned int k = 0; k < n; ++k) // dA_eff = -v_d dG/dU: the stick trial k_t (G + (Q - v_r x) / v_d)
+    ue.dA[k] = -v_d_now * (dg[k] - qr[k] / v_d_now + dG_dt * dtr[k]);
+  return true;
+}
+} // namespace usm::fem::planar
