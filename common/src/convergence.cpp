@@ -73,6 +73,16 @@ ConvergenceEstimate estimate_discretisation_error(const std::vector<double> &val
     // an order above the formal one is not relied on (Roache: p = min(p_observed, p_formal))
     const double p     = near ? std::min(e.observed_order, s.formal_order) : std::clamp(e.observed_order, s.min_order, s.formal_order);
     with_order(p, near ? s.safety_factor : s.safety_factor_poor);
+    if (!near && e.observed_order > s.formal_order)
+    {
+      // Far above the formal order, three members usually show an error that changes sign near the
+      // middle one (a small last change by luck), not a faster rate: the data range bounds the error
+      // instead (Eca & Hoekstra 2014, J. Comput. Phys. 262, p > formal: U = max(U(p_formal), F_s range)).
+      const double range = std::abs(values[n - 1] - values[n - 3]);
+      for (std::size_t i = 0; i < n; ++i)
+        e.error[i] = std::max(e.error[i], s.safety_factor * range);
+      e.behaviour = "monotone_above_formal";
+    }
     return e;
   }
   // no order: the change between the finest two is not a reliable measure of the error left

@@ -64,7 +64,9 @@ std::string error_bars_section(const json &r)
                    "family: FE, the scene's mesh between its coarsening and its refinement by 2 in every direction (the bar is "
                    "the middle member's); the axisymmetric stator, its mesh and two global refinements (the bar is the coarsest's); "
                    "reduced model, N, 2N and 4N harmonics (the bar is N's). Safety factor 1.25 where the observed order is "
-                   "within half of the formal order, 3 otherwise; an oscillating family gets 3 times its largest change.\n\n"
+                   "within half of the formal order, 3 otherwise; an oscillating family gets 3 times its largest change; an order "
+                   "far above the formal one (behaviour monotone_above_formal: an error that changes sign near the middle member "
+                   "looks like fast convergence) at least 1.25 times the family's range (Eca and Hoekstra 2014).\n\n"
                    "| model | quantity | family | values (coarsest first) | behaviour | observed order | relative error estimate |\n"
                    "|---|---|---|---|---|---|---|\n";
   for (const auto &[model, e] : r["error_estimates"].items())

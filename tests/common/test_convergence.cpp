@@ -98,3 +98,34 @@ BOOST_AUTO_TEST_CASE(round_off_and_bad_input)
   BOOST_TEST(one.behaviour == "one_level");
   BOOST_TEST(std::isnan(one.error.front()));
 }
+
+BOOST_AUTO_TEST_CASE(order_far_above_formal_is_a_sign_change_and_the_data_range_bounds_the_error)
+{
+  // f(h) = 1 + a h^2 + b h^3 with b close to -12 a / 7: the change from h = 1/2 to 1/4 nearly
+  // vanishes (observed order ~ 6 against a formal 2) although f(1/4) is still a/28 off the limit.
+  // The GCI with p = 2 from that tiny change would claim ~1e-4 of it; the range of the data holds.
+  const double a = 1e-2, b = -12.0 * a / 7.0 * 1.01;
+  std::vector<double> v;
+  for (double h : {1.0, 0.5, 0.25})
+    v.push_back(1.0 + a * h * h + b * h * h * h);
+  const auto e = estimate_discretisation_error(v, 2.0);
+  BOOST_TEST(e.behaviour == "monotone_above_formal");
+  BOOST_TEST(e.observed_order > 4.0);
+  BOOST_TEST(!e.reliable());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    BOOST_TEST(std::abs(v[i] - 1.0) <= e.error[i], "level " << i);
+  BOOST_TEST(e.error.back() == 1.25 * std::abs(v[2] - v[0]), boost::test_tools::tolerance(1e-9));
+}
+
+BOOST_AUTO_TEST_CASE(annular_stall_torque_family_brackets_its_refinement)
+{
+  // measured (reference scene, annular study, M = 8): the stall torque on the (r, z) meshes
+  // (10 + 4) x 4, (20 + 8) x 8, (40 + 16) x 16 and one global refinement of the last. The first three
+  // look converged at order 5.5 (changes 3.2e-4, 6.9e-6 N m); the refinement moved the last by
+  // 1.3e-4 N m, 8 times the bar the formal-order rule gave (1.6e-5 with the harmonics' part).
+  const std::vector<double> family{-2.279119618999515, -2.2794386341417803, -2.279445569306511};
+  const double              refined = -2.2793154956076953;
+  const auto                e       = estimate_discretisation_error(family, 2.0);
+  BOOST_TEST(e.behaviour == "monotone_above_formal");
+  BOOST_TEST(std::abs(family.back() - refined) <= e.error.back());
+}

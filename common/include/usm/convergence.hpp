@@ -27,7 +27,9 @@ struct ConvergenceEstimateSettings
 /// What three (or two) solutions say about the finest one and about each member.
 struct ConvergenceEstimate
 {
-  std::string behaviour;  ///< "monotone", "oscillatory", "divergent", "round_off", "two_levels", "one_level"
+  /// "monotone", "monotone_above_formal" (an order far above the formal one: bounded by the data
+  /// range), "oscillatory", "divergent", "round_off", "two_levels", "one_level"
+  std::string behaviour;
   double observed_order = 0; ///< NaN unless monotone
   double order_used     = 0; ///< in the extrapolation and the error bars
   double safety_factor  = 0;
@@ -40,7 +42,8 @@ struct ConvergenceEstimate
 /// values[i] on meshes with spacing h_i = h_0 / ratio^i (coarsest first). Uses the finest three.
 /// Every error is F_s |f_i - f_ext|: for the finest value the GCI, F_s |f_n - f_{n-1}| / (r^p - 1).
 /// Oscillatory or divergent sequences (no order): |f_i - f_n| plus F_s times the larger of the
-/// last two changes. Two levels: the formal order with the poor safety factor. Non-finite inputs
+/// last two changes. An order far above the formal one: at least F_s times the range of the finest
+/// three (Eca & Hoekstra 2014). Two levels: the formal order with the poor safety factor. Non-finite inputs
 /// give NaN errors.
 ConvergenceEstimate estimate_discretisation_error(const std::vector<double> &values, double ratio,
                                                   const ConvergenceEstimateSettings &settings = {});
