@@ -64,4 +64,19 @@ BOOST_AUTO_TEST_CASE(resonance_folds_are_level_set_extrema)
     BOOST_TEST(std::abs(std::abs(m0) - std::abs(M)) < 1e-3 * std::abs(M));
     BOOST_TEST((std::abs(m_lo) - std::abs(M)) * (std::abs(m_hi) - std::abs(M)) > 0);
   }
+  // the trace up from the operating point does not depend on where the trace down stopped (its
+  // arclength norm once took the downward trace's last harmonic, here 10 times the start's: issue 13).
+  // f_min just below the start: the trace down stops after one step; the trace up, until it comes
+  // back below f_min after its folds, must repeat the full range's trace point for point.
+  const auto narrow = usm::fem::solve_resonance(s, 41490, 46000, 400, 0.02, quiet());
+  BOOST_REQUIRE(narrow.converged);
+  BOOST_REQUIRE(narrow.traces.size() > 1);
+  BOOST_TEST(narrow.traces[0].points.size() <= 2u);
+  BOOST_TEST(rr.traces[0].points.back()[1] > 5 * narrow.traces[0].points.back()[1]);
+  const auto &up = rr.traces[1].points, &up_narrow = narrow.traces[1].points;
+  BOOST_REQUIRE(up_narrow.size() >= 10u);
+  BOOST_REQUIRE(up.size() >= up_narrow.size());
+  for (std::size_t i = 0; i + 1 < up_narrow.size(); ++i) // the last one left the narrow range
+    for (int k = 0; k < 4; ++k)
+      BOOST_TEST(up_narrow[i][k] == up[i][k], boost::test_tools::tolerance(1e-10));
 }

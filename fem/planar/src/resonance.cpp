@@ -196,13 +196,12 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
       model.hold_moment();
       const auto cp = model.checkpoint();
       const auto p0 = model.branch_point();
-      const planar::StatorHarmonic last_down =
-        model.trace_frequency(-1, model.stator_harmonic(), f_min, f_max, max_steps, step, down, out.low_end, out.steps);
+      model.trace_frequency(-1, model.stator_harmonic(), f_min, f_max, max_steps, step, down, out.low_end, out.steps);
       model.restore(cp);
       model.hold_moment();
-      // the upward trace's norm scales with the harmonic of the downward trace's last assembly,
-      // not the operating point's (as before the solve state was made explicit: results unchanged)
-      model.trace_frequency(+1, last_down, f_min, f_max, max_steps, step, up, out.high_end, out.steps);
+      // both traces' arclength norms scale with the operating point's harmonic (the upward one used
+      // to take the downward trace's last assembly: a defect, issue 13)
+      model.trace_frequency(+1, model.stator_harmonic(), f_min, f_max, max_steps, step, up, out.high_end, out.steps);
       out.points.assign(down.rbegin(), down.rend());
       out.points.push_back(p0);
       out.points.insert(out.points.end(), up.begin(), up.end());
