@@ -81,29 +81,6 @@ std::string percent(const json &v)
   return v.get<double>() == 0 ? "0" : fmt::format("{:+.1f} %", 100 * v.get<double>()); // 0: the same state (no "-0.0 %")
 }
 
-/// "x ± e" (e: the row's error bar of q, two significant digits), "x" without a bar, "—" without x.
-std::string with_bar(const json &r, const std::string &q, const double scale, const char *format)
-{
-  if (!r[q].is_number())
-    return "—";
-  std::string s = fmt::format(fmt::runtime(format), scale * r[q].get<double>());
-  const json  e = r.value(q + "_error_estimate", json());
-  if (e.is_number())
-    s += fmt::format(" ± {:.2g}", scale * e.get<double>());
-  return s;
-}
-
-/// The relative change against the row above, marked where it is not larger than the two bars.
-std::string change_of(const json &r, const std::string &q)
-{
-  const json dr = r.value("delta_relative", json::object());
-  std::string s = percent(dr.value(q, json(nullptr)));
-  const json resolved = r.value("delta_resolved", json::object()).value(q, json(nullptr));
-  if (resolved.is_boolean() && !resolved.get<bool>() && dr.value(q, json(nullptr)).is_number() && dr[q].get<double>() != 0)
-    s += " (within bars)";
-  return s;
-}
-
 /// How the rows' ± were computed (studies.decomposition.error_bars).
 std::string error_bar_note(const json &d)
 {
@@ -130,6 +107,35 @@ const json *largest_change(const json &rows, const std::string &q)
 }
 } // namespace
 
+std::string row_value_with_bar(const json &r, const std::string &q, const double scale, const char *format)
+{
+  if (!r.value(q, json()).is_number())
+    return "—";
+  std::string s = fmt::format(fmt::runtime(format), scale * r[q].get<double>());
+  const json  e = r.value(q + "_error_estimate", json());
+  if (e.is_number())
+    s += fmt::format(" ± {:.2g}", scale * e.get<double>());
+  return s;
+}
+
+std::string row_change(const json &r, const std::string &q)
+{
+  const json dr = r.value("delta_relative", json::object());
+  std::string s = percent(dr.value(q, json(nullptr)));
+  const json resolved = r.value("delta_resolved", json::object()).value(q, json(nullptr));
+  if (resolved.is_boolean() && !resolved.get<bool>() && dr.value(q, json(nullptr)).is_number() && dr[q].get<double>() != 0)
+    s += " (within bars)";
+  return s;
+}
+
+const json *row_of_step(const json &rows, const std::string &step)
+{
+  for (const auto &r : rows)
+    if (r.value("step", std::string()) == step)
+      return &r;
+  return nullptr;
+}
+
 std::string decomposition_markdown(const json &d)
 {
   const json &rows = d.at("rows");
@@ -150,11 +156,11 @@ std::string decomposition_markdown(const json &d)
   {
     const bool recomputed = r.value("recomputed", true);
     md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", r["step"].get<std::string>(),
-                      r["change"].get<std::string>(), r["model"].get<std::string>(), with_bar(r, "alpha", 1, "{:.4f}"),
-                      change_of(r, "alpha"), with_bar(r, "b_m", 1e3, "{:.3f}"), with_bar(r, "c_m", 1e3, "{:.3f}"),
-                      with_bar(r, "moment_amplitude_n", 1, "{:.4g}"), with_bar(r, "stall_force_n", 1, "{:.3f}"),
-                      with_bar(r, "no_load_speed_m_s", 1, "{:.4f}"), change_of(r, "no_load_speed_m_s"),
-                      with_bar(r, "stator_surface_speed_peak_m_s", 1, "{:.3f}"),
+                      r["change"].get<std::string>(), r["model"].get<std::string>(), row_value_with_bar(r, "alpha", 1, "{:.4f}"),
+                      row_change(r, "alpha"), row_value_with_bar(r, "b_m", 1e3, "{:.3f}"), row_value_with_bar(r, "c_m", 1e3, "{:.3f}"),
+                      row_value_with_bar(r, "moment_amplitude_n", 1, "{:.4g}"), row_value_with_bar(r, "stall_force_n", 1, "{:.3f}"),
+                      row_value_with_bar(r, "no_load_speed_m_s", 1, "{:.4f}"), row_change(r, "no_load_speed_m_s"),
+                      row_value_with_bar(r, "stator_surface_speed_peak_m_s", 1, "{:.3f}"),
                       recomputed ? value(r["wall_time_s"], "{:.2f}") + " (" + value(r.value("cpu_time_s", json(nullptr)), "{:.2f}") + ")" +
                                      (r.contains("error_estimates_wall_time_s")
                                         ? " + " + value(r["error_estimates_wall_time_s"], "{:.2f}") + " for its bar"

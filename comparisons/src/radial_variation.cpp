@@ -95,22 +95,10 @@ json chain(const std::string &name, std::vector<std::pair<std::string, json>> ro
   return out;
 }
 
-std::string with_bar(const json &row, const std::string &q, const double scale, const int digits)
+/// " (change against the row above)" of a row of the chain, "" for the first row
+std::string change_text(const json &row, const std::string &q)
 {
-  const double v = number(row, q), e = number(row, q + "_error_estimate");
-  if (!std::isfinite(v))
-    return "-";
-  return std::isfinite(e) ? fmt::format("{:.{}f} ± {:.1e}", v * scale, digits, e * scale) : fmt::format("{:.{}f}", v * scale, digits);
-}
-
-std::string delta_text(const json &row, const std::string &q)
-{
-  const json &d = row.value("delta_relative", json::object());
-  if (!d.contains(q) || !d[q].is_number())
-    return "";
-  const json &res = row["delta_resolved"];
-  const bool within = res.contains(q) && res[q].is_boolean() && !res[q].get<bool>();
-  return fmt::format(" ({:+.1f} %{})", 100 * d[q].get<double>(), within ? ", within bars" : "");
+  return row.value("delta_relative", json::object()).contains(q) ? " (" + row_change(row, q) + ")" : "";
 }
 } // namespace
 
@@ -193,14 +181,8 @@ json assumption_7_items(const json &rv)
   json items = json::array();
   if (!rv.contains("rows"))
     return items;
-  const auto find = [&](const std::string &step) -> const json * {
-    for (const auto &r : rv["rows"])
-      if (r.value("step", std::string()) == step)
-        return &r;
-    return nullptr;
-  };
   const auto item = [&](const std::string &name, const std::string &test, const std::string &step, const std::string &extra) {
-    const json *r = find(step);
+    const json *r = row_of_step(rv["rows"], step);
     if (!r || !r->value("converged", false) || !r->contains("delta_relative"))
       return;
     const json &d = (*r)["delta_relative"];
@@ -304,28 +286,19 @@ std::string radial_variation_markdown(const json &rv)
         continue;
       }
       md += fmt::format("| {} | {} | {}{} | {}{} | {}{} | {}{} | {}{} |\n", r.value("step", std::string()), r.value("change", std::string()),
-                        with_bar(r, "alpha", 1, 4), delta_text(r, "alpha"), with_bar(r, "b_m", 1e3, 4), delta_text(r, "b_m"),
-                        with_bar(r, "c_m", 1e3, 4), delta_text(r, "c_m"), with_bar(r, "stall_torque_n_m", 1, 4),
-                        delta_text(r, "stall_torque_n_m"), with_bar(r, "no_load_speed_rad_s", 1, 4), delta_text(r, "no_load_speed_rad_s"));
+                        row_value_with_bar(r, "alpha", 1, "{:.4f}"), change_text(r, "alpha"),
+                        row_value_with_bar(r, "b_m", 1e3, "{:.4f}"), change_text(r, "b_m"), row_value_with_bar(r, "c_m", 1e3, "{:.4f}"),
+                        change_text(r, "c_m"), row_value_with_bar(r, "stall_torque_n_m", 1, "{:.4f}"),
+                        change_text(r, "stall_torque_n_m"), row_value_with_bar(r, "no_load_speed_rad_s", 1, "{:.4f}"),
+                        change_text(r, "no_load_speed_rad_s"));
     }
     md += "\n";
   }
   // the sentences, from the rows: what the drive's radial variation does (the only single-cause step)
-  const auto find = [&](const std::string &step) -> const json * {
-    for (const auto &r : rv["rows"])
-      if (r.value("step", std::string()) == step && r.value("converged", false))
-        return &r;
-    return nullptr;
-  };
-  if (const json *a1 = find("a1"))
+  const json *a1 = row_of_step(rv["rows"], "a1");
+  if (a1 && a1->value("converged", false))
   {
-    const json &d = (*a1)["delta_relative"], &res = (*a1)["delta_resolved"];
-    const auto part = [&](const std::string &q, const std::string &what) {
-      if (!d.contains(q) || !d[q].is_number())
-        return std::string();
-      const bool resolved = res.contains(q) && res[q].is_boolean() && res[q].get<bool>();
-      return fmt::format("{} {:+.2f} %{}", what, 100 * d[q].get<double>(), resolved ? "" : " (within bars, no claim)");
-    };
+    const auto part = [&](const std::string &q, const std::string &what) { return what + " " + row_change(*a1, q); };
     md += "Making the drive uniform across the strip (the only step that changes one cause) moves: " + part("alpha", "alpha at r_a") + ", " +
           part("stall_torque_n_m", "stall torque") + ", " + part("no_load_speed_rad_s", "no-load speed") +
           ". The step from the annulus to the strip at one radius changes several things at once (named in its row); its "

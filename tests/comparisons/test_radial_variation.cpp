@@ -71,7 +71,7 @@ BOOST_AUTO_TEST_CASE(audit_items_name_the_changes_within_the_bars)
   BOOST_TEST(note.find("no_load_speed_rad_s") == std::string::npos); // resolved: 0.06 against 2e-4
   // the report marks the unresolved change
   const std::string md = usm::compare::radial_variation_markdown(json{{"rows", rows}, {"mean_radius_m", 0.0272}, {"outer_radius_m", 0.03}});
-  BOOST_TEST(md.find("within bars, no claim") != std::string::npos);
+  BOOST_TEST(md.find("stall torque +0.0 % (within bars)") != std::string::npos); // the sentence, from the row
   BOOST_TEST(md.find("| a1 |") != std::string::npos);
   BOOST_TEST(usm::compare::assumption_7_items(json::object()).empty());
 }

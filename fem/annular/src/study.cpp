@@ -135,12 +135,12 @@ AxisymmetricProblem mesh_member(AxisymmetricProblem q, const int level)
   return q;
 }
 
-/// Every contact value of the model as given and of the uniform-drive copy (the target station's
-/// drive at every station) at M harmonics.
-std::array<ContactValues, 2> both_drives(const usm::Scene &scene, const AnnularModel &model, const unsigned int M)
+/// Every contact value of the model as given (from its headlines h at M harmonics) and of its
+/// uniform-drive copy (the target station's drive at every station), solved here at M.
+std::array<ContactValues, 2> both_drives(const usm::Scene &scene, const AnnularModel &model, const Headlines &h,
+                                         const AnnularModel &uniform, const unsigned int M)
 {
-  const auto uniform = model.with_drive_of_station(model.target_station());
-  return {{contact_values(model, headlines(scene, model, M)), contact_values(*uniform, headlines(scene, *uniform, M))}};
+  return {{contact_values(model, h), contact_values(uniform, headlines(scene, uniform, M))}};
 }
 
 /// The mesh family of the contact values: the scene's (r, z) mesh coarsened by 4 and by 2 in
@@ -256,7 +256,7 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     family.push_back(headlines(scene, model, m));
     if (m == M)
       op_s = seconds_since(t);
-    harmonic_values.push_back({{contact_values(model, family.back()), contact_values(*uniform, headlines(scene, *uniform, m))}});
+    harmonic_values.push_back(both_drives(scene, model, family.back(), *uniform, m));
   }
   const Headlines &H = family[middle];
 
@@ -275,7 +275,8 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     q.harmonics = M;
     q.stator    = mesh_member(p.stator, mf.levels[i]);
     const AnnularModel member(q);
-    mesh_values.push_back(both_drives(scene, member, M));
+    mesh_values.push_back(both_drives(scene, member, headlines(scene, member, M),
+                                      *member.with_drive_of_station(member.target_station()), M));
   }
   const json e_contact = contact_estimates(harmonic_values, middle, mesh_values, mf, 0),
              e_uniform = contact_estimates(harmonic_values, middle, mesh_values, mf, 1);

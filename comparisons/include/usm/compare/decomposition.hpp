@@ -81,6 +81,19 @@ nlohmann::json run_decomposition(const Scene &scene, const std::function<void(co
 /// discretisation error), with delta_resolved = |delta| larger than that bar.
 void add_row_deltas(nlohmann::json &row, const nlohmann::json &previous, const std::vector<std::string> &names);
 
+/// Text of a row of a one-change-at-a-time chain (the decomposition's and the radial variation's
+/// tables): "x ± e" of row[q] times scale (x by `format`, e, the row's q_error_estimate, to two
+/// significant digits), "x" without a bar, "—" without x.
+std::string row_value_with_bar(const nlohmann::json &row, const std::string &q, double scale, const char *format);
+
+/// The relative change of row[q] against the row above ("+x.x %", "0" for the same state, "—"
+/// without one), marked " (within bars)" where delta_resolved says it is not larger than the two
+/// rows' bars (add_row_deltas).
+std::string row_change(const nlohmann::json &row, const std::string &q);
+
+/// The row of `rows` whose "step" is `step` (nullptr: none).
+const nlohmann::json *row_of_step(const nlohmann::json &rows, const std::string &step);
+
 /// One row solved as run_decomposition solves it (the reduced model's or the FE's studies, values
 /// as the rows above), with its error bars from the family `error_bars` (coarsened | bracketing |
 /// none; reduced rows: N, 2N, 4N). For other chains of one change at a time (radial_variation.hpp).
