@@ -24,6 +24,9 @@
 
 #include <fmt/format.h>
 
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/timer.h>
+
 #include <chrono>
 #include <iostream>
 
@@ -48,6 +51,10 @@ int main(int argc, char **argv)
       usm::fem::set_mesh_cache_directory(cl.mesh_cache);
 #endif
       const auto t0 = std::chrono::steady_clock::now();
+      // the program's phases: deal.II's TimerOutput (rank 0's wall times), its table on stderr
+      // unless --quiet, the same numbers in summary.json's phase_wall_time_s
+      dealii::ConditionalOStream pcout(std::cerr, rank == 0 && !cl.quiet);
+      dealii::TimerOutput        timer(pcout, dealii::TimerOutput::never, dealii::TimerOutput::wall_times);
       usm::Scene scene = usm::load_scene(cl, cl.scene_files[0]);
       if (!scene.fem)
         throw usm::SceneError(scene.source_file + ": key 'models.fem': the scene has no models.fem section");
@@ -73,6 +80,7 @@ int main(int argc, char **argv)
         if (!cl.quiet)
           usm::progress("usm-fem: calibrating the stator modulus factor to the beam's free frequency");
         usm::fem::ModulusCalibration c{};
+        const dealii::TimerOutput::Scope phase(timer, "modulus calibration");
         scene = usm::fem::with_calibrated_modulus(scene, usm::fem::beam_free_frequency_hz(scene), &c);
         calibration = {{"calibrated_modulus_factor", c.factor}, {"scene_modulus_factor", original.motor.stator.modulus_factor},
                        {"target_hz", c.target_hz}, {"achieved_hz", c.achieved_hz}, {"iterations", c.iterations}};
@@ -86,7 +94,11 @@ int main(int argc, char **argv)
       solve.verbose                   = !cl.quiet;
       solve.communicator              = MPI_COMM_WORLD;
       solve.solver.newton.state_trace = cl.state_trace;
-      nlohmann::json summary = usm::fem::run_planar_studies(scene, out, solve);
+      nlohmann::json summary;
+      {
+        const dealii::TimerOutput::Scope phase(timer, "planar studies");
+        summary = usm::fem::run_planar_studies(scene, out, solve);
+      }
       if (!calibration.is_null())
         summary["modulus_calibration"] = calibration;
 #ifdef USM_HAVE_FEM_ANNULAR
@@ -96,6 +108,7 @@ int main(int argc, char **argv)
         const std::size_t mark = usm::output_mark();
         try
         {
+          const dealii::TimerOutput::Scope phase(timer, "annular study");
           summary["annular"] = usm::fem::run_annular_study(original, out, !cl.quiet);
         }
         catch (const usm::NotConvergedError &e)
@@ -113,12 +126,17 @@ int main(int argc, char **argv)
       {
 #ifdef USM_HAVE_FEM_MODAL
         if (scene.studies.modal)
+        {
+          const dealii::TimerOutput::Scope phase(timer, "modal study");
           summary["modal"] = usm::fem::run_modal_study(original, out, !cl.quiet, MPI_COMM_WORLD);
+        }
 #else
         if (scene.studies.modal)
           summary["not_run"].push_back("modal: usm-fem was built without fem/modal");
 #endif
         summary["mpi_processes"] = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+        summary["phase_wall_time_s"] = timer.get_summary_data(dealii::TimerOutput::total_wall_time);
+        timer.print_summary();
         summary["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         summary["peak_memory_mib"] = usm::peak_memory_mib(); // rank 0's
         usm::write_json(out + "/summary.json", summary);

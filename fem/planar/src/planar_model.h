@@ -54,6 +54,7 @@
 
 #include <array>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -239,6 +240,10 @@ private:
   /// F_T on the bodies, integrated on the sub-segments of each node's segment (the transitions
   /// inside them into out.node_states, the integrals into out)
   void assemble_tangential_force(bool jacobian, AssemblyResults &out);
+  /// The Jacobian's Leibniz terms of a sub-segment [ends] of F_T's integral whose ends lie at a root
+  /// of the compression (c_roots); force_at(t): F_T there
+  void add_zone_end_terms(const PairState &ps, const std::array<double, 2> &ends, const std::vector<double> &c_roots,
+                          const std::function<double(double)> &force_at, FullMatrix<double> &A) const;
   /// The stick trial T(t) = k_t (g_e + (Q(t) - v_r x - A_e) / v_d) + d_t (Q'(t) - v_r) on a node's
   /// segment from its upstream end ue (g_e: g there); leaves the kinematic rows at t in q, dq
   double stick_trial(const PairState &ps, const UpstreamEnd &ue, double g_e, double t, std::vector<double> &q,

@@ -9,6 +9,7 @@
 #include <deal.II/base/quadrature_lib.h>
 
 #include <algorithm>
+#include <functional>
 
 namespace usm::fem::planar
 {
@@ -266,6 +267,41 @@ std::vector<double> PlanarModel::tangential_cuts(const std::size_t j, const Pair
   return cuts;
 }
 
+void PlanarModel::add_zone_end_terms(const PairState &ps, const std::array<double, 2> &ends, const std::vector<double> &c_roots,
+                                     const std::function<double(double)> &force_at, FullMatrix<double> &A) const
+{
+  // Leibniz terms: an end of the sub-segment at a root of the compression (the zone end, the
+  // entry C) moves with U, dt/dU = -(dc/dU) / c'(t); F_T does not vanish there when the layer
+  // is damped (F_N = d_z dc/dt > 0 at C, eq. 41; stick: T = d_x v_rel, eq. 49). At the roots
+  // of F_N and at the kinks of the projection F_T is continuous: no term.
+  const unsigned int  nd = fe.n_dofs_per_cell(), n = ps.l.size();
+  std::vector<double> phi, dphi, ux_s, dux_s, ux_l, dux_l;
+  for (int side = 0; side < 2; ++side)
+  {
+    const double t_end = ends[side];
+    if (std::find(c_roots.begin(), c_roots.end(), t_end) == c_roots.end())
+      continue;
+    const double slope = dpoly(ps.cc, t_end);
+    if (slope == 0)
+      continue;
+    const double F_end = force_at(t_end);
+    if (F_end == 0)
+      continue;
+    compression_rows(ps, t_end, phi, dphi);
+    basis_at(trx_top, t_end, ux_s, dux_s);
+    if (upper_mesh())
+      basis_at(trx_bottom, t_end, ux_l, dux_l);
+    const double c = now.coupling_scale * (side == 1 ? 1.0 : -1.0) * ps.dx * F_end; // d/dt_b int^{t_b} = +f
+    for (unsigned int i = 0; i < nd; ++i)
+      for (unsigned int k = 0; k < n; ++k)
+      {
+        A(i, k) += c * ux_s[i] * (-phi[k] / slope);
+        if (upper_mesh())
+          A(nd + i, k) -= c * ux_l[i] * (-phi[k] / slope);
+      }
+  }
+}
+
 void PlanarModel::assemble_tangential_force(const bool with_jacobian, AssemblyResults &out)
 {
   // F_T(x) on each segment [x_j, x_up], integrated exactly on the sub-segments where F_N > 0 (the
@@ -309,7 +345,7 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian, AssemblyRe
     auto trial = [&](double t) { return stick_trial(ps, ue, g_e, t, qv, dqv); }; // leaves the rows at t in qv, dqv
     const std::vector<double> cuts    = tangential_cuts(j, ps, ue, g_e, node_states);
     const std::vector<double> c_roots = roots_in_unit_interval(ps.cc); // the same values as in the cuts
-    std::vector<double> dFT(n + 2), phi, dphi;
+    std::vector<double> dFT(n + 2);
     for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
     {
       const double ta = cuts[s], tb = cuts[s + 1], tm = 0.5 * (ta + tb);
@@ -369,35 +405,9 @@ void PlanarModel::assemble_tangential_force(const bool with_jacobian, AssemblyRe
             }
         }
       }
-      // Leibniz terms: an end of the sub-segment at a root of the compression (the zone end, the
-      // entry C) moves with U, dt/dU = -(dc/dU) / c'(t); F_T does not vanish there when the layer
-      // is damped (F_N = d_z dc/dt > 0 at C, eq. 41; stick: T = d_x v_rel, eq. 49). At the roots
-      // of F_N and at the kinks of the projection F_T is continuous: no term.
       if (with_jacobian && coupling_scale > 0)
-        for (int side = 0; side < 2; ++side)
-        {
-          const double t_end = side == 0 ? ta : tb;
-          if (std::find(c_roots.begin(), c_roots.end(), t_end) == c_roots.end())
-            continue;
-          const double slope = dpoly(ps.cc, t_end);
-          if (slope == 0)
-            continue;
-          const double F_end = stick ? trial(t_end) : sign * mu * std::max(0.0, poly(ps.ff, t_end));
-          if (F_end == 0)
-            continue;
-          compression_rows(ps, t_end, phi, dphi);
-          basis_at(trx_top, t_end, ux_s, dux_s);
-          if (upper_mesh())
-            basis_at(trx_bottom, t_end, ux_l, dux_l);
-          const double c = coupling_scale * (side == 1 ? 1.0 : -1.0) * ps.dx * F_end; // d/dt_b int^{t_b} = +f
-          for (unsigned int i = 0; i < nd; ++i)
-            for (unsigned int k = 0; k < n; ++k)
-            {
-              A(i, k) += c * ux_s[i] * (-phi[k] / slope);
-              if (upper_mesh())
-                A(nd + i, k) -= c * ux_l[i] * (-phi[k] / slope);
-            }
-        }
+        add_zone_end_terms(ps, {{ta, tb}}, c_roots,
+                           [&](double t) { return stick ? trial(t) : sign * mu * std::max(0.0, poly(ps.ff, t)); }, A);
     }
     if (coupling_scale == 0)
       continue;
