@@ -191,3 +191,76 @@ BOOST_AUTO_TEST_CASE(uniform_drive_copies_one_stations_wave_and_keeps_the_compli
                         std::hypot(as_is.excitation_cos, as_is.excitation_sin) - 1) < 1e-2);
   BOOST_CHECK_THROW(m.with_drive_of_station(m.station_radii().size()), std::invalid_argument);
 }
+
+BOOST_AUTO_TEST_CASE(zero_foundation_keeps_the_clamped_model_bit_for_bit)
+{
+  // The bottom foundation (AxisymmetricProblem::foundation_n_m3) and the strip-only mesh are
+  // optional: with the default 0 the clamped model of the coarse reference scene gives what it gave
+  // before they existed. Values printed with %.17g by the same case at commit 7a0c806 (Release,
+  // this machine); equal to round-off of another build (1e-12).
+  const auto &mdl = model();
+  BOOST_TEST(mdl.problem().stator.foundation_n_m3 == 0.0);
+  BOOST_TEST(mdl.problem().stator.clamp_inner);
+  const usm::fem::AnnularNormalState s = mdl.solve_normal(4);
+  const usm::fem::AnnularTangentialState t = mdl.solve_tangential(s, 0.0);
+  const auto &seg = s.segments[mdl.target_station()][0];
+  const double now[] = {t.torque_n_m, seg[0], seg[1], s.rotor_position_m, s.excitation_cos,
+                        mdl.harmonics()[0].nearest_free_hz};
+  const double before[] = {-2.2791072839119719, -0.91479423538803462, 1.1093868416097541, -2.784448435501142e-06,
+                           -0.0017705634489116825, 8445.970352848004};
+  for (int i = 0; i < 6; ++i)
+  {
+    BOOST_TEST_MESSAGE("value " << i << ": " << now[i] << " (before: " << before[i] << ", equal: " << (now[i] == before[i]) << ")");
+    BOOST_TEST(std::abs(now[i] / before[i] - 1) < 1e-12);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(free_strip_on_a_foundation_has_the_closed_form_mean_sink)
+{
+  // The annulus that is the contact strip itself (r_i = r_a - s), not clamped, on the bottom
+  // foundation k_f per unit area: without the foundation harmonic m = 0 is singular (axial
+  // translation; the rigid rotation u_theta = c r is pinned at one node). On the foundation the
+  // bottom's r-weighted mean u_z is -F_axial / (k_f A), A = pi (r_a^2 - r_i^2), by equilibrium;
+  // the top's differs by the strip's compression, below F_axial h / (E A) (bounded here by
+  // 3 k_f h / E relative, 1.8e-3).
+  usm::fem::AnnularProblem p = usm::fem::annular_problem(coarse_scene());
+  const double s = 0.003, ra = p.stator.outer_radius_m;
+  p.stator.inner_radius_m  = ra - s;
+  p.stator.contact_width_m = s;
+  p.stator.strip_cells     = 4;
+  p.stator.clamp_inner     = false;
+  p.stator.foundation_n_m3 = 5e7 / s;
+  p.harmonics              = 2;
+  p.axial_force_n          = 100.0;
+  p.target_radius_m        = ra - 0.5 * s;
+  const usm::fem::AnnularModel m(p);
+  BOOST_TEST(std::isfinite(m.harmonics()[0].nearest_free_hz));
+  BOOST_TEST(m.harmonics()[0].nearest_free_hz > 0);
+  BOOST_TEST(m.station_radii().front() == ra - s, boost::test_tools::tolerance(1e-12));
+  const usm::fem::AnnularNormalState st = m.solve_normal(2);
+  BOOST_TEST(st.converged);
+  BOOST_TEST(st.force_balance_relative < 1e-9);
+  double mean = 0, W = 0;
+  for (unsigned int j = 0; j < m.station_radii().size(); ++j)
+    mean += m.station_weights()[j] * st.u_z[j][0], W += m.station_weights()[j];
+  mean /= W;
+  const double A = M_PI * (ra * ra - (ra - s) * (ra - s)), expected = -p.axial_force_n / (p.stator.foundation_n_m3 * A);
+  const double bound = 3 * p.stator.foundation_n_m3 * p.stator.height_m / p.stator.youngs_modulus_pa;
+  BOOST_TEST_MESSAGE("mean top u_z " << mean << " m against -F / (k_f A) = " << expected << ": " << mean / expected - 1
+                                      << " (bound " << bound << ")");
+  BOOST_TEST(std::abs(W / (A / (2 * M_PI)) - 1) < 1e-12); // sum_j W_j = int r dr over the strip
+  BOOST_TEST(mean / expected - 1 > 0);     // the top sinks more than the bottom: compression
+  BOOST_TEST(mean / expected - 1 < bound);
+  // m = 0's lowest free frequency is the rigid bounce on the foundation, sqrt(k_f / (rho h)) / 2 pi
+  // (measured 2707.96 Hz against 2708.41: the strip's compression lowers it); without the foundation
+  // it is the axial translation's zero (measured 2.8e-12 Hz: m = 0 singular, the compliances
+  // meaningless; UMFPACK does not refuse it, round-off makes the pivot nonzero)
+  const double bounce = std::sqrt(p.stator.foundation_n_m3 / (p.stator.density_kg_m3 * p.stator.height_m)) / (2 * M_PI);
+  BOOST_TEST_MESSAGE("m = 0: nearest free " << m.harmonics()[0].nearest_free_hz << " Hz, rigid bounce " << bounce);
+  BOOST_TEST(m.harmonics()[0].nearest_free_hz / bounce - 1 < 0);
+  BOOST_TEST(m.harmonics()[0].nearest_free_hz / bounce - 1 > -bound);
+  p.stator.foundation_n_m3 = 0;
+  const usm::fem::AnnularModel free(p);
+  BOOST_TEST_MESSAGE("no foundation: m = 0 nearest free " << free.harmonics()[0].nearest_free_hz << " Hz");
+  BOOST_TEST(free.harmonics()[0].nearest_free_hz < 1e-6 * bounce);
+}

@@ -114,7 +114,6 @@ void build_compliance(AnnularModel::Impl &impl)
   const AnnulusHarmonicOperator op(pb.stator);
   const auto &dh = op.dof_handler();
   const auto &fe = op.fe();
-  const AffineConstraints<double> &constraints = op.constraints();
   impl.n_dofs = dh.n_dofs();
 
   // Strip stations: the support points on the top face over [r_a - s, r_a] (the tooth tops).
@@ -176,7 +175,7 @@ void build_compliance(AnnularModel::Impl &impl)
     impl.weights[j] = impl.face_mass.row(j).sum();
 
   DynamicSparsityPattern dsp(dh.n_dofs());
-  DoFTools::make_sparsity_pattern(dh, dsp, constraints, false);
+  DoFTools::make_sparsity_pattern(dh, dsp, op.constraints(), false); // a superset for every order
   SparsityPattern sparsity;
   sparsity.copy_from(dsp);
 
@@ -194,6 +193,8 @@ void build_compliance(AnnularModel::Impl &impl)
       continue;
     Timer timer;
     const double n = double(m) * pb.n_waves, sigma = std::pow(m * pb.omega, 2);
+    // without the clamp, m = 0 has the rigid rotation pinned (AnnulusHarmonicOperator::constraints(n))
+    const AffineConstraints<double> &constraints = op.constraints(n);
     SparseMatrix<double> K(sparsity), Mm(sparsity), A(sparsity);
     Vector<double> f_exc(dh.n_dofs());
     op.for_each_cell_matrix(n, [&](const FullMatrix<double> &cK, const FullMatrix<double> &cM,

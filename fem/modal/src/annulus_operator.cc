@@ -10,7 +10,10 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
+
+#include <cmath>
 
 #include <fstream>
 
@@ -23,23 +26,52 @@ AnnulusHarmonicOperator::AnnulusHarmonicOperator(const AxisymmetricProblem &prob
 {
   AssertThrow(p.outer_radius_m > p.inner_radius_m && p.inner_radius_m > 0 && p.height_m > 0,
               ExcMessage("axisymmetric stator: need 0 < r_i < r_a and h > 0"));
-  AssertThrow(p.contact_width_m < p.outer_radius_m - p.inner_radius_m,
+  const double width = p.outer_radius_m - p.inner_radius_m;
+  // the annulus may be the contact strip itself (the slender limit against the planar strip)
+  strip_only_ = p.contact_width_m > 0 && std::abs(p.contact_width_m - width) <= 1e-12 * width;
+  AssertThrow(p.contact_width_m < width || strip_only_,
               ExcMessage("axisymmetric stator: the contact strip is wider than the annulus"));
+  AssertThrow(!strip_only_ || p.tooth_height_m == 0,
+              ExcMessage("axisymmetric stator: an annulus that is the contact strip has no tooth ring"));
+  AssertThrow(p.foundation_n_m3 >= 0, ExcMessage("axisymmetric stator: negative foundation"));
   AssertThrow(p.tooth_height_m == 0 || (p.contact_width_m > 0 && p.tooth_height_m < p.height_m &&
                                         p.tooth_fill > 0 && p.tooth_fill <= 1),
               ExcMessage("axisymmetric stator: a tooth ring needs the strip width, 0 < h_t < h, "
                          "0 < fill <= 1"));
   // Without a contact strip the mesh still has two blocks; the outer one is a quarter of the annulus.
-  const double s = p.contact_width_m > 0 ? p.contact_width_m : 0.25 * (p.outer_radius_m - p.inner_radius_m);
-  const std::string file = generate_mesh(
-    "annulus_rz.geo", {{"ri", p.inner_radius_m}, {"ra", p.outer_radius_m}, {"h", p.height_m}, {"s", s},
-                       {"n1", double(p.radial_cells)}, {"n2", double(p.strip_cells)},
-                       {"nz", double(p.height_cells)}, {"g", p.radial_grading},
-                       {"ht", p.tooth_height_m}, {"nt", double(p.tooth_cells)}});
-  GridIn<2> grid_in;
-  grid_in.attach_triangulation(tria);
-  std::ifstream in(file);
-  grid_in.read_msh(in);
+  if (strip_only_)
+  {
+    // the strip alone: strip_cells x height_cells, with the tags of annulus_rz.geo (material 1;
+    // edges inner 1, outer 2, bottom 3, top 4)
+    GridGenerator::subdivided_hyper_rectangle(tria, {p.strip_cells, p.height_cells},
+                                              Point<2>(p.inner_radius_m, 0), Point<2>(p.outer_radius_m, p.height_m));
+    for (const auto &cell : tria.active_cell_iterators())
+    {
+      cell->set_material_id(1);
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary())
+        {
+          const Point<2> c = cell->face(f)->center();
+          cell->face(f)->set_boundary_id(std::abs(c[0] - p.inner_radius_m) < 1e-9 * width ? inner_id
+                                         : std::abs(c[0] - p.outer_radius_m) < 1e-9 * width ? outer_id
+                                         : c[1] < 0.5 * p.height_m                           ? bottom_id
+                                                                                             : top_id);
+        }
+    }
+  }
+  else
+  {
+    const double s = p.contact_width_m > 0 ? p.contact_width_m : 0.25 * width;
+    const std::string file = generate_mesh(
+      "annulus_rz.geo", {{"ri", p.inner_radius_m}, {"ra", p.outer_radius_m}, {"h", p.height_m}, {"s", s},
+                         {"n1", double(p.radial_cells)}, {"n2", double(p.strip_cells)},
+                         {"nz", double(p.height_cells)}, {"g", p.radial_grading},
+                         {"ht", p.tooth_height_m}, {"nt", double(p.tooth_cells)}});
+    GridIn<2> grid_in;
+    grid_in.attach_triangulation(tria);
+    std::ifstream in(file);
+    grid_in.read_msh(in);
+  }
   tria.refine_global(p.refinements);
 
   dofs_.distribute_dofs(fe_);
@@ -47,6 +79,19 @@ AnnulusHarmonicOperator::AnnulusHarmonicOperator(const AxisymmetricProblem &prob
   if (p.clamp_inner)
     DoFTools::make_zero_boundary_constraints(dofs_, inner_id, constraints_);
   constraints_.close();
+  // n = 0 without the clamp: the rigid rotation u_theta = c r pinned at the bottom inner corner
+  constraints_torsion_pinned_.clear();
+  constraints_torsion_pinned_.merge(constraints_);
+  if (!p.clamp_inner)
+  {
+    const Point<2> corner(p.inner_radius_m, 0);
+    for (const auto &cell : dofs_.active_cell_iterators())
+      for (const unsigned int v : cell->vertex_indices())
+        if (cell->vertex(v).distance(corner) < 1e-9 * width && !constraints_torsion_pinned_.is_constrained(
+                                                                   cell->vertex_dof_index(v, 1)))
+          constraints_torsion_pinned_.add_line(cell->vertex_dof_index(v, 1)); // component 1: U_theta
+  }
+  constraints_torsion_pinned_.close();
 
   // Solid: isotropic. Tooth ring: sigma_tt = 0 (slots interrupt the hoop direction), leaving plane
   // stress in (rr, zz), and every term times the fill factor.
@@ -79,6 +124,8 @@ void AnnulusHarmonicOperator::for_each_cell_matrix(const double n, const CellSin
   const QGauss<2> quadrature(p.degree + 1);
   FEValues<2> fe_values(mapping_, fe_, quadrature,
                         update_values | update_gradients | update_quadrature_points | update_JxW_values);
+  const QGauss<1> face_quadrature(p.degree + 1);
+  FEFaceValues<2> face_values(mapping_, fe_, face_quadrature, update_values | update_quadrature_points | update_JxW_values);
   const unsigned int dofs_per_cell = fe_.n_dofs_per_cell();
   FullMatrix<double> cell_K(dofs_per_cell, dofs_per_cell), cell_M(dofs_per_cell, dofs_per_cell);
   std::vector<types::global_dof_index> dofs(dofs_per_cell);
@@ -116,6 +163,21 @@ void AnnulusHarmonicOperator::for_each_cell_matrix(const double n, const CellSin
         }
       }
     }
+    if (p.foundation_n_m3 > 0) // bottom foundation on U_z: int k_f N_i N_j r dr over z = 0
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == bottom_id)
+        {
+          face_values.reinit(cell, f);
+          for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+          {
+            const double w = p.foundation_n_m3 * face_values.quadrature_point(q)[0] * face_values.JxW(q);
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              if (fe_.system_to_component_index(i).first == 2)
+                for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                  if (fe_.system_to_component_index(j).first == 2)
+                    cell_K(i, j) += face_values.shape_value(i, q) * face_values.shape_value(j, q) * w;
+          }
+        }
     cell->get_dof_indices(dofs);
     sink(cell_K, cell_M, dofs);
   }

@@ -164,7 +164,12 @@ struct AxisymmetricProblem
   double       density_kg_m3;
   unsigned int harmonic            = 11;
   bool         clamp_inner         = true; ///< clamp all components at r = r_i
+  /// Vertical Winkler foundation per unit area on the bottom face z = 0, acting on u_z only
+  /// (r-weighted like every other term of the harmonic operator). 0: none (the stator is held by
+  /// the clamp alone). The planar strip's k_s per unit length over its width s is k_s / s.
+  double       foundation_n_m3     = 0.0;
   double       contact_width_m     = 0.0;  ///< strip [r_a - s, r_a] for the radial profile; 0: none
+                                           ///< (= r_a - r_i: the annulus is the strip, one block)
   /// Optional ring of teeth [r_a - s, r_a] x [h - h_t, h] on a base plate of height h - h_t
   /// (0: solid section). Slotted teeth homogenised without hoop stiffness: sigma_theta = 0 is
   /// condensed out, the other terms and the mass are scaled by the material's volume fraction.
