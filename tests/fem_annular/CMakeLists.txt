@@ -1,6 +1,10 @@
 # Tests of the annular contact model (label fem): harmonic free frequencies against the modal
 # model, axial force balance, Coulomb bound, all-slip torque, power balance.
 usm_add_test(test_annular SOURCES test_annular.cpp LIBS usm_fem_annular LABEL fem TIMEOUT 400)
+# The slender limit: a narrow free strip on the planar foundation at growing radius against the
+# planar FE model in plane stress (zone, alpha, stall force)
+usm_add_test(test_annular_slender SOURCES test_annular_slender.cpp LIBS usm_fem_annular usm_fem_planar LABEL fem
+             TIMEOUT 240)
 # mpirun -np 2 (harmonics distributed round-robin, each rank factorises its own) against one
 # process: headline values, zone and torque-speed points equal to 1e-8 relative
 if(TARGET usm-fem AND TARGET usm-regress)

@@ -224,7 +224,8 @@ void build_compliance(AnnularModel::Impl &impl)
     if (m == 1)
     {
       // Piezo ring: unit in-plane eigenstrain eps_rr = eps_tt = cos(n_w theta~) in z < h_p; the
-      // equivalent load int B^T D eps* r dr dz (base pattern).
+      // equivalent load int B^T D eps* r dr dz (base pattern). Or the bending eigenstress
+      // sigma0_tt = (z - h/2) / h cos(n_w theta~): int B_tt sigma0_tt r dr dz.
       const QGauss<2> quadrature(pb.stator.degree + 1);
       FEValues<2> fv(op.mapping(), fe, quadrature,
                      update_values | update_gradients | update_quadrature_points | update_JxW_values);
@@ -236,7 +237,8 @@ void build_compliance(AnnularModel::Impl &impl)
         const FullMatrix<double> &D = op.elasticity(cell->material_id() == AnnulusHarmonicOperator::tooth_material_id);
         for (unsigned int q = 0; q < quadrature.size(); ++q)
         {
-          if (fv.quadrature_point(q)[1] >= pb.excitation_layer_height_m)
+          const double z = fv.quadrature_point(q)[1];
+          if (!pb.excitation_bending_eigenstress && z >= pb.excitation_layer_height_m)
             continue;
           const double r = fv.quadrature_point(q)[0], w = r * fv.JxW(q);
           for (unsigned int i = 0; i < dofs.size(); ++i)
@@ -244,8 +246,11 @@ void build_compliance(AnnularModel::Impl &impl)
             const auto B = AnnulusHarmonicOperator::strain_row(fe.system_to_component_index(i).first,
                                                                fv.shape_value(i, q), fv.shape_grad(i, q), r, n);
             double e = 0;
-            for (unsigned int a = 0; a < 6; ++a)
-              e += B[a] * (D(a, 0) + D(a, 1));
+            if (pb.excitation_bending_eigenstress) // sigma0_tt = (z - h/2) / h (the planar eq. 21)
+              e = B[1] * (z - 0.5 * pb.stator.height_m) / pb.stator.height_m;
+            else
+              for (unsigned int a = 0; a < 6; ++a)
+                e += B[a] * (D(a, 0) + D(a, 1));
             f_exc[dofs[i]] += e * w;
           }
         }

@@ -40,6 +40,10 @@ struct AnnularProblem
   double target_radius_m    = 0;
   /// the piezo ring: an in-plane eigenstrain eps_rr = eps_tt = a cos(n_w theta~) in z < this
   double excitation_layer_height_m = 0;
+  /// instead of the piezo ring: the planar model's drive (eq. 21), a hoop eigenstress
+  /// sigma0_tt = a (z - h/2) cos(n_w theta~) through the whole height (zero axial resultant, a pure
+  /// bending moment); excitation_layer_height_m is then not used
+  bool excitation_bending_eigenstress = false;
   /// per harmonic the free frequency nearest m Omega (block inverse iteration on the harmonic's own
   /// factorisation: the check against the modal model); the lowest one of order n_w is always found
   bool         nearest_free_frequencies = true;
