@@ -270,10 +270,12 @@ BOOST_AUTO_TEST_CASE(the_floor_falls_with_the_strip_width)
   // and fall with s: at lambda / 32 7.7e-4, 4.6e-4, 1.25e-3 (7.2, 7.2 and 7.4 times smaller for a
   // 4 times narrower strip: order 1.4, between the plane-stress (s / lambda)^2 and a remainder of
   // the discretisations, ~3e-4 in the zone from M = 8 against 16).
-  // (s = lambda / 16 is left out: there a harmonic's operator is within 4 % of a free mode of the
-  // strip that the plane-stress strip does not have (m = 3 at 1.038 m Omega, radial bending of the
-  // strip, excited through the curvature), and the difference falls slowly: stall 3.8e-2 at
-  // n_w = 88, 2.7e-3 at n_w = 352.)
+  // (s = lambda / 16 is left out: there harmonics m = 1, 2, 3 lie within 4-10 % of free modes of
+  // the strip that the plane-stress strip does not have, motion out of its plane (U_r's kinetic
+  // share 0.94 and 0.93 for m = 1 at 0.949 m Omega and m = 2 at 1.090 m Omega, solve_axisymmetric
+  // at n_w = 88; m = 3 at 1.038 m Omega), reached from the normal load through the curvature, and
+  // the difference falls slowly: stall 5.9e-1, 3.1e-1, 1.2e-1, 3.8e-2, 1.1e-2, 2.7e-3 for
+  // n_w = 11 ... 352.)
   const std::vector<int> waves{11, 22, 44, 88, 176};
   const Differences wide = sequence(8, waves), narrow = sequence(32, {176});
   const auto rs = ratios(wide.stall);
