@@ -264,3 +264,37 @@ BOOST_AUTO_TEST_CASE(free_strip_on_a_foundation_has_the_closed_form_mean_sink)
   BOOST_TEST_MESSAGE("no foundation: m = 0 nearest free " << free.harmonics()[0].nearest_free_hz << " Hz");
   BOOST_TEST(free.harmonics()[0].nearest_free_hz < 1e-6 * bounce);
 }
+
+BOOST_AUTO_TEST_CASE(compression_cut_opens_the_zone_where_the_layer_is_compressed)
+{
+  // AnnularProblem::compression_cut: F_N = H(g) <k g + d dg/dt>_+ (the planar model's law). On the
+  // coarse reference model every station's zone then begins (upper end, where the layer material
+  // enters) at g = 0 with F_N = d dg/dt > 0 there, and ends where F_N = 0; the axial balance holds;
+  // Newton with the jump's Leibniz term converges in as few iterations as the default law.
+  usm::fem::AnnularProblem p = model().problem();
+  p.compression_cut = true;
+  const usm::fem::AnnularModel m(p);
+  const usm::fem::AnnularNormalState s = m.solve_normal(4), plain = model().solve_normal(4);
+  BOOST_TEST(s.converged);
+  BOOST_TEST(s.force_balance_relative < 1e-9);
+  BOOST_TEST_MESSAGE("Newton iterations: " << s.iterations << " (default law " << plain.iterations << ")");
+  BOOST_TEST(s.iterations <= plain.iterations + 3);
+  const unsigned int B = 2 * 4 + 1;
+  for (unsigned int j = 0; j < m.station_radii().size(); ++j)
+  {
+    BOOST_REQUIRE(s.segments[j].size() == 1u);
+    const double a = s.segments[j][0][0], b = s.segments[j][0][1];
+    auto gap = [&](double phi) {
+      double g = s.u_z[j][0] - s.rotor_position_m;
+      for (unsigned int k = 1; 2 * k < B; ++k)
+        g += s.u_z[j][2 * k - 1] * std::cos(k * phi) + s.u_z[j][2 * k] * std::sin(k * phi);
+      return g;
+    };
+    BOOST_TEST(std::abs(gap(b)) < 1e-12 * p.target_amplitude_m / 1e-6); // entry at g = 0 (to 1e-12 m)
+    BOOST_TEST(m.normal_force(s, j, b - 1e-9) > 0);                    // F_N jumps to d dg/dt > 0
+    BOOST_TEST(m.normal_force(s, j, b + 1e-9) == 0.0);
+    BOOST_TEST(gap(a) > 0);                                              // exit at F_N = 0, still compressed
+    // the default law's zone begins upstream of it
+    BOOST_TEST(plain.segments[j][0][1] > b);
+  }
+}

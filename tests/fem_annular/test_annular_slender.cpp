@@ -7,7 +7,10 @@
 // model's excitation_bending_eigenstress), the planar one to its target first-harmonic mid-plane
 // amplitude, the annular one to the planar solution's first-harmonic *top-surface* amplitude at
 // the strip's mean radius (its target is the top surface's). Zones are compared about the crest
-// of that first harmonic, as arc length at the mean radius.
+// of that first harmonic, as arc length at the mean radius. The layer's normal damping is off in
+// the first two cases; the last one shows why (the default normal law differs from the planar
+// one's at the zone entry) and that with the planar law (compression_cut) the damped case
+// converges too.
 #define BOOST_TEST_MODULE annular_slender
 #include "../support/parallel_fixture.hpp"
 
@@ -121,7 +124,7 @@ Contact planar(const double div, const double damping, const bool no_load = fals
 /// planar drive) at n_w waves, mean radius R = n_w lambda / (2 pi), the same preload per unit area,
 /// driven to the first-harmonic top amplitude `amplitude` at R; M harmonics.
 Contact annular(const double div, const double damping, const int n_waves, const double amplitude,
-                const bool no_load = false, const unsigned int M = 8)
+                const bool no_load = false, const bool compression_cut = false, const unsigned int M = 8)
 {
   json j = scene_json(div, damping);
   const double R = n_waves * lambda / (2 * M_PI), s = lambda / div;
@@ -142,6 +145,7 @@ Contact annular(const double div, const double damping, const int n_waves, const
   p.target_amplitude_m       = amplitude;
   p.harmonics                = M;
   p.nearest_free_frequencies = false;
+  p.compression_cut          = compression_cut;
   const usm::fem::AnnularModel m(p);
   const usm::fem::AnnularNormalState st = m.solve_normal(M);
   BOOST_REQUIRE(st.converged);
@@ -195,18 +199,18 @@ struct Differences
   std::vector<double> zone, alpha, stall, no_load;
 };
 
-Differences sequence(const double div, const std::vector<int> &waves)
+Differences sequence(const double div, const std::vector<int> &waves, const double damping = 0.0, const bool cut = false)
 {
-  const Contact pl = planar(div, 0.0, true);
+  const Contact pl = planar(div, damping, true);
   Differences d;
   for (const int n : waves)
   {
-    const Contact a = annular(div, 0.0, n, pl.amplitude, true);
+    const Contact a = annular(div, damping, n, pl.amplitude, true, cut);
     d.zone.push_back(std::max(std::abs(a.b - pl.b), std::abs(a.c - pl.c)) / (pl.b + pl.c));
     d.alpha.push_back(std::abs(a.alpha - pl.alpha));
     d.stall.push_back(std::abs(a.stall / pl.stall - 1));
     d.no_load.push_back(std::abs(a.no_load / pl.no_load - 1));
-    BOOST_TEST_MESSAGE("s = lambda/" << div << ", n_w = " << n << ": differences zone " << d.zone.back() << ", alpha "
+    BOOST_TEST_MESSAGE("s = lambda/" << div << (cut ? ", damped, compression cut" : "") << ", n_w = " << n << ": differences zone " << d.zone.back() << ", alpha "
                        << d.alpha.back() << ", stall force " << d.stall.back() << ", no-load speed " << d.no_load.back());
   }
   return d;
@@ -296,13 +300,30 @@ BOOST_AUTO_TEST_CASE(damped_layer_the_annular_zone_opens_before_the_layer_is_com
   // (normal.cpp), so with the layer's normal damping its zone begins upstream of g = 0, where
   // k g + d dg/dt = 0 with g < 0. At s = lambda / 8, n_w = 88 (curvature negligible, see above):
   // the annular entry c is 5.1 % of the zone length beyond the planar one (measured
-  // 3.777 mm against 3.441 mm), while its gap root g = 0 lies 0.8 % before it (3.387 mm): the
-  // slender limit of the damped case is therefore not the planar model until the annular model
-  // cuts the force at g > 0 too.
+  // 3.777 mm against 3.441 mm), while its gap root g = 0 lies 0.8 % before it (3.387 mm): with its
+  // default law the damped annular model does not tend to the planar one.
   const Contact pl = planar(8, 1.0), a = annular(8, 1.0, 88, pl.amplitude);
   const double L = pl.b + pl.c;
   BOOST_TEST_MESSAGE("entry: annular " << a.c << " m, its gap root " << a.entry_root << " m, planar " << pl.c << " m");
   BOOST_TEST((a.c - pl.c) / L > 0.04);
   BOOST_TEST(std::abs(a.entry_root - pl.c) / L < 0.012);
   BOOST_TEST(std::abs(a.b - pl.b) / L < 0.012); // the exit (F_N = 0 in both) agrees as undamped
+  // With the planar law in the annular model (AnnularProblem::compression_cut) the damped case
+  // tends to the planar one as the undamped case does. Measured at s = lambda / 32 for
+  // n_w = 11 ... 176: zone 1.16e-3, 9.59e-4, 9.16e-4, 9.10e-4, 9.09e-4 (floor), alpha 4.7e-4 at the
+  // floor, stall force 3.9e-2, 1.1e-2, 3.3e-3, 1.1e-3, 5.8e-4 (ratios 3.5, 3.5, 2.9, 2.0), no-load
+  // speed 4.9e-2, 1.2e-2, 1.6e-3, 1.5e-3, 1.6e-3 (ratios 4.1, 7.5, then its floor). At s = lambda / 8,
+  // n_w = 88 its zone is 0.60 % from the planar one (0.56 % undamped), its entry 3.402 mm.
+  const Contact cut = annular(8, 1.0, 88, pl.amplitude, false, true);
+  BOOST_TEST(std::max(std::abs(cut.b - pl.b), std::abs(cut.c - pl.c)) / L < 0.008);
+  const Differences d = sequence(32, {11, 22, 44, 88, 176}, 1.0, true);
+  const auto rs = ratios(d.stall), rv = ratios(d.no_load);
+  for (std::size_t i = 0; i < 3; ++i)
+    BOOST_TEST(rs[i] > 2.5);
+  BOOST_TEST(d.stall.back() < 1e-3);
+  for (std::size_t i = 0; i < 2; ++i)
+    BOOST_TEST(rv[i] > 3.0);
+  BOOST_TEST(d.no_load.back() < 2.5e-3);
+  BOOST_TEST(d.zone.back() < 1.5e-3);
+  BOOST_TEST(d.alpha.back() < 1e-3);
 }

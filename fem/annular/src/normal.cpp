@@ -103,6 +103,33 @@ std::vector<std::array<double, 2>> positive_segments(const std::function<double(
     }
   return seg;
 }
+
+/// Intersection of two sets of periodic segments (as positive_segments returns them).
+std::vector<std::array<double, 2>> intersect(const std::vector<std::array<double, 2>> &x,
+                                             const std::vector<std::array<double, 2>> &y)
+{
+  auto whole = [](const std::vector<std::array<double, 2>> &s) {
+    return s.size() == 1 && s[0][1] - s[0][0] >= 2 * M_PI;
+  };
+  if (whole(x))
+    return y;
+  if (whole(y))
+    return x;
+  std::vector<std::array<double, 2>> out;
+  for (const auto &a : x)
+    for (const auto &b : y)
+      for (const double shift : {-2 * M_PI, 0.0, 2 * M_PI})
+      {
+        double lo = std::max(a[0], b[0] + shift), hi = std::min(a[1], b[1] + shift);
+        if (hi > lo)
+        {
+          const double k = std::floor((lo + M_PI) / (2 * M_PI)); // start in [-pi, pi)
+          out.push_back({{lo - 2 * M_PI * k, hi - 2 * M_PI * k}});
+        }
+      }
+  std::sort(out.begin(), out.end());
+  return out;
+}
 } // namespace
 
 double AnnularModel::normal_force(const AnnularNormalState &s, const unsigned int j, const double phi) const
@@ -111,7 +138,10 @@ double AnnularModel::normal_force(const AnnularNormalState &s, const unsigned in
   Eigen::VectorXd v, d;
   trig_values(s.harmonics, phi, v, d);
   const Eigen::Map<const Eigen::VectorXd> u(s.u_z[j].data(), s.u_z[j].size());
-  return p.normal_stiffness_pa_m * (u.dot(v) - s.rotor_position_m) - p.normal_damping_pa_s_m * p.omega * u.dot(d);
+  const double g = u.dot(v) - s.rotor_position_m;
+  if (p.compression_cut && g <= 0)
+    return 0.0;
+  return p.normal_stiffness_pa_m * g - p.normal_damping_pa_s_m * p.omega * u.dot(d);
 }
 
 AnnularNormalState AnnularModel::solve_normal(const unsigned int M) const
@@ -136,7 +166,9 @@ AnnularNormalState AnnularModel::solve_normal(const unsigned int M) const
       trig_values(M, phi, v, d);
       return kn * (u.dot(v) - w) - dn * Om * u.dot(d);
     };
-    const auto seg = positive_segments(F, M);
+    auto seg = positive_segments(F, M);
+    if (p.compression_cut) // H(g): also where the layer is compressed
+      seg = intersect(seg, positive_segments([&](double phi) { trig_values(M, phi, v, d); return u.dot(v) - w; }, M));
     P.setZero(B), dP.setZero(B, B), dPw.setZero(B);
     for (const auto &[a, b] : seg)
       for (unsigned int q = 0; q < gx.size(); ++q)
@@ -150,6 +182,20 @@ AnnularNormalState AnnularModel::solve_normal(const unsigned int M) const
         dP += wq * cw * (kn * v - dn * Om * d).transpose();
         dPw += -wq * kn * cw;
       }
+    if (p.compression_cut) // an end at a root of g, where F_N jumps: its motion's Leibniz term
+      for (const auto &[a, b] : seg)
+        for (int side = 0; side < 2 && b - a < 2 * M_PI; ++side)
+        {
+          const double e = side == 0 ? a : b, sign = side == 0 ? -1.0 : 1.0;
+          const double f = F(e); // v, d at e
+          if (!(std::abs(f) > 1e-8 * kn * p.target_amplitude_m))
+            continue; // a root of F_N: no jump
+          const double slope = u.dot(d); // dg/dphi at e; de/du = -v / slope, de/dw = 1 / slope
+          Eigen::VectorXd cw = v / M_PI;
+          cw(0) = 1 / (2 * M_PI);
+          dP += sign * f * cw * (-v / slope).transpose();
+          dPw += sign * f * cw / slope;
+        }
     if (segments)
       *segments = seg;
   };
