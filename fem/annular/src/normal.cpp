@@ -2,7 +2,9 @@
 // g_j(phi) = u_z,j(phi) - w_r0 (phi = n_w theta~), the point Kelvin-Voigt layer
 // F_N = k g + d dg/dt with dg/dt = -(Omega / n_w) dg/dtheta~ = -Omega dg/dphi (the layer at the
 // rotor at rest, Sec. 3.3 of the paper, eqs. 40, 46), cut at F_N >= 0 so that every station has
-// its own zone. Fourier-Galerkin in phi with harmonics 0..M: the projections of F_N are
+// its own zone (with AnnularProblem::compression_cut also at g > 0, the planar model's H(c) of
+// eqs. 40-41: F_N jumps to d dg/dt where the layer starts to be compressed, and that end's motion
+// adds a Leibniz term to the Jacobian). Fourier-Galerkin in phi with harmonics 0..M: the projections of F_N are
 // integrated exactly between the roots of F_N (Gauss-Legendre on each sub-segment, as in the
 // reduced and planar models). Unknowns: the u_z coefficients of every station, w_r0 and the
 // cos/sin eigenstrain amplitudes; equations: u_z = E a - C_m P(F_N) per harmonic, the axial force
