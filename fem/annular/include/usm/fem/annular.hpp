@@ -33,6 +33,10 @@ struct AnnularProblem
   double tangential_stiffness_pa_m = 0; ///< G_c / h_c times the stiffness factor
   double tangential_damping_pa_s_m = 0; ///< its eta_c
   double friction_coefficient = 0.1;
+  /// normal law: false (default) F_N = <k g + d dg/dt>_+, the zone wherever that is positive;
+  /// true F_N = H(g) <k g + d dg/dt>_+ as the planar FE (eqs. 40, 41: the zone begins where the
+  /// layer is compressed, F_N jumping to d dg/dt there). They differ only with the layer's damping.
+  bool   compression_cut = false;
   double axial_force_n        = 0;
   /// target first-harmonic u_z of the stator's top surface at the strip station nearest
   /// target_radius_m (the crest of the wave at theta~ = 0 there)
@@ -40,6 +44,10 @@ struct AnnularProblem
   double target_radius_m    = 0;
   /// the piezo ring: an in-plane eigenstrain eps_rr = eps_tt = a cos(n_w theta~) in z < this
   double excitation_layer_height_m = 0;
+  /// instead of the piezo ring: the planar model's drive (eq. 21), a hoop eigenstress
+  /// sigma0_tt = a (z - h/2) cos(n_w theta~) through the whole height (zero axial resultant, a pure
+  /// bending moment); excitation_layer_height_m is then not used
+  bool excitation_bending_eigenstress = false;
   /// per harmonic the free frequency nearest m Omega (block inverse iteration on the harmonic's own
   /// factorisation: the check against the modal model); the lowest one of order n_w is always found
   bool         nearest_free_frequencies = true;
