@@ -75,9 +75,11 @@ BOOST_AUTO_TEST_CASE(axial_force_balance_and_amplitude_to_solver_tolerance)
     BOOST_TEST(s.force_balance_relative < 1e-9);
     BOOST_TEST(s.amplitude_error_relative < 1e-9);
     // the axial force recomputed here from F_N(phi) by a fine trapezoidal rule (independent of the
-    // projections): n_w int int F_N r dr dtheta~ = sum_j W_j int F_N dphi
+    // projections): n_w int int F_N r dr dtheta~ = sum_j W_j int F_N dphi. F_N jumps to d dg/dt at
+    // the zone entry (eqs. 40, 41), so the rule's error is first order in 1/N (6.6e-6 at N = 2e4):
+    // N = 4e5 puts it below the 1e-6 asked of the solver
     double Fz = 0;
-    const int N = 20000;
+    const int N = 400000;
     for (unsigned int j = 0; j < mdl.station_radii().size(); ++j)
       for (int i = 0; i < N; ++i)
         Fz += mdl.station_weights()[j] * std::max(0.0, mdl.normal_force(s, j, -M_PI + 2 * M_PI * i / N)) * 2 * M_PI / N;
@@ -198,7 +200,10 @@ BOOST_AUTO_TEST_CASE(zero_foundation_keeps_the_clamped_model_bit_for_bit)
   // optional: with the default 0 the clamped model of the coarse reference scene gives what it gave
   // before they existed. Values printed with %.17g by the same case at commit 7a0c806 (Release,
   // this machine); equal to round-off of another build (1e-12).
-  const auto &mdl = model();
+  // (with the normal law of that commit: compression_cut = false)
+  usm::fem::AnnularProblem q = model().problem();
+  q.compression_cut = false;
+  const usm::fem::AnnularModel mdl(q);
   BOOST_TEST(mdl.problem().stator.foundation_n_m3 == 0.0);
   BOOST_TEST(mdl.problem().stator.clamp_inner);
   const usm::fem::AnnularNormalState s = mdl.solve_normal(4);
@@ -267,14 +272,16 @@ BOOST_AUTO_TEST_CASE(free_strip_on_a_foundation_has_the_closed_form_mean_sink)
 
 BOOST_AUTO_TEST_CASE(compression_cut_opens_the_zone_where_the_layer_is_compressed)
 {
-  // AnnularProblem::compression_cut: F_N = H(g) <k g + d dg/dt>_+ (the planar model's law). On the
+  // AnnularProblem::compression_cut (default): F_N = H(g) <k g + d dg/dt>_+ (eqs. 40, 41, the planar model's law). On the
   // coarse reference model every station's zone then begins (upper end, where the layer material
   // enters) at g = 0 with F_N = d dg/dt > 0 there, and ends where F_N = 0; the axial balance holds;
   // Newton with the jump's Leibniz term converges in as few iterations as the default law.
   usm::fem::AnnularProblem p = model().problem();
-  p.compression_cut = true;
-  const usm::fem::AnnularModel m(p);
-  const usm::fem::AnnularNormalState s = m.solve_normal(4), plain = model().solve_normal(4);
+  BOOST_TEST(p.compression_cut); // the default: the paper's law
+  p.compression_cut = false;
+  const usm::fem::AnnularModel  without(p);
+  const usm::fem::AnnularModel &m = model();
+  const usm::fem::AnnularNormalState s = m.solve_normal(4), plain = without.solve_normal(4);
   BOOST_TEST(s.converged);
   BOOST_TEST(s.force_balance_relative < 1e-9);
   BOOST_TEST_MESSAGE("Newton iterations: " << s.iterations << " (default law " << plain.iterations << ")");

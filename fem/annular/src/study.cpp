@@ -345,9 +345,9 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
   }
   uniform_drive.update(radial_variation["uniform_drive"]);
   json summary = {
-    {"model", "stator annulus in 3D elasticity by circumferential harmonics in the wave frame, clamped at r_i; rigid "
+    {"model", std::string("stator annulus in 3D elasticity by circumferential harmonics in the wave frame, clamped at r_i; rigid "
               "rotor ring with the point Kelvin-Voigt layer; normal zone per radial station (layer at the rotor at "
-              "rest, Sec. 3.3); stick/slip with the Coulomb circle, F_T not fed back to the stator"},
+              "rest, Sec. 3.3; F_N = H(g) <k g + d dg/dt>_+, eqs. 40-41)") + (p.compression_cut ? "" : " [without H(g)]") + "; stick/slip with the Coulomb circle, F_T not fed back to the stator"},
     {"harmonics", M},
     {"n_waves", p.n_waves},
     {"harmonic_family", Ms},

@@ -33,10 +33,12 @@ struct AnnularProblem
   double tangential_stiffness_pa_m = 0; ///< G_c / h_c times the stiffness factor
   double tangential_damping_pa_s_m = 0; ///< its eta_c
   double friction_coefficient = 0.1;
-  /// normal law: false (default) F_N = <k g + d dg/dt>_+, the zone wherever that is positive;
-  /// true F_N = H(g) <k g + d dg/dt>_+ as the planar FE (eqs. 40, 41: the zone begins where the
-  /// layer is compressed, F_N jumping to d dg/dt there). They differ only with the layer's damping.
-  bool   compression_cut = false;
+  /// normal law: true (default) F_N = H(g) <k g + d dg/dt>_+, the paper's eqs. 40, 41 as in the
+  /// planar and reduced models (the zone begins where the layer is compressed, F_N jumping to
+  /// d dg/dt there); false F_N = <k g + d dg/dt>_+, the zone wherever that is positive (the annular
+  /// model before stop 19: with the layer's damping its zone opened upstream of g = 0, a defect
+  /// found by the slender-limit test). They differ only with the layer's damping.
+  bool   compression_cut = true;
   double axial_force_n        = 0;
   /// target first-harmonic u_z of the stator's top surface at the strip station nearest
   /// target_radius_m (the crest of the wave at theta~ = 0 there)
