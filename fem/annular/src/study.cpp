@@ -80,9 +80,13 @@ Headlines headlines(const usm::Scene &scene, const AnnularModel &model, const un
   return h;
 }
 
-nlohmann::json error_json(const std::vector<double> &values, const double ratio, const unsigned int middle)
+/// formal_order: 2 for the contact values (the kink of F_N at the zone ends), 2p for a frequency
+nlohmann::json error_json(const std::vector<double> &values, const double ratio, const unsigned int middle,
+                          const double formal_order = 2.0)
 {
-  const usm::ConvergenceEstimate e = usm::estimate_discretisation_error(values, ratio);
+  usm::ConvergenceEstimateSettings settings;
+  settings.formal_order = formal_order;
+  const usm::ConvergenceEstimate e = usm::estimate_discretisation_error(values, ratio, settings);
   return {{"value", values[middle]}, {"error", e.error[middle]}, {"behaviour", e.behaviour},
           {"observed_order", std::isfinite(e.observed_order) ? nlohmann::json(e.observed_order) : nlohmann::json()},
           {"family", values}};
@@ -309,7 +313,7 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     f_free.push_back(model.harmonics()[1].lowest_free_hz);
     f_free.push_back(solve_axisymmetric(mesh_member(q, 1)).modes[0].frequency_hz);
   }
-  const json e_free = error_json(f_free, 2, 1);
+  const json e_free = error_json(f_free, 2, 1, 2.0 * p.stator.degree); // eigenvalues: order 2p
 
   json zone = json::array();
   usm::Table zone_table({"radius_m", "b_m", "c_m", "segments", "mean_force_pa"});
