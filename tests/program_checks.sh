@@ -246,8 +246,17 @@ EOF2
     ls "$work"/meshes/*.msh >/dev/null 2>&1 || fail "--mesh-cache: no mesh in $work/meshes"
     expect 0 "states: " "$bin/usm-fem" "$reg" --study speed_force --set models.fem.cells_per_wavelength=64 \
       --set models.fem.speed_force_points=2 --state-trace --out t
+    # the phases timed by deal.II's TimerOutput: its table on stderr unless --quiet, the same
+    # wall times in summary.json
+    grep -q "Total wallclock time elapsed" stderr.txt || fail "usm-fem: no TimerOutput table on stderr"
     expect 1 "mesh-cache" "$bin/usm-reduced" "$reg" --mesh-cache "$work/x" --out r
     echo "ok: --mesh-cache and --state-trace"
+    python3 -c "import json; t=json.load(open('t/summary.json'))['phase_wall_time_s']; assert t['planar studies'] > 0, t" ||
+      fail "usm-fem: summary.json lacks phase_wall_time_s"
+    expect 0 "" "$bin/usm-fem" "$reg" --study speed_force --set models.fem.cells_per_wavelength=64 \
+      --set models.fem.speed_force_points=2 --quiet --out q
+    ! grep -q "wallclock" stderr.txt || fail "usm-fem --quiet printed the TimerOutput table"
+    echo "ok: phase timings"
     ;;
 
   *) fail "no such case" ;;

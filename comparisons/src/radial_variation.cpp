@@ -98,7 +98,13 @@ json chain(const std::string &name, std::vector<std::pair<std::string, json>> ro
 /// " (change against the row above)" of a row of the chain, "" for the first row
 std::string change_text(const json &row, const std::string &q)
 {
-  return row.value("delta_relative", json::object()).contains(q) ? " (" + row_change(row, q) + ")" : "";
+  if (!row.value("delta_relative", json::object()).contains(q))
+    return "";
+  std::string change = row_change(row, q);
+  const std::string mark = " (within bars)";
+  if (change.size() > mark.size() && change.compare(change.size() - mark.size(), mark.size(), mark) == 0)
+    change = change.substr(0, change.size() - mark.size()) + ", within bars"; // "(-0.1 %, within bars)"
+  return " (" + change + ")";
 }
 } // namespace
 
