@@ -6,7 +6,8 @@
 // Parameters (gmsh -setnumber NAME VALUE):
 //   ri ra h s     radii, total height, contact strip (= tooth ring) width [m]
 //   n1 n2 nz      cells across [ri, ra - s], across the strip, through the (base) height
-//   g             grading ratio of the inner block from ri outward (< 1: cells shrink outward)
+//   g             progression of the inner block from ri outward: each cell g times the one inside
+//                 (< 1: cells shrink outward; the model sets it from the block's outer/inner cell ratio)
 //   ht nt         tooth height [m] (0: solid section) and cells through it
 // Physical tags: surfaces 1 solid stator, 2 tooth ring; curves 1 inner edge (clamped),
 // 2 outer edge, 3 bottom, 4 top of the contact strip, 5 free top of the base (teeth only).

@@ -8,7 +8,8 @@
 //   L hs hc hr    wavelength, stator/layer/rotor heights [m]
 //   nx            cells per wavelength (all bodies: the interface nodes coincide)
 //   ns nc nr      cells through the stator/layer/rotor height
-//   gs            stator grading ratio, bottom to top (< 1: cells shrink toward the contact)
+//   gs            stator progression, bottom to top: each cell gs times the one below (< 1: cells
+//                 shrink toward the contact; the model sets it from the whole height's top/bottom ratio)
 //   layer rotor   0/1: mesh the layer / the rotor
 // Physical tags: surfaces 1 stator, 2 layer, 3 rotor; curves 1 left, 2 right, 10 stator bottom,
 // 11 stator top, 20 layer bottom, 21 layer top (only without rotor), 30 rotor bottom (only without layer), 31 rotor top.

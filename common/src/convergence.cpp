@@ -93,4 +93,10 @@ ConvergenceEstimate estimate_discretisation_error(const std::vector<double> &val
     e.error[i] = std::abs(values[i] - fn) + band;
   return e;
 }
+ConvergenceEstimateSettings fe_estimate_settings(const FeQuantity kind, const unsigned int degree)
+{
+  ConvergenceEstimateSettings s;
+  s.formal_order = kind == FeQuantity::eigenvalue ? 2.0 * degree : 2.0;
+  return s;
+}
 } // namespace usm

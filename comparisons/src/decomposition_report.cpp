@@ -118,14 +118,21 @@ std::string row_value_with_bar(const json &r, const std::string &q, const double
   return s;
 }
 
+std::string row_change_percent(const json &r, const std::string &q)
+{
+  return percent(r.value("delta_relative", json::object()).value(q, json(nullptr)));
+}
+
+bool row_change_within_bars(const json &r, const std::string &q)
+{
+  const json delta    = r.value("delta_relative", json::object()).value(q, json(nullptr));
+  const json resolved = r.value("delta_resolved", json::object()).value(q, json(nullptr));
+  return resolved.is_boolean() && !resolved.get<bool>() && delta.is_number() && delta.get<double>() != 0;
+}
+
 std::string row_change(const json &r, const std::string &q)
 {
-  const json dr = r.value("delta_relative", json::object());
-  std::string s = percent(dr.value(q, json(nullptr)));
-  const json resolved = r.value("delta_resolved", json::object()).value(q, json(nullptr));
-  if (resolved.is_boolean() && !resolved.get<bool>() && dr.value(q, json(nullptr)).is_number() && dr[q].get<double>() != 0)
-    s += " (within bars)";
-  return s;
+  return row_change_percent(r, q) + (row_change_within_bars(r, q) ? " (within bars)" : "");
 }
 
 const json *row_of_step(const json &rows, const std::string &step)

@@ -195,19 +195,19 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
 #endif
   }
   meshes = fmt::format("{}, {} (reported), {}", names[0], mesh_name(scene), names[1]);
-  // formal orders: 2 for the contact values (the kink of F_N at the zone ends), 2p for the frequencies
-  ConvergenceEstimateSettings eigenvalue;
-  eigenvalue.formal_order = 2.0 * scene.fem->degree;
+  // formal orders (fe_estimate_settings): 2 for the contact values, 2p for the frequencies
+  const unsigned int degree = scene.fem->degree;
   for (const auto &[key, values] : family)
-    quantities[key] = key.rfind("modal/", 0) == 0 ? estimate_json(values, meshes, 1, eigenvalue) : estimate_json(values, meshes, 1);
+    quantities[key] = estimate_json(values, meshes, 1,
+                                    fe_estimate_settings(key.rfind("modal/", 0) == 0 ? FeQuantity::eigenvalue : FeQuantity::contact, degree));
 #ifdef USM_HAVE_FEM_MODAL
   if (modal)
   {
     // the axisymmetric stator has a mesh of its own: the reported value (no refinement) and two
     // global refinements
     std::vector<double> f;
-    ConvergenceEstimateSettings axisymmetric;
-    axisymmetric.formal_order = 2.0 * fem::axisymmetric_problem(scene).degree;
+    const ConvergenceEstimateSettings axisymmetric =
+      fe_estimate_settings(FeQuantity::eigenvalue, fem::axisymmetric_problem(scene).degree);
     for (unsigned int r = 0; r <= 2; ++r)
     {
       auto p        = fem::axisymmetric_problem(scene);

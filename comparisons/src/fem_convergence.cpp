@@ -147,8 +147,7 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
         v.push_back(value(runs[i], spec.key));
       if (v.empty() || std::all_of(v.begin(), v.end(), [](double x) { return std::isnan(x); }))
         continue;
-      ConvergenceEstimateSettings s;
-      s.formal_order = spec.frequency ? 2.0 * p : 2.0;
+      const ConvergenceEstimateSettings s = fe_estimate_settings(spec.frequency ? FeQuantity::eigenvalue : FeQuantity::contact, p);
       const std::size_t k  = v.size() >= 3 ? v.size() - 3 : 0;
       const ConvergenceEstimate e = estimate_discretisation_error({v.begin() + k, v.end()}, 2.0, s);
       est[{p, spec.key}]           = e;

@@ -100,11 +100,8 @@ std::string change_text(const json &row, const std::string &q)
 {
   if (!row.value("delta_relative", json::object()).contains(q))
     return "";
-  std::string change = row_change(row, q);
-  const std::string mark = " (within bars)";
-  if (change.size() > mark.size() && change.compare(change.size() - mark.size(), mark.size(), mark) == 0)
-    change = change.substr(0, change.size() - mark.size()) + ", within bars"; // "(-0.1 %, within bars)"
-  return " (" + change + ")";
+  // "(-0.1 %)", "(-0.1 %, within bars)"
+  return " (" + row_change_percent(row, q) + (row_change_within_bars(row, q) ? ", within bars" : "") + ")";
 }
 } // namespace
 

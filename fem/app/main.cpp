@@ -27,7 +27,6 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/timer.h>
 
-#include <chrono>
 #include <iostream>
 
 int main(int argc, char **argv)
@@ -50,9 +49,10 @@ int main(int argc, char **argv)
 #ifdef USM_HAVE_FEM_MODAL
       usm::fem::set_mesh_cache_directory(cl.mesh_cache);
 #endif
-      const auto t0 = std::chrono::steady_clock::now();
       // the program's phases: deal.II's TimerOutput (rank 0's wall times), its table on stderr
-      // unless --quiet, the same numbers in summary.json's phase_wall_time_s
+      // unless --quiet, the same numbers in summary.json's phase_wall_time_s; the whole run's wall
+      // time from deal.II's Timer (TimerOutput keeps its total to itself)
+      const dealii::Timer program_timer;
       dealii::ConditionalOStream pcout(std::cerr, rank == 0 && !cl.quiet);
       dealii::TimerOutput        timer(pcout, dealii::TimerOutput::never, dealii::TimerOutput::wall_times);
       usm::Scene scene = usm::load_scene(cl, cl.scene_files[0]);
@@ -137,7 +137,7 @@ int main(int argc, char **argv)
         summary["mpi_processes"] = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
         summary["phase_wall_time_s"] = timer.get_summary_data(dealii::TimerOutput::total_wall_time);
         timer.print_summary();
-        summary["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        summary["wall_time_s"] = program_timer.wall_time();
         summary["peak_memory_mib"] = usm::peak_memory_mib(); // rank 0's
         usm::write_json(out + "/summary.json", summary);
         if (!cl.quiet)

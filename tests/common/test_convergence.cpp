@@ -129,3 +129,19 @@ BOOST_AUTO_TEST_CASE(annular_stall_torque_family_brackets_its_refinement)
   BOOST_TEST(e.behaviour == "monotone_above_formal");
   BOOST_TEST(std::abs(family.back() - refined) <= e.error.back());
 }
+
+BOOST_AUTO_TEST_CASE(fe_frequencies_have_formal_order_2p_and_contact_values_2)
+{
+  using usm::FeQuantity;
+  BOOST_TEST(usm::fe_estimate_settings(FeQuantity::contact, 3).formal_order == 2.0);
+  BOOST_TEST(usm::fe_estimate_settings(FeQuantity::eigenvalue, 1).formal_order == 2.0);
+  BOOST_TEST(usm::fe_estimate_settings(FeQuantity::eigenvalue, 3).formal_order == 6.0);
+  // a Q2 eigenvalue's h^4 family: the formal order as a frequency, far above it as a contact value
+  const auto f = sequence(30137.0, 50.0, 4.0, 3);
+  const auto as_frequency = estimate_discretisation_error(f, 2.0, usm::fe_estimate_settings(FeQuantity::eigenvalue, 2));
+  const auto as_contact   = estimate_discretisation_error(f, 2.0, usm::fe_estimate_settings(FeQuantity::contact, 2));
+  BOOST_TEST(as_frequency.behaviour == "monotone");
+  BOOST_TEST(as_frequency.extrapolated == 30137.0, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(as_contact.behaviour == "monotone_above_formal");
+  BOOST_TEST(as_contact.error.back() > as_frequency.error.back());
+}

@@ -8,11 +8,12 @@
 // amplitude, the annular one to the planar solution's first-harmonic *top-surface* amplitude at
 // the strip's mean radius (its target is the top surface's). Zones are compared about the crest
 // of that first harmonic, as arc length at the mean radius. The layer's normal damping is off in
-// the first two cases; the last one shows why (the default normal law differs from the planar
-// one's at the zone entry) and that with the planar law (compression_cut) the damped case
-// converges too.
+// the first two cases; the last one shows why the annular model's old normal law (without the
+// compression cut, still selectable) differs from the planar one's at the zone entry, and that with
+// the paper's law (compression_cut, now the default) the damped case converges too.
 #define BOOST_TEST_MODULE annular_slender
 #include "../support/parallel_fixture.hpp"
+#include "../support/quiet_options.hpp"
 
 #include <usm/derived.hpp>
 #include <usm/fem/annular.hpp>
@@ -27,6 +28,7 @@
 #include <fstream>
 
 using usm::test::ParallelFixture;
+using usm::test::quiet;
 BOOST_TEST_GLOBAL_FIXTURE(ParallelFixture);
 
 namespace
@@ -68,13 +70,6 @@ json scene_json(const double div, const double damping)
 }
 
 usm::Scene scene_of(const json &j) { return usm::parse_scene(j.dump(), "slender-scene.json"); }
-
-usm::fem::SolveOptions quiet()
-{
-  usm::fem::SolveOptions o;
-  o.verbose = false;
-  return o;
-}
 
 struct Contact
 {
@@ -296,19 +291,19 @@ BOOST_AUTO_TEST_CASE(damped_layer_the_annular_zone_opens_before_the_layer_is_com
 {
   // A difference of the contact laws, not of the geometry: the planar model takes
   // F_N = H(c) <k_z c + d_z dc/dt>_+ (eqs. 40, 41: the zone begins where the layer starts to be
-  // compressed, c = 0, F_N jumping to d_z dc/dt there), the annular model <k g + d dg/dt>_+ only
-  // (normal.cpp), so with the layer's normal damping its zone begins upstream of g = 0, where
+  // compressed, c = 0, F_N jumping to d_z dc/dt there), the annular model's old law (compression_cut
+  // = false) <k g + d dg/dt>_+ only, so with the layer's normal damping its zone begins upstream of g = 0, where
   // k g + d dg/dt = 0 with g < 0. At s = lambda / 8, n_w = 88 (curvature negligible, see above):
   // the annular entry c is 5.1 % of the zone length beyond the planar one (measured
-  // 3.777 mm against 3.441 mm), while its gap root g = 0 lies 0.8 % before it (3.387 mm): with its
-  // default law the damped annular model does not tend to the planar one.
+  // 3.777 mm against 3.441 mm), while its gap root g = 0 lies 0.8 % before it (3.387 mm): with the
+  // old law the damped annular model does not tend to the planar one.
   const Contact pl = planar(8, 1.0), a = annular(8, 1.0, 88, pl.amplitude);
   const double L = pl.b + pl.c;
   BOOST_TEST_MESSAGE("entry: annular " << a.c << " m, its gap root " << a.entry_root << " m, planar " << pl.c << " m");
   BOOST_TEST((a.c - pl.c) / L > 0.04);
   BOOST_TEST(std::abs(a.entry_root - pl.c) / L < 0.012);
   BOOST_TEST(std::abs(a.b - pl.b) / L < 0.012); // the exit (F_N = 0 in both) agrees as undamped
-  // With the planar law in the annular model (AnnularProblem::compression_cut) the damped case
+  // With the paper's law in the annular model (AnnularProblem::compression_cut, the default) the damped case
   // tends to the planar one as the undamped case does. Measured at s = lambda / 32 for
   // n_w = 11 ... 176: zone 1.16e-3, 9.59e-4, 9.16e-4, 9.10e-4, 9.09e-4 (floor), alpha 4.7e-4 at the
   // floor, stall force 3.9e-2, 1.1e-2, 3.3e-3, 1.1e-3, 5.8e-4 (ratios 3.5, 3.5, 2.9, 2.0), no-load

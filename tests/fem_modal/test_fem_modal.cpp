@@ -10,6 +10,7 @@
 
 #include <usm/fem/mesh_cache.hpp>
 #include <usm/fem/modal.hpp>
+#include <usm/convergence.hpp>
 #include <usm/results.hpp>
 #include <usm/scene.hpp>
 
@@ -164,6 +165,79 @@ BOOST_AUTO_TEST_CASE(eigenvalues_converge_at_rate_2p)
         BOOST_TEST(std::abs(rate - 2.0 * degree) < 0.25);
     }
   }
+}
+
+BOOST_AUTO_TEST_CASE(gmsh_progression_gives_the_whole_height_ratio)
+{
+  BOOST_TEST(progression_for_ratio(0.25, 3) == 0.5, boost::test_tools::tolerance(1e-15));
+  BOOST_TEST(progression_for_ratio(std::pow(0.85, 15), 16) == 0.85, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(progression_for_ratio(0.1, 1) == 1.0);
+  BOOST_CHECK_THROW(progression_for_ratio(0.0, 4), std::invalid_argument);
+  BOOST_CHECK_THROW(progression_for_ratio(0.5, 0), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(graded_stator_refined_in_every_direction_converges_to_rayleigh_lamb)
+{
+  // The error estimates' families double every cell count of a graded mesh. With the grading a
+  // ratio of the whole height (the reference scene's top/bottom 0.85^15) every cell shrinks and
+  // the frequency converges like h^2p to the exact A0 root; each family's Richardson limit with its
+  // error bar holds the exact value. A per-cell progression (0.85 whatever the count, as the
+  // periodic cell had it) leaves the bottom cells almost as large: the contrast below shows the
+  // family stalling, which is what made the FE frequency estimates miss.
+  const double E = 0.3 * 1.1e11, nu = 0.34;
+  const auto [lambda, mu] = lame_2d(E, nu, false);
+  const PeriodicCellProblem base = free_strip(E, nu, false);
+  const double exact =
+    rayleigh_lamb_a0(lambda, mu, base.stator.density_kg_m3, base.stator_height_m, 2 * M_PI / base.wavelength_m);
+  const double ratio = std::pow(0.85, 15);
+  for (const unsigned int degree : {2u, 3u})
+  {
+    std::vector<double> fixed_ratio, per_cell;
+    for (const unsigned int level : {0u, 1u, 2u})
+    {
+      PeriodicCellProblem p  = base;
+      p.degree               = degree;
+      p.cells_per_wavelength = 16u << level;
+      p.stator_cells         = 8u << level;
+      p.stator_cell_ratio    = ratio;
+      const auto omega2 = [](const PeriodicCellResult &r) { return r.modes[r.symmetric].omega2; };
+      fixed_ratio.push_back(omega2(solve_periodic_cell(p)));
+      p.stator_cell_ratio = std::pow(0.85, p.stator_cells - 1.0);
+      per_cell.push_back(omega2(solve_periodic_cell(p)));
+    }
+    const double rate = std::log2((fixed_ratio[1] - exact) / (fixed_ratio[2] - exact));
+    const double rate_per_cell = std::log2((per_cell[1] - exact) / (per_cell[2] - exact));
+    const usm::ConvergenceEstimate e = usm::estimate_discretisation_error(
+      fixed_ratio, 2.0, usm::fe_estimate_settings(usm::FeQuantity::eigenvalue, degree));
+    BOOST_TEST_MESSAGE("p = " << degree << ": errors (ratio held) " << fixed_ratio[0] / exact - 1 << ", "
+                              << fixed_ratio[1] / exact - 1 << ", " << fixed_ratio[2] / exact - 1 << " rate " << rate
+                              << "; (0.85 per cell) " << per_cell[2] / exact - 1 << " rate " << rate_per_cell
+                              << "; Richardson " << e.extrapolated / exact - 1 << " bar " << e.error.back() / exact);
+    BOOST_TEST(rate > 2.0 * degree - 0.5);
+    BOOST_TEST(rate_per_cell < rate - 1.0);
+    BOOST_TEST(std::abs(fixed_ratio.back() - exact) <= e.error.back());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(graded_annulus_refined_in_every_direction_converges_to_bessel)
+{
+  // The same for the axisymmetric mesh's inner block (radial_cell_ratio, the reference scene's
+  // 0.9^39): the torsional mode of the clamped annulus on a graded family of 8, 16, 32 radial cells.
+  const double exact = torsion_omega2(0.01, 0.03, 1.1e11, 0.34, 8800);
+  std::vector<double> errors;
+  for (const unsigned int level : {0u, 1u, 2u})
+  {
+    AxisymmetricProblem p = torsion_annulus(2);
+    p.radial_cells        = 8u << level;
+    p.strip_cells         = 1u << level;
+    p.height_cells        = 1u << level;
+    p.radial_cell_ratio   = std::pow(0.9, 39);
+    errors.push_back(lowest_torsional(solve_axisymmetric(p)) / exact - 1);
+    BOOST_TEST(errors.back() > 0);
+  }
+  const double rate = std::log2(errors[1] / errors[2]);
+  BOOST_TEST_MESSAGE("graded torsion p = 2: errors " << errors[0] << ", " << errors[1] << ", " << errors[2] << ", rate " << rate);
+  BOOST_TEST(rate > 3.5);
 }
 
 BOOST_AUTO_TEST_CASE(operational_pair_is_m_orthogonal_and_degenerate)

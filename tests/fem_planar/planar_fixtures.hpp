@@ -3,6 +3,8 @@
 // tests independently of the model code.
 #pragma once
 
+#include "../support/quiet_options.hpp"
+
 #include <usm/derived.hpp>
 #include <usm/fem/planar.hpp>
 #include <usm/reduced/studies.hpp>
@@ -37,12 +39,7 @@ inline json reference_json()
 
 inline usm::Scene scene_from(const json &j) { return usm::parse_scene(j.dump(), "test-scene.json"); }
 
-inline usm::fem::SolveOptions quiet()
-{
-  usm::fem::SolveOptions o;
-  o.verbose = false;
-  return o;
-}
+using usm::test::quiet;
 
 /// Winkler limit, derived independently: rigid rotor, stator w cos(kx), layer k_z:
 /// k_z w (2/k)(sin th - th cos th) = p lambda = F_axial / n_w, c = th / k.

@@ -39,6 +39,18 @@ struct ConvergenceEstimate
   bool reliable() const { return behaviour == "monotone" && safety_factor < 2.0; }
 };
 
+/// What an FE family estimates, for its formal order in h (fe_estimate_settings).
+enum class FeQuantity
+{
+  contact,   ///< zone ends, contact fraction, forces, torques, speeds, amplitudes of the contact state
+  eigenvalue ///< a frequency
+};
+
+/// The estimate's settings for an FE quantity of degree p: formal order 2 for the contact values
+/// whatever p (F_N has a kink at the zone ends, eqs. 40-41), 2p for an eigenvalue (a frequency
+/// converges like the energy norm squared). The one place where both FE models decide it.
+ConvergenceEstimateSettings fe_estimate_settings(FeQuantity kind, unsigned int degree);
+
 /// values[i] on meshes with spacing h_i = h_0 / ratio^i (coarsest first). Uses the finest three.
 /// Every error is F_s |f_i - f_ext|: for the finest value the GCI, F_s |f_n - f_{n-1}| / (r^p - 1).
 /// Oscillatory or divergent sequences (no order): |f_i - f_n| plus F_s times the larger of the

@@ -80,12 +80,10 @@ Headlines headlines(const usm::Scene &scene, const AnnularModel &model, const un
   return h;
 }
 
-/// formal_order: 2 for the contact values (the kink of F_N at the zone ends), 2p for a frequency
+/// settings: usm::fe_estimate_settings (formal order 2 for the contact values, 2p for a frequency)
 nlohmann::json error_json(const std::vector<double> &values, const double ratio, const unsigned int middle,
-                          const double formal_order = 2.0)
+                          const usm::ConvergenceEstimateSettings &settings)
 {
-  usm::ConvergenceEstimateSettings settings;
-  settings.formal_order = formal_order;
   const usm::ConvergenceEstimate e = usm::estimate_discretisation_error(values, ratio, settings);
   return {{"value", values[middle]}, {"error", e.error[middle]}, {"behaviour", e.behaviour},
           {"observed_order", std::isfinite(e.observed_order) ? nlohmann::json(e.observed_order) : nlohmann::json()},
@@ -155,12 +153,14 @@ struct MeshFamily
 {
   std::vector<int> levels;
   unsigned int     reported = 0;
+  unsigned int     degree   = 2; ///< of the elements (the formal order of the family's estimates)
   std::string      description;
 };
 
 MeshFamily mesh_family(const AxisymmetricProblem &q)
 {
   MeshFamily f;
+  f.degree = q.degree;
   const bool coarse_enough = q.refinements >= 2 || (q.strip_cells >= 16 && q.height_cells >= 16);
   if (coarse_enough)
     f.levels = {-2, -1, 0}, f.reported = 2;
@@ -189,7 +189,9 @@ nlohmann::json contact_estimates(const std::vector<std::array<ContactValues, 2>>
       by_m.push_back(c[drive].v[k]);
     for (const auto &c : mesh_values)
       by_mesh.push_back(c[drive].v[k]);
-    nlohmann::json em = error_json(by_m, 2, h_middle), eh = error_json(by_mesh, 2, mf.reported);
+    // the harmonics' family (M doubled) with the default formal order 2, the mesh family with the FE contact values'
+    const nlohmann::json em = error_json(by_m, 2, h_middle, usm::ConvergenceEstimateSettings{}),
+                         eh = error_json(by_mesh, 2, mf.reported, usm::fe_estimate_settings(usm::FeQuantity::contact, mf.degree));
     const double total = em["error"].get<double>() + eh["error"].get<double>();
     out[ContactValues::keys[k]] = {{"value", em["value"]}, {"error", std::isfinite(total) ? nlohmann::json(total) : nlohmann::json()},
                                    {"harmonics", em}, {"mesh", eh}};
@@ -313,7 +315,7 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     f_free.push_back(model.harmonics()[1].lowest_free_hz);
     f_free.push_back(solve_axisymmetric(mesh_member(q, 1)).modes[0].frequency_hz);
   }
-  const json e_free = error_json(f_free, 2, 1, 2.0 * p.stator.degree); // eigenvalues: order 2p
+  const json e_free = error_json(f_free, 2, 1, usm::fe_estimate_settings(usm::FeQuantity::eigenvalue, p.stator.degree));
 
   json zone = json::array();
   usm::Table zone_table({"radius_m", "b_m", "c_m", "segments", "mean_force_pa"});

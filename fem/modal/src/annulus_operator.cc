@@ -65,7 +65,7 @@ AnnulusHarmonicOperator::AnnulusHarmonicOperator(const AxisymmetricProblem &prob
     const std::string file = generate_mesh(
       "annulus_rz.geo", {{"ri", p.inner_radius_m}, {"ra", p.outer_radius_m}, {"h", p.height_m}, {"s", s},
                          {"n1", double(p.radial_cells)}, {"n2", double(p.strip_cells)},
-                         {"nz", double(p.height_cells)}, {"g", p.radial_grading},
+                         {"nz", double(p.height_cells)}, {"g", progression_for_ratio(p.radial_cell_ratio, p.radial_cells)},
                          {"ht", p.tooth_height_m}, {"nt", double(p.tooth_cells)}});
     GridIn<2> grid_in;
     grid_in.attach_triangulation(tria);

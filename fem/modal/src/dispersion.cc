@@ -92,7 +92,7 @@ PeriodicCellProblem dispersion_cell_problem(const usm::Scene &scene, const unsig
   const double cell_width = p.wavelength_m / p.cells_per_wavelength;
   p.stator_cells   = std::max<unsigned int>(settings.min_cells_through_height,
                                           static_cast<unsigned int>(std::lround(p.stator_height_m / cell_width)));
-  p.stator_grading = 1;
+  p.stator_cell_ratio = 1;
   p.refinements    = 0;
   p.operational_pair = false; // short cells: the modes near n Omega are not beam-like
   const double omega_n = 2 * M_PI * n * scene.operating_point.frequency_hz;

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 #include <filesystem>
@@ -80,5 +81,12 @@ std::string generate_mesh(const std::string &geo_name, const std::map<std::strin
   }
   fs::rename(tmp, mesh);
   return mesh.string();
+}
+double progression_for_ratio(const double ratio, const unsigned int cells)
+{
+  if (!(std::isfinite(ratio) && ratio > 0) || cells == 0)
+    throw std::invalid_argument(fmt::format("mesh grading: the ratio of the last to the first cell ({}) must be "
+                                            "positive and finite, the cell count ({}) at least 1", ratio, cells));
+  return cells == 1 ? 1.0 : std::pow(ratio, 1.0 / (cells - 1.0));
 }
 } // namespace usm::fem

@@ -145,7 +145,7 @@ void PeriodicCell::make_grid()
     {{"L", p.wavelength_m}, {"hs", p.stator_height_m}, {"hc", has_layer ? p.layer_height_m : 0.0},
      {"hr", has_rotor ? p.rotor_height_m : 0.0},
      {"nx", double(p.cells_per_wavelength)}, {"ns", double(p.stator_cells)},
-     {"nc", double(p.layer_cells)}, {"nr", double(p.rotor_cells)}, {"gs", p.stator_grading},
+     {"nc", double(p.layer_cells)}, {"nr", double(p.rotor_cells)}, {"gs", progression_for_ratio(p.stator_cell_ratio, p.stator_cells)},
      {"layer", has_layer ? 1.0 : 0.0}, {"rotor", has_rotor ? 1.0 : 0.0}});
   if (has_rotor && !has_layer) // foundation model: rotor bottom sits h_c above the stator top
     AssertThrow(p.layer_height_m > 0, ExcMessage("flexible rotor needs the layer height"));

@@ -19,6 +19,13 @@ namespace usm::fem
 {
 namespace
 {
+// The scenes' gradings toward the contact: the reference scene's meshes (16 stator cells, 40 radial
+// cells of the inner block) as they were graded by 0.85 and 0.9 per cell, now as ratios of the whole
+// height and width, the same for every cell count (a per-cell progression left the bottom and inner
+// cells almost as large when the count doubled: the error estimates' families did not refine them).
+const double reference_stator_cell_ratio = std::pow(0.85, 15);
+const double reference_radial_cell_ratio = std::pow(0.9, 39);
+
 std::string path_in(const std::string &dir, const std::string &file)
 {
   return (std::filesystem::path(dir) / file).string();
@@ -43,7 +50,7 @@ PeriodicCellProblem periodic_cell_problem(const usm::Scene &scene, const Periodi
   p.rotor_height_m = m.rotor.height_m;
   p.rotor = {m.rotor.youngs_modulus_pa, m.rotor.poisson_ratio, m.rotor.density_kg_m3, m.rotor.width_m};
   p.rotor_foundation_n_m2 = m.rotor.foundation_n_m2;
-  p.stator_grading        = 0.85; // stator cells shrink toward the contact surface
+  p.stator_cell_ratio     = reference_stator_cell_ratio;
   if (scene.fem)
   {
     const FemModelSettings &f = *scene.fem;
@@ -74,7 +81,7 @@ AxisymmetricProblem axisymmetric_problem(const usm::Scene &scene)
   p.density_kg_m3     = m.stator.density_kg_m3;
   p.harmonic          = m.n_waves;
   p.contact_width_m   = m.contact_width_m;
-  p.radial_grading    = 0.9; // inner block refined toward the contact strip
+  p.radial_cell_ratio = reference_radial_cell_ratio;
   if (scene.fem)
   {
     p.degree = scene.fem->degree;
@@ -322,7 +329,7 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
           PeriodicCellProblem q = periodic_cell_problem(scene, Partner::none);
           q.cells_per_wavelength = 8;
           q.stator_cells = 2;
-          q.stator_grading = 1;
+          q.stator_cell_ratio = 1;
           q.degree = degree;
           q.refinements = ref;
           const PeriodicCellResult r = solve_periodic_cell(q);
@@ -335,7 +342,7 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
           q.radial_cells = 6;
           q.strip_cells = 2;
           q.height_cells = 2;
-          q.radial_grading = 1;
+          q.radial_cell_ratio = 1;
           q.degree = degree;
           q.refinements = ref;
           const AxisymmetricResult r = solve_axisymmetric(q);

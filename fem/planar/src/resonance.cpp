@@ -68,9 +68,9 @@ bool PlanarModel::correct_on_arclength(const ArclengthNorm &norm, const Vector<d
   return false;
 }
 
-StatorHarmonic PlanarModel::trace_frequency(const int direction, const StatorHarmonic &scale, const double f_min,
-                                            const double f_max, const int max_steps, const double step,
-                                            std::vector<std::array<double, 4>> &points, std::string &end, int &steps)
+void PlanarModel::trace_frequency(const int direction, const StatorHarmonic &scale, const double f_min,
+                                  const double f_max, const int max_steps, const double step,
+                                  std::vector<std::array<double, 4>> &points, std::string &end, int &steps)
 {
   // weighted norm: the unknowns relative to the start's stator amplitude (the mean shift -p/k_s
   // does not move with f; M^ is held), the frequency relative to the start frequency
@@ -163,7 +163,6 @@ StatorHarmonic PlanarModel::trace_frequency(const int direction, const StatorHar
     }
     ds = std::min(rs.max_step * step, rs.step_growth * ds);
   }
-  return last;
 }
 } // namespace planar
 

@@ -91,6 +91,11 @@ std::string row_value_with_bar(const nlohmann::json &row, const std::string &q, 
 /// rows' bars (add_row_deltas).
 std::string row_change(const nlohmann::json &row, const std::string &q);
 
+/// row_change's parts: the relative change alone ("+x.x %", "0", "—") and whether it is a change
+/// that the two rows' bars do not resolve (nonzero, delta_resolved false).
+std::string row_change_percent(const nlohmann::json &row, const std::string &q);
+bool        row_change_within_bars(const nlohmann::json &row, const std::string &q);
+
 /// The row of `rows` whose "step" is `step` (nullptr: none).
 const nlohmann::json *row_of_step(const nlohmann::json &rows, const std::string &step);
 

@@ -14,6 +14,11 @@ namespace usm::fem
 /// Throws std::runtime_error naming the command if gmsh fails.
 std::string generate_mesh(const std::string &geo_name, const std::map<std::string, double> &parameters);
 
+/// gmsh's "Using Progression" factor (successive cells' size ratio) that grades `cells` cells so
+/// that the last is `ratio` times the first: ratio^(1/(cells - 1)); 1 for a single cell. Throws
+/// std::invalid_argument for a ratio that is not positive and finite or no cells.
+double progression_for_ratio(double ratio, unsigned int cells);
+
 /// The mesh cache folder of this process. A program setting, not read from the environment: the
 /// programs set it from their command line (--mesh-cache DIR); empty restores the build tree's.
 std::string mesh_cache_directory();

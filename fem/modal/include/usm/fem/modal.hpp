@@ -121,7 +121,10 @@ struct PeriodicCellProblem
   unsigned int stator_cells         = 4;
   unsigned int layer_cells          = 1;
   unsigned int rotor_cells          = 2;
-  double       stator_grading       = 1.0; ///< gmsh progression bottom to top
+  /// Height of the stator's top cell over its bottom cell (< 1: cells shrink toward the contact),
+  /// a geometric progression between them. A ratio of the whole height, not per cell, so that a
+  /// family of cell counts (the error estimates, the convergence studies) refines every cell.
+  double       stator_cell_ratio    = 1.0;
   unsigned int refinements          = 0;   ///< global refinements of the gmsh mesh
 
   EigenSolverSettings solver;
@@ -180,7 +183,10 @@ struct AxisymmetricProblem
   unsigned int radial_cells        = 16;   ///< over [r_i, r_a - s]
   unsigned int strip_cells         = 4;    ///< over the strip
   unsigned int height_cells        = 4;
-  double       radial_grading      = 1.0;
+  /// Width of the inner block's outermost cell over its innermost one (< 1: cells shrink toward
+  /// the contact strip), geometric between them; held fixed when radial_cells changes (as
+  /// PeriodicCellProblem::stator_cell_ratio).
+  double       radial_cell_ratio   = 1.0;
   unsigned int refinements         = 0;
   EigenSolverSettings solver{6, std::numeric_limits<double>::quiet_NaN(), 1e-10, 500};
 };
