@@ -201,8 +201,10 @@ BOOST_AUTO_TEST_CASE(zero_foundation_keeps_the_clamped_model_bit_for_bit)
   // before they existed. Values printed with %.17g by the same case at commit 7a0c806 (Release,
   // this machine); equal to round-off of another build (1e-12).
   // (with the normal law of that commit: compression_cut = false)
+  // (and with that commit's grading: 0.9 per cell of the inner block, now a ratio of the block)
   usm::fem::AnnularProblem q = model().problem();
   q.compression_cut = false;
+  q.stator.radial_cell_ratio = std::pow(0.9, q.stator.radial_cells - 1.0);
   const usm::fem::AnnularModel mdl(q);
   BOOST_TEST(mdl.problem().stator.foundation_n_m3 == 0.0);
   BOOST_TEST(mdl.problem().stator.clamp_inner);
