@@ -84,9 +84,13 @@ struct Contact
 /// The planar model: stall (operating point at v_r = 0); the zone about the crest of the top
 /// surface's first harmonic, from the result's samples (9 per cell at t = 0, 1/8, ..., 1; uniform
 /// cells: the periodic trapezoidal rule); optionally the no-load speed (speed-force study).
-Contact planar(const double div, const double damping, const bool no_load = false)
+Contact planar(const double div, const double damping, const bool no_load = false, const int cells_per_wavelength = 64,
+               const int cells_through_height = 4)
 {
-  const usm::Scene sc = scene_of(scene_json(div, damping));
+  json j = scene_json(div, damping);
+  j["models"]["fem"]["cells_per_wavelength"]        = cells_per_wavelength;
+  j["models"]["fem"]["stator_cells_through_height"] = cells_through_height;
+  const usm::Scene sc = scene_of(j);
   const usm::fem::NormalContactResult r = usm::fem::operating_point_study(sc, quiet());
   BOOST_REQUIRE(r.converged);
   double A = 0, B = 0;
@@ -115,11 +119,12 @@ Contact planar(const double div, const double damping, const bool no_load = fals
   return out;
 }
 
-/// The annular strip (r_i = r_a - s, not clamped, foundation k_s / s, 4 x 4 cells of degree 2, the
+/// The annular strip (r_i = r_a - s, not clamped, foundation k_s / s, cells x cells of degree 2, the
 /// planar drive) at n_w waves, mean radius R = n_w lambda / (2 pi), the same preload per unit area,
 /// driven to the first-harmonic top amplitude `amplitude` at R; M harmonics.
 Contact annular(const double div, const double damping, const int n_waves, const double amplitude,
-                const bool no_load = false, const bool compression_cut = false, const unsigned int M = 8)
+                const bool no_load = false, const bool compression_cut = false, const unsigned int M = 8,
+                const unsigned int cells = 4)
 {
   json j = scene_json(div, damping);
   const double R = n_waves * lambda / (2 * M_PI), s = lambda / div;
@@ -134,8 +139,8 @@ Contact annular(const double div, const double damping, const int n_waves, const
   BOOST_REQUIRE(std::abs(p.target_radius_m / R - 1) < 1e-14);
   p.stator.clamp_inner     = false;
   p.stator.foundation_n_m3 = sc.motor.stator.foundation_n_m2 / s;
-  p.stator.strip_cells     = 4;
-  p.stator.height_cells    = sc.fem->stator_cells_through_height;
+  p.stator.strip_cells     = cells;
+  p.stator.height_cells    = cells;
   p.excitation_bending_eigenstress = true;
   p.target_amplitude_m       = amplitude;
   p.harmonics                = M;
@@ -267,8 +272,8 @@ BOOST_AUTO_TEST_CASE(the_floor_falls_with_the_strip_width)
   // 3.15, 3.03, 2.34 measured, then a floor of about 3e-4), the zone and the no-load speed stop at
   // floors that do not fall with R (zone 5.6e-3, alpha 3.3e-3, no-load speed 9.2e-3 at n_w = 176)
   // and fall with s: at lambda / 32 7.7e-4, 4.6e-4, 1.25e-3 (7.2, 7.2 and 7.4 times smaller for a
-  // 4 times narrower strip: order 1.4, between the plane-stress (s / lambda)^2 and a remainder of
-  // the discretisations, ~3e-4 in the zone from M = 8 against 16).
+  // 4 times narrower strip: order 1.4; at lambda / 8 the discretisations move the floor by a few
+  // per cent of itself, next case).
   // (s = lambda / 16 is left out: there harmonics m = 1, 2, 3 lie within 4-10 % of free modes of
   // the strip that the plane-stress strip does not have, motion out of its plane (U_r's kinetic
   // share 0.94 and 0.93 for m = 1 at 0.949 m Omega and m = 2 at 1.090 m Omega, solve_axisymmetric
@@ -285,6 +290,52 @@ BOOST_AUTO_TEST_CASE(the_floor_falls_with_the_strip_width)
   BOOST_TEST(wide.no_load.back() / narrow.no_load.back() > 4.0);
   // and the wide strip's floor is a floor: from n_w = 44 to 176 the zone changes by under 1 %
   BOOST_TEST(std::abs(wide.zone[2] / wide.zone.back() - 1) < 0.01);
+}
+
+BOOST_AUTO_TEST_CASE(the_floor_is_not_the_discretisation)
+{
+  // The floor of the first cases, split one change at a time at s = lambda / 8, n_w = 88 (curvature
+  // negligible there: the R-dependent part is below 1e-5), undamped: each discretisation refined
+  // alone by 2 in every direction it has. What stays is the model difference that no
+  // discretisation removes: the 3D strip of width s against plane stress (inferred as the
+  // remainder, not computed as a row of its own). Measured (this machine, Release):
+  //   change                          zone      alpha     no-load speed
+  //   none (M 8, 4 x 4; planar 64x4)  5.59e-3   3.32e-3   9.43e-3
+  //   annular M 8 -> 16               5.32e-3   3.15e-3   9.23e-3   (-4.9 %, -4.9 %, -2.2 %)
+  //   annular cells 4x4 -> 8x8        5.43e-3   3.22e-3   8.99e-3   (-2.9 %, -2.9 %, -4.7 %)
+  //   planar 64x4 -> 128x8            5.76e-3   3.42e-3   9.98e-3   (+3.1 %, +3.2 %, +5.9 %)
+  // Each discretisation moves the floor by a few per cent of itself: the floor is the models'.
+  const double div = 8;
+  const int    n_w = 88;
+  const Contact pl = planar(div, 0.0, true), pl_fine = planar(div, 0.0, true, 128, 8);
+  const auto zone = [&](const Contact &a, const Contact &p) {
+    return std::max(std::abs(a.b - p.b), std::abs(a.c - p.c)) / (p.b + p.c);
+  };
+  const auto no_load = [](const Contact &a, const Contact &p) { return std::abs(a.no_load / p.no_load - 1); };
+  const Contact base   = annular(div, 0.0, n_w, pl.amplitude, true);
+  const Contact fine_m = annular(div, 0.0, n_w, pl.amplitude, true, false, 16);
+  const Contact fine_h = annular(div, 0.0, n_w, pl.amplitude, true, false, 8, 8);
+  const Contact fine_p = annular(div, 0.0, n_w, pl_fine.amplitude, true);
+  struct Row
+  {
+    const char *change;
+    double      zone, alpha, no_load;
+  };
+  const Row rows[] = {{"as in the cases above (M = 8, 4 x 4 cells; planar 64 x 4)", zone(base, pl),
+                       std::abs(base.alpha - pl.alpha), no_load(base, pl)},
+                      {"annular harmonics M 8 -> 16", zone(fine_m, pl), std::abs(fine_m.alpha - pl.alpha), no_load(fine_m, pl)},
+                      {"annular (r, z) cells 4 x 4 -> 8 x 8", zone(fine_h, pl), std::abs(fine_h.alpha - pl.alpha), no_load(fine_h, pl)},
+                      {"planar cells 64 x 4 -> 128 x 8", zone(fine_p, pl_fine), std::abs(fine_p.alpha - pl_fine.alpha),
+                       no_load(fine_p, pl_fine)}};
+  for (const Row &r : rows)
+  {
+    BOOST_TEST_MESSAGE("floor at s = lambda/8, n_w = 88, " << r.change << ": zone " << r.zone << ", alpha " << r.alpha
+                                                            << ", no-load speed " << r.no_load);
+    BOOST_TEST(std::abs(r.zone / rows[0].zone - 1) < 0.1);
+    BOOST_TEST(std::abs(r.alpha / rows[0].alpha - 1) < 0.1);
+    BOOST_TEST(std::abs(r.no_load / rows[0].no_load - 1) < 0.1);
+  }
+  BOOST_TEST(rows[0].zone > 4e-3); // a floor well above what the discretisations move
 }
 
 BOOST_AUTO_TEST_CASE(damped_layer_the_annular_zone_opens_before_the_layer_is_compressed)
