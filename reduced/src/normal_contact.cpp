@@ -184,6 +184,36 @@ NormalContactModel::BeamStiffness NormalContactModel::beam_stiffness(const doubl
           scene_.motor.rotor.foundation_n_m2 + d_.EI_r * std::pow(q, 4) - d_.rhoA_r * v_d * v_d * q * q};
 }
 
+void NormalContactModel::add_harmonic_rows(Eigen::MatrixXd &A, const Eigen::MatrixXd &projection, const double v_w,
+                                           const double v_d) const
+{
+  const int    N = basis_.harmonics();
+  const double k = basis_.wave_number(), half = 0.5 * wavelength();
+  for (int i = 1; i <= N; ++i)
+  {
+    const auto [S, H, R] = beam_stiffness(i * k, v_w, v_d);
+    const int jc = TrigBasis::cos_index(i), js = TrigBasis::sin_index(i);
+    A.row(i - 1)     = projection.row(jc);
+    A.row(N + i - 1) = projection.row(js);
+    A(i - 1, i - 1) += half * S;
+    A(i - 1, N + i - 1) -= half * H;
+    A(N + i - 1, i - 1) += half * H;
+    A(N + i - 1, N + i - 1) += half * S;
+    if (scene_.motor.rotor.rigid)
+    {
+      A(2 * N + i - 1, 2 * N + i - 1) = 1.0;
+      A(3 * N + i - 1, 3 * N + i - 1) = 1.0;
+    }
+    else
+    {
+      A.row(2 * N + i - 1) = -projection.row(jc);
+      A.row(3 * N + i - 1) = -projection.row(js);
+      A(2 * N + i - 1, 2 * N + i - 1) += half * R;
+      A(3 * N + i - 1, 3 * N + i - 1) += half * R;
+    }
+  }
+}
+
 Eigen::MatrixXd NormalContactModel::gap_map(const int columns) const
 {
   // gamma = G u: gap coefficients from [A, B, C, D, w_r0, ...] (g = w_s - w_r)
@@ -270,35 +300,13 @@ void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool ampl
     dP.col(ic) += FNc * phic;
     dP.col(ib) += FNb * phib;
     J.setZero(n, n);
-    for (int i = 1; i <= N; ++i)
-    {
-      const double q = i * k;
-      const auto [S, H, R] = beam_stiffness(q, v_w, v_d);
-      const int jc = TrigBasis::cos_index(i), js = TrigBasis::sin_index(i);
-      J.row(i - 1)     = dP.row(jc);
-      J.row(N + i - 1) = dP.row(js);
-      J(i - 1, i - 1) += half * S;
-      J(i - 1, N + i - 1) -= half * H;
-      J(N + i - 1, i - 1) += half * H;
-      J(N + i - 1, N + i - 1) += half * S;
-      if (amplitude_mode)
+    add_harmonic_rows(J, dP, v_w, v_d);
+    if (amplitude_mode)
+      for (int i = 1; i <= N; ++i)
       {
-        J(i - 1, iM)     = -load_(jc);
-        J(N + i - 1, iM) = -load_(js);
+        J(i - 1, iM)     = -load_(TrigBasis::cos_index(i));
+        J(N + i - 1, iM) = -load_(TrigBasis::sin_index(i));
       }
-      if (rigid)
-      {
-        J(2 * N + i - 1, 2 * N + i - 1) = 1.0;
-        J(3 * N + i - 1, 3 * N + i - 1) = 1.0;
-      }
-      else
-      {
-        J.row(2 * N + i - 1) = -dP.row(jc);
-        J.row(3 * N + i - 1) = -dP.row(js);
-        J(2 * N + i - 1, 2 * N + i - 1) += half * R;
-        J(3 * N + i - 1, 3 * N + i - 1) += half * R;
-      }
-    }
     J.row(iW) = dP.row(0);
     J.row(ib) = (phic.transpose() * G);
     J(ib, ic) += g.dot(dphic);
@@ -477,7 +485,7 @@ NormalSolution NormalContactModel::solve_full_contact(const bool amplitude_mode,
   // Contact over the whole wavelength: F_N = k_z g + d_z v_d g' everywhere; the problem is linear.
   const int    N = basis_.harmonics();
   const int    n = 4 * N + 1;
-  const double k = basis_.wave_number(), lambda = wavelength(), half = 0.5 * lambda;
+  const double lambda = wavelength(), half = 0.5 * lambda;
   const double v_w = d_.v_w, v_d = d_.v_d, dz = damping_scale_ * d_.d_z, kz = d_.k_z;
   const double hs = scene_.motor.stator.height_m, hr = scene_.motor.rotor.height_m;
   const Eigen::MatrixXd Q = basis_.gram(-half, half);
@@ -488,32 +496,16 @@ NormalSolution NormalContactModel::solve_full_contact(const bool amplitude_mode,
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd f_moment = Eigen::VectorXd::Zero(n), f_rest = Eigen::VectorXd::Zero(n);
   const bool rigid = scene_.motor.rotor.rigid;
+  add_harmonic_rows(K, WG, v_w, v_d);
   for (int i = 1; i <= N; ++i)
   {
-    const double q = i * k;
-    const auto [S, H, R] = beam_stiffness(q, v_w, v_d);
     const int jc = TrigBasis::cos_index(i), js = TrigBasis::sin_index(i);
-    K.row(i - 1) = WG.row(jc);
-    K.row(N + i - 1) = WG.row(js);
-    K(i - 1, i - 1) += half * S;
-    K(i - 1, N + i - 1) -= half * H;
-    K(N + i - 1, i - 1) += half * H;
-    K(N + i - 1, N + i - 1) += half * S;
     f_moment(i - 1) = load_(jc);
     f_moment(N + i - 1) = load_(js);
     f_rest(i - 1) = 0.5 * hs * Dt(jc);
     f_rest(N + i - 1) = 0.5 * hs * Dt(js);
-    if (rigid)
+    if (!rigid)
     {
-      K(2 * N + i - 1, 2 * N + i - 1) = 1.0;
-      K(3 * N + i - 1, 3 * N + i - 1) = 1.0;
-    }
-    else
-    {
-      K.row(2 * N + i - 1) = -WG.row(jc);
-      K.row(3 * N + i - 1) = -WG.row(js);
-      K(2 * N + i - 1, 2 * N + i - 1) += half * R;
-      K(3 * N + i - 1, 3 * N + i - 1) += half * R;
       f_rest(2 * N + i - 1) = 0.5 * hr * Dt(jc);
       f_rest(3 * N + i - 1) = 0.5 * hr * Dt(js);
     }

@@ -126,6 +126,11 @@ private:
     double stator, stator_loss, rotor;
   };
   BeamStiffness   beam_stiffness(double wave_number, double v_w, double v_d) const;
+  /// Rows 0 .. 4N-1 of a zeroed matrix A: the stator's and rotor's harmonic equations (36), (37)
+  /// with the contact force entering through `projection` (rows of <F_N, phi> per unknown: the
+  /// Jacobian's derivative or the full-contact problem's linear map), the beams' blocks
+  /// (lambda/2) [S -H; H S] and (lambda/2) R; a rigid rotor's rows fix C = D = 0.
+  void            add_harmonic_rows(Eigen::MatrixXd &A, const Eigen::MatrixXd &projection, double v_w, double v_d) const;
   Eigen::MatrixXd gap_map(int columns) const;
   double         amplitude_scale() const;
 
