@@ -209,6 +209,59 @@ json assumption_7_items(const json &rv)
   return items;
 }
 
+namespace
+{
+/// the annular study's headline values: summary key, label, display scale
+const std::vector<std::tuple<std::string, std::string, double>> &annular_headlines()
+{
+  static const std::vector<std::tuple<std::string, std::string, double>> h{
+    {"f_free_hz", "free frequency, order n_w [kHz]", 1e-3},  {"stall_torque_n_m", "stall torque [N m]", 1},
+    {"no_load_speed_rad_s", "no-load speed [rad/s]", 1},      {"b_mean_radius_m", "b at the mean radius [mm]", 1e3},
+    {"c_mean_radius_m", "c at the mean radius [mm]", 1e3},    {"b_outer_radius_m", "b at r_a [mm]", 1e3},
+    {"c_outer_radius_m", "c at r_a [mm]", 1e3}};
+  return h;
+}
+} // namespace
+
+std::string annular_convergence_markdown(const json &a)
+{
+  if (!a.value("converged", false) || !a.contains("error_estimates"))
+    return "";
+  const json &e = a["error_estimates"];
+  std::string md = fmt::format(
+    "Annular model: each headline value's families, in the harmonics (M = {}) at the study's mesh and in the (r, z) "
+    "mesh ({}) at M = {} (formal order 2 for the contact values, 2p for the frequency; the bar of the reported member, "
+    "relative):\n\n| quantity | family | members | behaviour | observed order | bar |\n| --- | --- | --- | --- | --- | --- |\n",
+    a.value("harmonic_family", json::array()).dump(), a.value("mesh_family", std::string()), a.value("harmonics", 0));
+  const auto row = [&](const std::string &label, const char *family, const json &f, const double scale) {
+    if (!f.is_object() || !f.contains("family"))
+      return;
+    std::vector<std::string> members;
+    for (const auto &v : f["family"])
+      members.push_back(v.is_number() ? fmt::format("{:.7g}", scale * v.get<double>()) : std::string("—"));
+    const double value = f.value("value", json(NAN)).is_number() ? f["value"].get<double>() : NAN;
+    const double bar   = f.value("error", json(nullptr)).is_number() ? f["error"].get<double>() : NAN;
+    md += fmt::format("| {} | {} | {} | {} | {} | {:.1e} |\n", label, family, fmt::join(members, ", "),
+                      f.value("behaviour", std::string("—")),
+                      f.value("observed_order", json(nullptr)).is_number() ? fmt::format("{:.2f}", f["observed_order"].get<double>())
+                                                                           : std::string("—"),
+                      bar / std::abs(value));
+  };
+  for (const auto &[key, label, scale] : annular_headlines())
+  {
+    if (!e.contains(key))
+      continue;
+    if (e[key].contains("harmonics") || e[key].contains("mesh"))
+    {
+      row(label, "harmonics", e[key].value("harmonics", json()), scale);
+      row(label, "mesh", e[key].value("mesh", json()), scale);
+    }
+    else
+      row(label, "mesh", e[key], scale);
+  }
+  return md + "\n";
+}
+
 std::string annular_markdown(const json &a)
 {
   std::string md = "## Annular model (stator annulus in 3D elasticity, contact per radius)\n\n";
@@ -229,14 +282,7 @@ std::string annular_markdown(const json &a)
       return fmt::format("{:.2f}", f["observed_order"].get<double>());
     return f.value("behaviour", std::string("-"));
   };
-  for (const auto &[key, label, scale] :
-       std::vector<std::tuple<std::string, std::string, double>>{{"f_free_hz", "free frequency, order n_w [kHz]", 1e-3},
-                                                                 {"stall_torque_n_m", "stall torque [N m]", 1},
-                                                                 {"no_load_speed_rad_s", "no-load speed [rad/s]", 1},
-                                                                 {"b_mean_radius_m", "b at the mean radius [mm]", 1e3},
-                                                                 {"c_mean_radius_m", "c at the mean radius [mm]", 1e3},
-                                                                 {"b_outer_radius_m", "b at r_a [mm]", 1e3},
-                                                                 {"c_outer_radius_m", "c at r_a [mm]", 1e3}})
+  for (const auto &[key, label, scale] : annular_headlines())
     md += fmt::format("| {} | {:.6g} | {:.2g} | {} | {} |\n", label, number(a, key) * scale, number(a, key + "_error_estimate") * scale,
                       key == "f_free_hz" ? std::string("-") : order(key, "harmonics"), key == "f_free_hz" ? order(key, "") : order(key, "mesh"));
   md += fmt::format("| Coulomb torque mu n_w int int F_N r^2 (all slip, circumferential) [N m] | {:.6g} | | | |\n"

@@ -256,6 +256,8 @@ std::string scene_section(const json &r, const std::string &top)
                                                                              f["cheapest_all_below_1e-3"]["wall_time_s"].get<double>()));
       md += image(top, name + "/work_precision.png", "work-precision") + image(top, name + "/fem_convergence.png", "FE convergence");
     }
+    if (r.contains("models") && r["models"].contains("fem") && r["models"]["fem"].contains("annular"))
+      md += annular_convergence_markdown(r["models"]["fem"]["annular"]);
     if (c.contains("fem_penalty"))
     {
       md += "FE penalty study (continuum layer, elastic, 128 cells per wavelength at most):\n\n| penalty / (E_c/h_c) | converged | alpha | Newton iterations |\n|---|---|---|---|\n";

@@ -89,3 +89,25 @@ BOOST_AUTO_TEST_CASE(annular_section_shows_values_bars_and_observed_orders)
   BOOST_TEST(md.find("| 30.00 | 1.0000 | 1.0000 | 0.1167 |") != std::string::npos);
   BOOST_TEST(usm::compare::annular_markdown(json{{"converged", false}, {"failure", "why"}}).find("not computed: why") != std::string::npos);
 }
+
+BOOST_AUTO_TEST_CASE(annular_convergence_rows_list_both_families_with_members_and_bars)
+{
+  const json mesh = {{"family", {-2.283544, -2.283051, -2.282725}}, {"behaviour", "monotone"}, {"observed_order", 0.60},
+                     {"error", 1.9e-3}, {"value", -2.282725}};
+  const json harmonics = {{"family", {-2.28303, -2.282725, -2.28272}}, {"behaviour", "monotone"}, {"observed_order", 2.85},
+                          {"error", 9.3e-5}, {"value", -2.282725}};
+  const json a{{"converged", true}, {"harmonics", 8}, {"harmonic_family", {4, 8, 16}}, {"mesh_family", "f"},
+               {"error_estimates",
+                {{"stall_torque_n_m", {{"harmonics", harmonics}, {"mesh", mesh}}},
+                 {"f_free_hz", {{"family", {101433.82, 101431.09, 101430.91}}, {"behaviour", "monotone"}, {"observed_order", 3.9},
+                                {"error", 0.24}, {"value", 101431.09}}}}}};
+  const std::string md = usm::compare::annular_convergence_markdown(a);
+  BOOST_TEST_MESSAGE(md);
+  BOOST_TEST(md.find("| stall torque [N m] | mesh | -2.283544, -2.283051, -2.282725 | monotone | 0.60 | 8.3e-04 |") != std::string::npos);
+  BOOST_TEST(md.find("| stall torque [N m] | harmonics | -2.28303, -2.282725, -2.28272 | monotone | 2.85 | 4.1e-05 |") != std::string::npos);
+  // the frequency has its mesh family only, shown in kHz
+  BOOST_TEST(md.find("| free frequency, order n_w [kHz] | mesh | 101.4338, 101.4311, 101.4309 | monotone | 3.90 | 2.4e-06 |") !=
+             std::string::npos);
+  BOOST_TEST(md.find("no-load") == std::string::npos); // no estimate, no row
+  BOOST_TEST(usm::compare::annular_convergence_markdown(json{{"converged", false}}).empty());
+}

@@ -38,6 +38,11 @@ nlohmann::json assumption_7_items(const nlohmann::json &radial_variation);
 /// the zone per radius.
 std::string annular_markdown(const nlohmann::json &annular);
 
+/// The convergence section's part of the annular study: every headline value's two families (M/2,
+/// M, 2M harmonics; the (r, z) mesh family) with their members, behaviour, observed order and bar
+/// ("" when the study did not run or converge).
+std::string annular_convergence_markdown(const nlohmann::json &annular);
+
 /// The report section: both chains as tables with bars and a paragraph generated from the rows.
 std::string radial_variation_markdown(const nlohmann::json &radial_variation);
 } // namespace usm::compare
