@@ -22,3 +22,9 @@ if(TARGET usm-fem AND TARGET usm-regress)
   set_tests_properties(annular_mpirun_np2_matches_np1 PROPERTIES LABELS "fem" TIMEOUT 300
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()
+# The 3D sector's cost (issue 14, on paper with a measured extrapolation): a benchmark run by hand,
+# also under mpirun -np 2; not a test
+add_executable(bench_sector_3d sector_benchmark.cpp)
+target_link_libraries(bench_sector_3d usm_common)
+target_compile_definitions(bench_sector_3d PRIVATE USM_SCENE_DIR="${USM_SCENE_DIR}")
+DEAL_II_SETUP_TARGET(bench_sector_3d RELEASE)
