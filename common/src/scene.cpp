@@ -515,6 +515,7 @@ Scene build(Reader &r, const std::string &file)
       a.harmonics        = r.integer(p + "annular.harmonics", 1, 256, a.harmonics);
       a.mesh_refinements = r.integer(p + "annular.mesh_refinements", 0, 4, a.mesh_refinements);
       a.tooth_height_m   = r.number(p + "annular.tooth_height_m", 0, 1, a.tooth_height_m);
+      a.stator_foundation = r.choice(p + "annular.stator_foundation", {"none", "scene"}, "none");
       q.annular = a;
     }
     sc.fem = q;

@@ -47,6 +47,127 @@ struct Run
   std::string                   failure;
   std::map<std::string, double> v;
 };
+#ifdef USM_HAVE_FEM_PLANAR
+/// One member of the study: the normal-contact study, the stick/slip probe at probe_speed and the
+/// periodic cell's two frequencies on the scene's mesh s.
+Run run_level(const Scene &s, const int p, const int level, const double probe_speed, const fem::SolveOptions &options)
+{
+  Run r;
+  r.degree = p, r.level = level, r.cells = s.fem->cells_per_wavelength, r.stator_cells = s.fem->stator_cells_through_height;
+  fem::SolveOptions o = options;
+  o.verbose           = false;
+  o.vtu_file.clear();
+  const auto t0 = Clock::now();
+  const auto n  = fem::normal_contact_study(s, o);
+  r.time      = seconds_since(t0);
+  r.dofs      = n.n_dofs;
+  r.converged = n.converged;
+  r.failure   = n.failure;
+  if (n.converged)
+    r.v = {{"alpha", n.alpha}, {"b_m", n.b_m}, {"c_m", n.c_m}, {"moment_amplitude_n", n.moment_amplitude_n},
+           {"stator_peak_m", n.stator_peak_m}};
+  if (n.converged && std::isfinite(probe_speed))
+  {
+    Scene st                           = s;
+    st.operating_point.rotor_speed_m_s = probe_speed;
+    const auto t1                      = Clock::now();
+    const auto t                       = fem::operating_point_study(st, o);
+    if (t.converged)
+      r.v["motor_force_n"] = t.tangential.motor_force_n, r.time_tangential = seconds_since(t1);
+  }
+#ifdef USM_HAVE_FEM_MODAL
+  try
+  {
+    using Partner = fem::PeriodicCellProblem::Partner;
+    const auto t2 = Clock::now();
+    r.v["f_free_hz"] = fem::solve_periodic_cell(fem::periodic_cell_problem(s, Partner::none)).frequency_symmetric_hz();
+    r.v["f_full_contact_hz"] =
+      fem::solve_periodic_cell(fem::periodic_cell_problem(s, s.motor.rotor.rigid ? Partner::rigid : Partner::flexible))
+        .frequency_symmetric_hz();
+    r.time_modal = seconds_since(t2);
+  }
+  catch (const std::exception &)
+  {
+  }
+#endif
+  return r;
+}
+#endif
+
+double value(const Run &r, const std::string &k) { return r.v.count(k) ? r.v.at(k) : NAN; }
+
+/// Per degree and quantity: Richardson / GCI from the finest three levels of that degree.
+struct Estimates
+{
+  json                                                       by_degree = json::object();
+  std::map<std::pair<int, std::string>, ConvergenceEstimate> est;
+  std::map<std::pair<int, std::string>, std::size_t>         first_of_family; ///< run index of the family's first member
+};
+
+Estimates estimate_by_degree(const std::vector<Run> &runs, const std::vector<int> &degrees)
+{
+  Estimates out;
+  // per degree and quantity: Richardson / GCI from the finest three levels
+  for (int p : degrees)
+  {
+    std::vector<std::size_t> members;
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      if (runs[i].degree == p)
+        members.push_back(i);
+    json d = json::object();
+    for (const auto &spec : quantities)
+    {
+      std::vector<double> v;
+      for (std::size_t i : members)
+        v.push_back(value(runs[i], spec.key));
+      if (v.empty() || std::all_of(v.begin(), v.end(), [](double x) { return std::isnan(x); }))
+        continue;
+      const ConvergenceEstimateSettings s = fe_estimate_settings(spec.frequency ? FeQuantity::eigenvalue : FeQuantity::contact, p);
+      const std::size_t k  = v.size() >= 3 ? v.size() - 3 : 0;
+      const ConvergenceEstimate e = estimate_discretisation_error({v.begin() + k, v.end()}, 2.0, s);
+      out.est[{p, spec.key}]           = e;
+      out.first_of_family[{p, spec.key}] = members[k];
+      d[spec.key] = {{"behaviour", e.behaviour},        {"observed_order", num(e.observed_order)}, {"formal_order", s.formal_order},
+                     {"order_used", num(e.order_used)}, {"safety_factor", num(e.safety_factor)},   {"extrapolated", num(e.extrapolated)},
+                     {"finest_error_estimate", num(e.error.empty() ? NAN : e.error.back())}};
+    }
+    out.by_degree[fmt::format("p{}", p)] = d;
+  }
+  return out;
+}
+
+/// The study's table as CSV and its two plots: work-precision from true errors, and c's true error
+/// beside its estimate, one curve per degree.
+void write_outputs(const std::string &out_dir, const Table &t, const std::vector<int> &degrees, const double probe_speed)
+{
+  write_csv(out_dir + "/fem_convergence.csv", t);
+  // work-precision from true errors: one table per degree
+  std::vector<Table> per_degree;
+  for (int p : degrees)
+  {
+    Table d(t.columns);
+    for (const auto &row : t.rows)
+      if (int(row[0]) == p)
+        d.add(row);
+    per_degree.push_back(d);
+  }
+  Plot wp{"Work-precision (every direction refined): error against the extrapolated value", "wall time [s]", "relative error",
+          {}, "set logscale xy"};
+  Plot dp{"FE convergence of c (every direction refined): true error and its estimate", "unknowns", "relative error", {},
+          "set logscale xy"};
+  for (std::size_t i = 0; i < degrees.size(); ++i)
+  {
+    const int p = degrees[i];
+    wp.curves.push_back({&per_degree[i], "wall_time_s", "error_alpha", fmt::format("p = {}: alpha", p), 1, 1, "linespoints"});
+    if (std::isfinite(probe_speed))
+      wp.curves.push_back({&per_degree[i], "wall_time_tangential_s", "error_motor_force",
+                           fmt::format("p = {}: F_motor (stick/slip)", p), 1, 1, "linespoints"});
+    dp.curves.push_back({&per_degree[i], "dofs", "error_c", fmt::format("p = {}: error of c", p), 1, 1, "linespoints"});
+    dp.curves.push_back({&per_degree[i], "dofs", "estimate_c", fmt::format("p = {}: estimate (GCI)", p), 1, 1, "points"});
+  }
+  write_plot(out_dir + "/work_precision.png", wp);
+  write_plot(out_dir + "/fem_convergence.png", dp);
+}
 } // namespace
 
 Scene convergence_level_scene(const Scene &scene, const StudySettings::FemConvergence &q, const int degree, const int level)
@@ -78,86 +199,22 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
       const double stator_dofs = 2.0 * (p * s.fem->cells_per_wavelength) * (p * s.fem->stator_cells_through_height + 1);
       if (stator_dofs > q.max_dofs)
         break;
-      Run r;
-      r.degree = p, r.level = level, r.cells = s.fem->cells_per_wavelength, r.stator_cells = s.fem->stator_cells_through_height;
-      fem::SolveOptions o = options;
-      o.verbose           = false;
-      o.vtu_file.clear();
-      const auto t0 = Clock::now();
-      const auto n  = fem::normal_contact_study(s, o);
-      r.time      = seconds_since(t0);
-      r.dofs      = n.n_dofs;
-      r.converged = n.converged;
-      r.failure   = n.failure;
-      if (n.converged)
-        r.v = {{"alpha", n.alpha}, {"b_m", n.b_m}, {"c_m", n.c_m}, {"moment_amplitude_n", n.moment_amplitude_n},
-               {"stator_peak_m", n.stator_peak_m}};
-      if (n.converged && std::isfinite(probe_speed))
-      {
-        Scene st                           = s;
-        st.operating_point.rotor_speed_m_s = probe_speed;
-        const auto t1                      = Clock::now();
-        const auto t                       = fem::operating_point_study(st, o);
-        if (t.converged)
-          r.v["motor_force_n"] = t.tangential.motor_force_n, r.time_tangential = seconds_since(t1);
-      }
-#ifdef USM_HAVE_FEM_MODAL
-      try
-      {
-        using Partner = fem::PeriodicCellProblem::Partner;
-        const auto t2 = Clock::now();
-        r.v["f_free_hz"] = fem::solve_periodic_cell(fem::periodic_cell_problem(s, Partner::none)).frequency_symmetric_hz();
-        r.v["f_full_contact_hz"] =
-          fem::solve_periodic_cell(fem::periodic_cell_problem(s, s.motor.rotor.rigid ? Partner::rigid : Partner::flexible))
-            .frequency_symmetric_hz();
-        r.time_modal = seconds_since(t2);
-      }
-      catch (const std::exception &)
-      {
-      }
-#endif
+      const Run r = run_level(s, p, level, probe_speed, options);
       if (progress)
         progress(fmt::format("  FE p = {}, {} x {} cells: alpha = {:.7f}, c = {:.6f} mm ({:.2f} s), F_motor = {:.6f} N ({:.2f} s)", p,
-                             r.cells, r.stator_cells, r.v.count("alpha") ? r.v["alpha"] : NAN,
-                             r.v.count("c_m") ? 1e3 * r.v["c_m"] : NAN, r.time,
-                             r.v.count("motor_force_n") ? r.v["motor_force_n"] : NAN, r.time_tangential));
+                             r.cells, r.stator_cells, value(r, "alpha"), 1e3 * value(r, "c_m"), r.time,
+                             value(r, "motor_force_n"), r.time_tangential));
       runs.push_back(r);
     }
 #else
   (void)probe_speed;
   (void)progress;
 #endif
-  auto value = [](const Run &r, const std::string &k) { return r.v.count(k) ? r.v.at(k) : NAN; };
 
-  // per degree and quantity: Richardson / GCI from the finest three levels
-  json by_degree = json::object();
-  std::map<std::pair<int, std::string>, ConvergenceEstimate> est;
-  std::map<std::pair<int, std::string>, std::size_t>         first_of_family; // run index of the family's first member
-  for (int p : q.degrees)
-  {
-    std::vector<std::size_t> members;
-    for (std::size_t i = 0; i < runs.size(); ++i)
-      if (runs[i].degree == p)
-        members.push_back(i);
-    json d = json::object();
-    for (const auto &spec : quantities)
-    {
-      std::vector<double> v;
-      for (std::size_t i : members)
-        v.push_back(value(runs[i], spec.key));
-      if (v.empty() || std::all_of(v.begin(), v.end(), [](double x) { return std::isnan(x); }))
-        continue;
-      const ConvergenceEstimateSettings s = fe_estimate_settings(spec.frequency ? FeQuantity::eigenvalue : FeQuantity::contact, p);
-      const std::size_t k  = v.size() >= 3 ? v.size() - 3 : 0;
-      const ConvergenceEstimate e = estimate_discretisation_error({v.begin() + k, v.end()}, 2.0, s);
-      est[{p, spec.key}]           = e;
-      first_of_family[{p, spec.key}] = members[k];
-      d[spec.key] = {{"behaviour", e.behaviour},        {"observed_order", num(e.observed_order)}, {"formal_order", s.formal_order},
-                     {"order_used", num(e.order_used)}, {"safety_factor", num(e.safety_factor)},   {"extrapolated", num(e.extrapolated)},
-                     {"finest_error_estimate", num(e.error.empty() ? NAN : e.error.back())}};
-    }
-    by_degree[fmt::format("p{}", p)] = d;
-  }
+  Estimates   estimates       = estimate_by_degree(runs, q.degrees);
+  const json &by_degree       = estimates.by_degree;
+  auto       &est             = estimates.est;
+  auto       &first_of_family = estimates.first_of_family;
   // reference per quantity: the extrapolated value of the degree whose finest member has the
   // smallest error estimate; the reference carries that estimate
   json                          reference = json::object();
@@ -229,35 +286,7 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
            e("motor_force_n"), s("alpha"), s("c_m"), s("motor_force_n")});
   }
   if (!out_dir.empty() && !runs.empty())
-  {
-    write_csv(out_dir + "/fem_convergence.csv", t);
-    // work-precision from true errors: one table per degree
-    std::vector<Table> per_degree;
-    for (int p : q.degrees)
-    {
-      Table d(t.columns);
-      for (const auto &row : t.rows)
-        if (int(row[0]) == p)
-          d.add(row);
-      per_degree.push_back(d);
-    }
-    Plot wp{"Work-precision (every direction refined): error against the extrapolated value", "wall time [s]", "relative error",
-            {}, "set logscale xy"};
-    Plot dp{"FE convergence of c (every direction refined): true error and its estimate", "unknowns", "relative error", {},
-            "set logscale xy"};
-    for (std::size_t i = 0; i < q.degrees.size(); ++i)
-    {
-      const int p = q.degrees[i];
-      wp.curves.push_back({&per_degree[i], "wall_time_s", "error_alpha", fmt::format("p = {}: alpha", p), 1, 1, "linespoints"});
-      if (std::isfinite(probe_speed))
-        wp.curves.push_back({&per_degree[i], "wall_time_tangential_s", "error_motor_force",
-                             fmt::format("p = {}: F_motor (stick/slip)", p), 1, 1, "linespoints"});
-      dp.curves.push_back({&per_degree[i], "dofs", "error_c", fmt::format("p = {}: error of c", p), 1, 1, "linespoints"});
-      dp.curves.push_back({&per_degree[i], "dofs", "estimate_c", fmt::format("p = {}: estimate (GCI)", p), 1, 1, "points"});
-    }
-    write_plot(out_dir + "/work_precision.png", wp);
-    write_plot(out_dir + "/fem_convergence.png", dp);
-  }
+    write_outputs(out_dir, t, q.degrees, probe_speed);
   return json{{"refinement", fmt::format("every direction by 2 per level from {} cells per wavelength x {} through the stator",
                                          q.coarsest_cells_per_wavelength, q.coarsest_stator_cells)},
               {"probe_rotor_speed_m_s", num(probe_speed)},

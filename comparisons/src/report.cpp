@@ -114,35 +114,10 @@ std::string not_computed(const json &r)
   return md.empty() ? md : "Values shown as — were not computed:\n\n" + md + "\n";
 }
 
-std::string scene_section(const json &r, const std::string &top)
+/// The reduced model's figures (the paper's Figs. 5-15) and the overlays of both models.
+std::string figures(const std::string &top, const std::string &name)
 {
-  const std::string name = r["scene"];
-  std::string md = fmt::format("## Scene `{}`\n\nSource: `{}`. Wall time {:.1f} s. All model runs converged: **{}**.\n\n", name,
-                               r.value("source", std::string()), r.value("wall_time_s", 0.0), r.value("converged", false) ? "yes" : "no");
-  md += "### Summary: paper, reduced model, FE model\n\n"
-        "Each model value with its estimated discretisation error (± , see *Error bars* below; none shown: no "
-        "estimate).\n\n"
-        "| quantity | unit | paper | reduced | FE | reduced vs paper | FE vs reduced | verdict | note |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto &row : r["comparison"])
-  {
-    std::string v;
-    if (row["verdict_fem_vs_reduced"].is_string())
-      v = "FE/reduced " + row["verdict_fem_vs_reduced"].get<std::string>();
-    else if (row["verdict_reduced_vs_paper"].is_string())
-      v = "reduced/paper " + row["verdict_reduced_vs_paper"].get<std::string>();
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", row["quantity"].get<std::string>(), row["unit"].get<std::string>(),
-                      cell(row["paper"]), with_error(row["reduced"], row.value("reduced_error_estimate", json(nullptr))),
-                      with_error(row["fem"], row.value("fem_error_estimate", json(nullptr))), pct(row["reduced_vs_paper"]),
-                      pct(row["fem_vs_reduced"]), v, row["note"].get<std::string>());
-  }
-  md += "\nVerdicts: a FE-reduced difference within the sum of the two error bars \"agrees within discretisation "
-        "error\"; otherwise agrees < 2 %, close < 10 %, differs, marked \"beyond the error bars\" (or \"no error bar\" "
-        "where neither value has one). Paper values are Table 1, Sec. 4 and App. B.\n\n";
-  md += error_bars_section(r);
-  if (r.contains("models") && r["models"].contains("fem") && r["models"]["fem"].contains("modal"))
-    md += dispersion_markdown(r["models"]["fem"]["modal"]);
-  md += not_computed(r);
+  std::string md;
   const std::string red = name + "/reduced/";
   md += image(top, name + "/normal_force_overlay.png", "F_N overlay");
   md += image(top, name + "/speed_force_overlay.png", "speed-force overlay (reduced vs FE)");
@@ -155,7 +130,13 @@ std::string scene_section(const json &r, const std::string &top)
          {"speed_force_layer_height.png", "Fig. 14"}, {"speed_force_rotor_height.png", "Fig. 15"},
          {"frequency_vs_alpha.png", "f(alpha)"}})
     md += image(top, red + f, c);
+  return md;
+}
 
+/// The assumption audit's table (formulation §7).
+std::string audit_markdown(const json &r)
+{
+  std::string md;
   if (r.contains("assumption_audit"))
   {
     md += "### Assumption audit (formulation §7)\n\nEffect of each assumption, as the relative change of the quantity when the "
@@ -168,22 +149,14 @@ std::string scene_section(const json &r, const std::string &top)
                         a["note"].get<std::string>());
     md += "\n";
   }
-  if (r.contains("decomposition") && r["decomposition"].is_array())
-  {
-    json d    = r.value("decomposition_study", json::object());
-    d["rows"] = r["decomposition"];
-    md += decomposition_markdown(d);
-  }
-  if (r.contains("models") && r["models"].contains("fem") && r["models"]["fem"].contains("annular"))
-  {
-    md += "#" + annular_markdown(r["models"]["fem"]["annular"]);
-    for (const auto &[f, c] : std::vector<std::pair<std::string, std::string>>{
-           {"annular_torque_speed.png", "annular model: torque-speed"}, {"annular_normal_force_map.png", "annular model: F_N over (r, r theta~)"},
-           {"annular_half_no_load_slip_map.png", "annular model: stick/slip at half the no-load speed"}})
-      md += image(top, name + "/fem_annular/" + f, c);
-  }
-  if (r.contains("radial_variation"))
-    md += "#" + radial_variation_markdown(r["radial_variation"]);
+  return md;
+}
+
+/// Convergence and cost: the reduced model in N, the FE model refined in every direction, the
+/// annular study's families, the FE penalty study.
+std::string convergence_markdown(const json &r, const std::string &top, const std::string &name)
+{
+  std::string md;
   if (r.contains("convergence_and_cost"))
   {
     const json &c = r["convergence_and_cost"];
@@ -267,6 +240,13 @@ std::string scene_section(const json &r, const std::string &top)
       md += "\n";
     }
   }
+  return md;
+}
+
+/// The stability suite (stiff and extreme cases of the reduced model).
+std::string stability_markdown(const json &r)
+{
+  std::string md;
   if (r.contains("stability"))
   {
     md += "### Stiff and extreme cases (reduced model)\n\n| parameter | value | converged | Newton its | condition | alpha | stall [N] | no-load [m/s] |\n|---|---|---|---|---|---|---|---|\n";
@@ -287,6 +267,67 @@ std::string scene_section(const json &r, const std::string &top)
                           cell(s["motor_force_n"], "{:.3f}"), s["subzones"].get<int>());
     md += "\n";
   }
+  return md;
+}
+
+/// The summary table: paper, reduced and FE values with their bars and the verdicts.
+std::string summary_table(const json &r)
+{
+  std::string md;
+  md += "### Summary: paper, reduced model, FE model\n\n"
+        "Each model value with its estimated discretisation error (± , see *Error bars* below; none shown: no "
+        "estimate).\n\n"
+        "| quantity | unit | paper | reduced | FE | reduced vs paper | FE vs reduced | verdict | note |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto &row : r["comparison"])
+  {
+    std::string v;
+    if (row["verdict_fem_vs_reduced"].is_string())
+      v = "FE/reduced " + row["verdict_fem_vs_reduced"].get<std::string>();
+    else if (row["verdict_reduced_vs_paper"].is_string())
+      v = "reduced/paper " + row["verdict_reduced_vs_paper"].get<std::string>();
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", row["quantity"].get<std::string>(), row["unit"].get<std::string>(),
+                      cell(row["paper"]), with_error(row["reduced"], row.value("reduced_error_estimate", json(nullptr))),
+                      with_error(row["fem"], row.value("fem_error_estimate", json(nullptr))), pct(row["reduced_vs_paper"]),
+                      pct(row["fem_vs_reduced"]), v, row["note"].get<std::string>());
+  }
+  md += "\nVerdicts: a FE-reduced difference within the sum of the two error bars \"agrees within discretisation "
+        "error\"; otherwise agrees < 2 %, close < 10 %, differs, marked \"beyond the error bars\" (or \"no error bar\" "
+        "where neither value has one). Paper values are Table 1, Sec. 4 and App. B.\n\n";
+  return md;
+}
+
+std::string scene_section(const json &r, const std::string &top)
+{
+  const std::string name = r["scene"];
+  std::string md = fmt::format("## Scene `{}`\n\nSource: `{}`. Wall time {:.1f} s. All model runs converged: **{}**.\n\n", name,
+                               r.value("source", std::string()), r.value("wall_time_s", 0.0), r.value("converged", false) ? "yes" : "no");
+  md += summary_table(r);
+  md += error_bars_section(r);
+  if (r.contains("models") && r["models"].contains("fem") && r["models"]["fem"].contains("modal"))
+    md += dispersion_markdown(r["models"]["fem"]["modal"]);
+  md += not_computed(r);
+  md += figures(top, name);
+
+  md += audit_markdown(r);
+  if (r.contains("decomposition") && r["decomposition"].is_array())
+  {
+    json d    = r.value("decomposition_study", json::object());
+    d["rows"] = r["decomposition"];
+    md += decomposition_markdown(d);
+  }
+  if (r.contains("models") && r["models"].contains("fem") && r["models"]["fem"].contains("annular"))
+  {
+    md += "#" + annular_markdown(r["models"]["fem"]["annular"]);
+    for (const auto &[f, c] : std::vector<std::pair<std::string, std::string>>{
+           {"annular_torque_speed.png", "annular model: torque-speed"}, {"annular_normal_force_map.png", "annular model: F_N over (r, r theta~)"},
+           {"annular_half_no_load_slip_map.png", "annular model: stick/slip at half the no-load speed"}})
+      md += image(top, name + "/fem_annular/" + f, c);
+  }
+  if (r.contains("radial_variation"))
+    md += "#" + radial_variation_markdown(r["radial_variation"]);
+  md += convergence_markdown(r, top, name);
+  md += stability_markdown(r);
   md += "### Inputs of this run\n\n```json\n" + r["inputs"].dump(2) + "\n```\n\n";
   return md;
 }

@@ -307,3 +307,29 @@ BOOST_AUTO_TEST_CASE(compression_cut_opens_the_zone_where_the_layer_is_compresse
     BOOST_TEST(plain.segments[j][0][1] > b);
   }
 }
+
+BOOST_AUTO_TEST_CASE(scene_foundation_is_optional_and_per_unit_area)
+{
+  // models.fem.annular.stator_foundation: "none" (default, the clamp alone) or "scene" (also k_s of
+  // the planar models, per unit length of a stator of width b_s, as k_s / b_s per unit area on
+  // the annulus's bottom). A Winkler foundation only stiffens: the lowest free frequency of order
+  // n_w rises, by little (k_s / b_s = 8.9e9 N/m^3 against the plate's D k^4 ~ 7e13 N/m^3).
+  const usm::Scene plain = coarse_scene();
+  BOOST_TEST(usm::fem::annular_problem(plain).stator.foundation_n_m3 == 0.0);
+  const usm::Scene with = usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json",
+                                          {{"models.fem.cells_per_wavelength", "16"},
+                                           {"models.fem.stator_cells_through_height", "4"},
+                                           {"models.fem.annular.stator_foundation", "scene"}});
+  usm::fem::AnnularProblem q = usm::fem::annular_problem(with);
+  BOOST_TEST(q.stator.foundation_n_m3 == with.motor.stator.foundation_n_m2 / with.motor.stator.width_m);
+  BOOST_TEST(q.stator.clamp_inner);
+  q.harmonics = 4;
+  const usm::fem::AnnularModel supported(q);
+  const double f0 = model().harmonics()[1].lowest_free_hz, f1 = supported.harmonics()[1].lowest_free_hz;
+  BOOST_TEST_MESSAGE("lowest free frequency of order n_w: " << f0 << " Hz clamped, " << f1 << " Hz with the foundation");
+  BOOST_TEST(f1 > f0);
+  BOOST_TEST(f1 / f0 - 1 < 1e-3);
+  BOOST_CHECK_THROW(usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json",
+                                    {{"models.fem.annular.stator_foundation", "both"}}),
+                    usm::SceneError);
+}

@@ -103,6 +103,10 @@ struct FemAnnularSettings
   int    harmonics        = 8;   ///< M: harmonics 0..M of the contact force in the wave frame
   int    mesh_refinements = 0;   ///< global refinements of the modal model's (r, z) annulus mesh
   double tooth_height_m   = 0.0; ///< slotted tooth ring over the strip (0: solid section)
+  /// "none": the clamp at r_i alone supports the annulus (as the modal model); "scene": also the
+  /// scene's stator foundation k_s, as a Winkler foundation k_s / b_s per unit area on the bottom
+  /// (the planar models' k_s per unit length of a stator of width b_s)
+  std::string stator_foundation = "none";
 };
 
 struct FemModelSettings

@@ -30,6 +30,9 @@ AnnularProblem annular_problem(const usm::Scene &scene)
   p.stator = axisymmetric_problem(scene);
   p.stator.refinements    = a.mesh_refinements;
   p.stator.tooth_height_m = a.tooth_height_m;
+  // the planar models' k_s is per unit length of a stator of width b_s: per unit area k_s / b_s
+  if (a.stator_foundation == "scene")
+    p.stator.foundation_n_m3 = m.stator.foundation_n_m2 / m.stator.width_m;
   if (a.tooth_height_m >= m.stator.height_m)
     throw key("models.fem.annular.tooth_height_m", "must be below the stator height");
   p.n_waves   = m.n_waves;

@@ -383,8 +383,12 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     {"mesh_family", mf.description},
     {"timings_s", {{"compliance_setup", setup_s}, {"operating_point", op_s}, {"torque_speed_curve", curve_s},
                    {"total", seconds_since(t0)}}},
-    {"left_out", {"F_T fed back to the stator", "stator loss (eta_s) and the scene's foundation k_s (the clamp at r_i "
-                  "supports the annulus, as in the modal model)", "normal layer rate at the rotor's speed (the slope "
+    {"left_out", {"F_T fed back to the stator",
+                  p.stator.foundation_n_m3 > 0
+                    ? "stator loss (eta_s)"
+                    : "stator loss (eta_s) and the scene's foundation k_s (the clamp at r_i supports the annulus, as in "
+                      "the modal model; models.fem.annular.stator_foundation = scene adds it)",
+                  "normal layer rate at the rotor's speed (the slope "
                   "work F_N omega_r du_z/dtheta~)", "flexible rotor", "layer relaxation outside the zone"}}};
   // headline contact values with their bars (harmonics' + mesh's), as computed
   summary.update(radial_variation["as_computed"]);

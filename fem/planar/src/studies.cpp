@@ -216,6 +216,85 @@ std::vector<std::string> studies_run()
   return {"normal_contact", "reference_state", "speed_force", "resonance", "modal"};
 }
 
+namespace
+{
+/// The speed-force study's summary section, its CSV tables and its plot.
+nlohmann::json speed_force_outputs(const Scene &scene, const SpeedForceResult &sf, const std::string &out_dir)
+{
+  using nlohmann::json;
+  json pts = json::array();
+  Table t({"rotor_speed_m_s", "motor_force_n", "subzones", "alpha", "b_m", "c_m", "friction_power_w"});
+  for (const auto &p : sf.points)
+  {
+    pts.push_back({{"rotor_speed_m_s", p.tangential.rotor_speed_m_s}, {"motor_force_n", p.tangential.motor_force_n},
+                   {"subzones", p.tangential.subzones.size()}});
+    t.add({p.tangential.rotor_speed_m_s, p.tangential.motor_force_n, double(p.tangential.subzones.size()), p.alpha,
+           p.b_m, p.c_m, p.tangential.friction_power_w});
+  }
+  write_csv(out_dir + "/speed_force.csv", t);
+  json s;
+  s["stall_force_n"]     = sf.stall_force_n;
+  s["no_load_speed_m_s"] = sf.drives_at_stall ? json(sf.no_load_speed_m_s) : json(nullptr);
+  s["drives_at_stall"]   = sf.drives_at_stall;
+  s["stall_over_mu_f_axial"] = sf.stall_force_n / (scene.motor.friction_coefficient * scene.motor.axial_force_n);
+  s["points"]            = pts;
+  s["solves"]            = sf.solves;
+  s["wall_time_s"]       = sf.wall_time_s;
+  s["tangential_coupling"] = scene.fem->tangential_coupling;
+  if (sf.drives_at_stall)
+  {
+    s["no_load_state"] = tangential_contact_json(sf.no_load);
+    write_csv(out_dir + "/tangential_no_load.csv", tangential_table(sf.no_load));
+  }
+  write_plot(out_dir + "/speed_force.png",
+             {"FE speed-force curve", "rotor speed v_r [m/s]", "motor force [N]",
+              {{&t, "rotor_speed_m_s", "motor_force_n", "FE (planar, stick/slip)", 1.0, 1.0, "linespoints"}}, ""});
+  return s;
+}
+
+/// The resonance study's summary section, its CSV tables and its plot.
+nlohmann::json resonance_outputs(const ResonanceResult &rr, const std::string &out_dir)
+{
+  using nlohmann::json;
+  Table t({"frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});
+  json  pts = json::array();
+  for (const auto &p : rr.points)
+  {
+    t.add({p[0], p[1], p[2], p[3]});
+    pts.push_back({{"frequency_hz", p[0]}, {"stator_amplitude_m", p[1]}, {"alpha", p[2]}});
+  }
+  write_csv(out_dir + "/resonance.csv", t);
+  json  traces = json::array();
+  Table sweeps({"trace", "frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});
+  for (std::size_t i = 0; i < rr.traces.size(); ++i)
+  {
+    traces.push_back({{"name", rr.traces[i].name}, {"ended", rr.traces[i].end}, {"points", rr.traces[i].points.size()}});
+    for (const auto &p : rr.traces[i].points)
+      sweeps.add({double(i), p[0], p[1], p[2], p[3]});
+  }
+  write_csv(out_dir + "/resonance_traces.csv", sweeps);
+  json folds = json::array();
+  for (const auto &f : rr.folds)
+    folds.push_back({{"frequency_hz", f[0]}, {"stator_amplitude_m", f[1]}});
+  auto num = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
+  const json r = {{"sweep_down_jump_hz", num(rr.sweep_down_jump_hz)},
+                  {"sweep_up_jump_hz", num(rr.sweep_up_jump_hz)},
+                  {"moment_amplitude_n", rr.moment_amplitude_n},
+                  {"folds", folds},
+                  {"low_end", rr.low_end},
+                  {"high_end", rr.high_end},
+                  {"steps", rr.steps},
+                  {"cells_per_wavelength", rr.cells_per_wavelength},
+                  {"traces", traces},
+                  {"wall_time_s", rr.wall_time_s},
+                  {"points", pts}};
+  write_plot(out_dir + "/resonance.png",
+             {"FE resonance curve at fixed M^ (pseudo-arclength)", "f [kHz]", "first-harmonic amplitude [um]",
+              {{&t, "frequency_hz", "stator_amplitude_m", "FE (planar)", 1e-3, 1e6}}, ""});
+  return r;
+}
+} // namespace
+
 nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir, const SolveOptions &options)
 {
   const bool verbose = options.verbose;
@@ -279,34 +358,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     const SpeedForceResult sf = speed_force_study(scene, quiet_or_not);
     if (!sf.converged)
       fail_and_throw(out_dir, scene, "speed-force", sf.failure, 0, {}, t0, mark);
-    json pts = json::array();
-    Table t({"rotor_speed_m_s", "motor_force_n", "subzones", "alpha", "b_m", "c_m", "friction_power_w"});
-    for (const auto &p : sf.points)
-    {
-      pts.push_back({{"rotor_speed_m_s", p.tangential.rotor_speed_m_s}, {"motor_force_n", p.tangential.motor_force_n},
-                     {"subzones", p.tangential.subzones.size()}});
-      t.add({p.tangential.rotor_speed_m_s, p.tangential.motor_force_n, double(p.tangential.subzones.size()), p.alpha,
-             p.b_m, p.c_m, p.tangential.friction_power_w});
-    }
-    write_csv(out_dir + "/speed_force.csv", t);
-    json s;
-    s["stall_force_n"]     = sf.stall_force_n;
-    s["no_load_speed_m_s"] = sf.drives_at_stall ? json(sf.no_load_speed_m_s) : json(nullptr);
-    s["drives_at_stall"]   = sf.drives_at_stall;
-    s["stall_over_mu_f_axial"] = sf.stall_force_n / (scene.motor.friction_coefficient * scene.motor.axial_force_n);
-    s["points"]            = pts;
-    s["solves"]            = sf.solves;
-    s["wall_time_s"]       = sf.wall_time_s;
-    s["tangential_coupling"] = scene.fem->tangential_coupling;
-    if (sf.drives_at_stall)
-    {
-      s["no_load_state"] = tangential_contact_json(sf.no_load);
-      write_csv(out_dir + "/tangential_no_load.csv", tangential_table(sf.no_load));
-    }
-    summary["speed_force"] = s;
-    write_plot(out_dir + "/speed_force.png",
-               {"FE speed-force curve", "rotor speed v_r [m/s]", "motor force [N]",
-                {{&t, "rotor_speed_m_s", "motor_force_n", "FE (planar, stick/slip)", 1.0, 1.0, "linespoints"}}, ""});
+    summary["speed_force"] = speed_force_outputs(scene, sf, out_dir);
   }
   if (scene.studies.resonance)
   {
@@ -314,41 +366,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     const ResonanceResult rr = resonance_study(scene, quiet_or_not);
     if (!rr.converged)
       fail_and_throw(out_dir, scene, "resonance", rr.failure, 0, {}, t0, mark);
-    Table t({"frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});
-    json  pts = json::array();
-    for (const auto &p : rr.points)
-    {
-      t.add({p[0], p[1], p[2], p[3]});
-      pts.push_back({{"frequency_hz", p[0]}, {"stator_amplitude_m", p[1]}, {"alpha", p[2]}});
-    }
-    write_csv(out_dir + "/resonance.csv", t);
-    json  traces = json::array();
-    Table sweeps({"trace", "frequency_hz", "stator_amplitude_m", "alpha", "stator_peak_m"});
-    for (std::size_t i = 0; i < rr.traces.size(); ++i)
-    {
-      traces.push_back({{"name", rr.traces[i].name}, {"ended", rr.traces[i].end}, {"points", rr.traces[i].points.size()}});
-      for (const auto &p : rr.traces[i].points)
-        sweeps.add({double(i), p[0], p[1], p[2], p[3]});
-    }
-    write_csv(out_dir + "/resonance_traces.csv", sweeps);
-    json folds = json::array();
-    for (const auto &f : rr.folds)
-      folds.push_back({{"frequency_hz", f[0]}, {"stator_amplitude_m", f[1]}});
-    auto num = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
-    summary["resonance"] = {{"sweep_down_jump_hz", num(rr.sweep_down_jump_hz)},
-                            {"sweep_up_jump_hz", num(rr.sweep_up_jump_hz)},
-                            {"moment_amplitude_n", rr.moment_amplitude_n},
-                            {"folds", folds},
-                            {"low_end", rr.low_end},
-                            {"high_end", rr.high_end},
-                            {"steps", rr.steps},
-                            {"cells_per_wavelength", rr.cells_per_wavelength},
-                            {"traces", traces},
-                            {"wall_time_s", rr.wall_time_s},
-                            {"points", pts}};
-    write_plot(out_dir + "/resonance.png",
-               {"FE resonance curve at fixed M^ (pseudo-arclength)", "f [kHz]", "first-harmonic amplitude [um]",
-                {{&t, "frequency_hz", "stator_amplitude_m", "FE (planar)", 1e-3, 1e6}}, ""});
+    summary["resonance"] = resonance_outputs(rr, out_dir);
   }
   if (!not_run.empty())
     summary["not_run"] = not_run;
