@@ -180,6 +180,113 @@ usm::Scene with_calibrated_modulus(const usm::Scene &scene, const double target_
   return calibrated;
 }
 
+namespace
+{
+/// Convergence in h and p of the free stator and the axisymmetric stator: uniform refinements of
+/// coarse meshes (whatever the scene's resolution, so that the cost stays bounded) for degrees
+/// 1..3, errors against the finest degree-3 solution. One table per model into `tables`.
+nlohmann::json convergence_in_h_and_p(const usm::Scene &scene, const AxisymmetricProblem &axi_problem,
+                                      std::vector<usm::Table> &tables)
+{
+  using Partner = PeriodicCellProblem::Partner;
+  using nlohmann::json;
+  json convergence = json::array();
+  for (const int model : {0, 1})
+  {
+    usm::Table conv({"degree", "refinements", "dofs", "frequency_hz", "relative_error", "wall_time_s"});
+    std::vector<std::array<double, 4>> rows; // degree, refinements, dofs, frequency
+    std::vector<double> times;
+    for (unsigned int degree = 1; degree <= 3; ++degree)
+      for (unsigned int ref = 0; ref <= 3; ++ref)
+      {
+        if (model == 0)
+        {
+          PeriodicCellProblem q = periodic_cell_problem(scene, Partner::none);
+          q.cells_per_wavelength = 8;
+          q.stator_cells = 2;
+          q.stator_cell_ratio = 1;
+          q.degree = degree;
+          q.refinements = ref;
+          const PeriodicCellResult r = solve_periodic_cell(q);
+          rows.push_back({{double(degree), double(ref), double(r.n_dofs), r.frequency_symmetric_hz()}});
+          times.push_back(r.wall_time_s);
+        }
+        else
+        {
+          AxisymmetricProblem q = axi_problem;
+          q.radial_cells = 6;
+          q.strip_cells = 2;
+          q.height_cells = 2;
+          q.radial_cell_ratio = 1;
+          q.degree = degree;
+          q.refinements = ref;
+          const AxisymmetricResult r = solve_axisymmetric(q);
+          rows.push_back({{double(degree), double(ref), double(r.n_dofs), r.frequency_hz()}});
+          times.push_back(r.wall_time_s);
+        }
+      }
+    const double reference = rows.back()[3];
+    json entries = json::array();
+    for (std::size_t i = 0; i < rows.size(); ++i)
+    {
+      const double error = std::abs(rows[i][3] / reference - 1);
+      conv.add({rows[i][0], rows[i][1], rows[i][2], rows[i][3], error, times[i]});
+      json e = {{"degree", int(rows[i][0])}, {"refinements", int(rows[i][1])}, {"dofs", int(rows[i][2])},
+                {"frequency_hz", rows[i][3]}, {"wall_time_s", times[i]}};
+      if (i + 1 < rows.size())
+        e["relative_error"] = error;
+      // observed order in h of the frequency error (degree 3, refinement 1: against its own
+      // refinement, an estimate only)
+      if (rows[i][1] >= 1 && i + 1 < rows.size())
+        e["observed_rate"] = std::log2(std::abs(rows[i - 1][3] / reference - 1) / error);
+      entries.push_back(e);
+    }
+    convergence.push_back({{"model", model == 0 ? "free_stator" : "axisymmetric"}, {"resolutions", entries}});
+    tables.push_back(conv);
+  }
+  return convergence;
+}
+
+/// Tooth ring (Table 1 gives no tooth geometry): teeth over the contact strip, slotted, without
+/// hoop stiffness, full volume fraction; frequency versus tooth height at the same total height,
+/// and the tooth height that brings the operational frequency to the reference frequency f_target
+/// (f_solid: the solid section's).
+nlohmann::json tooth_ring_study(const AxisymmetricProblem &axi_problem, const double f_solid, const double f_target)
+{
+  using nlohmann::json;
+  auto with_teeth = [&](const double tooth_height) {
+    AxisymmetricProblem q = axi_problem;
+    q.tooth_height_m = tooth_height;
+    return solve_axisymmetric(q);
+  };
+  json teeth = json::array();
+  for (const double fraction : {0.25, 0.5, 0.75})
+  {
+    const AxisymmetricResult r = with_teeth(fraction * axi_problem.height_m);
+    teeth.push_back({{"tooth_height_m", fraction * axi_problem.height_m}, {"frequency_hz", r.frequency_hz()},
+                     {"radial_profile_ratio", r.radial_profile_ratio}});
+  }
+  json tooth_height_for_reference = nullptr;
+  {
+    double lo = 0, hi = 0.9 * axi_problem.height_m;
+    if (f_solid > f_target && with_teeth(hi).frequency_hz() < f_target)
+    {
+      while (hi - lo > 1e-4 * axi_problem.height_m)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (with_teeth(mid).frequency_hz() > f_target ? lo : hi) = mid;
+      }
+      tooth_height_for_reference = 0.5 * (lo + hi);
+    }
+  }
+  return {{"model", "teeth over [r_a - s, r_a], slotted (sigma_theta = 0), fill 1"},
+          {"samples", teeth},
+          {"reference_frequency_hz", f_target},
+          {"tooth_height_for_reference_frequency_m", tooth_height_for_reference}};
+}
+
+} // namespace
+
 nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string &out_dir, const bool verbose,
                                const MPI_Comm communicator)
 {
@@ -268,36 +375,8 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
   const AxisymmetricResult  axi = solve_axisymmetric(axi_problem, file("mode_axisymmetric.vtu"));
   const double omega_axi = 2 * M_PI * axi.frequency_hz();
 
-  // Tooth ring (Table 1 gives no tooth geometry): teeth over the contact strip, slotted, without
-  // hoop stiffness, full volume fraction; frequency versus tooth height at the same total height,
-  // and the tooth height that brings the operational frequency to the reference frequency.
   say("modal: tooth ring");
-  auto with_teeth = [&](const double tooth_height) {
-    AxisymmetricProblem q = axi_problem;
-    q.tooth_height_m = tooth_height;
-    return solve_axisymmetric(q);
-  };
-  json teeth = json::array();
-  for (const double fraction : {0.25, 0.5, 0.75})
-  {
-    const AxisymmetricResult r = with_teeth(fraction * axi_problem.height_m);
-    teeth.push_back({{"tooth_height_m", fraction * axi_problem.height_m}, {"frequency_hz", r.frequency_hz()},
-                     {"radial_profile_ratio", r.radial_profile_ratio}});
-  }
-  const double f_target = scene.motor.reference_frequency_hz;
-  json tooth_height_for_reference = nullptr;
-  {
-    double lo = 0, hi = 0.9 * axi_problem.height_m;
-    if (axi.frequency_hz() > f_target && with_teeth(hi).frequency_hz() < f_target)
-    {
-      while (hi - lo > 1e-4 * axi_problem.height_m)
-      {
-        const double mid = 0.5 * (lo + hi);
-        (with_teeth(mid).frequency_hz() > f_target ? lo : hi) = mid;
-      }
-      tooth_height_for_reference = 0.5 * (lo + hi);
-    }
-  }
+  const json tooth_ring = tooth_ring_study(axi_problem, axi.frequency_hz(), scene.motor.reference_frequency_hz);
 
   // The modulus factor that makes the 2D continuum cell (not the beam) match: omega^2 scales with
   // E up to the foundation, so two fixed-point steps suffice.
@@ -310,65 +389,9 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
     f_calibrated = solve_periodic_cell(calibrated).frequency_symmetric_hz();
   }
 
-  // Convergence in h and p of the free stator and the axisymmetric stator: uniform refinements of
-  // coarse meshes (whatever the scene's resolution, so that the cost stays bounded) for degrees
-  // 1..3, errors against the finest degree-3 solution.
   say("modal: convergence in h and p");
-  json convergence = json::array();
   std::vector<usm::Table> conv_tables;
-  for (const int model : {0, 1})
-  {
-    usm::Table conv({"degree", "refinements", "dofs", "frequency_hz", "relative_error", "wall_time_s"});
-    std::vector<std::array<double, 4>> rows; // degree, refinements, dofs, frequency
-    std::vector<double> times;
-    for (unsigned int degree = 1; degree <= 3; ++degree)
-      for (unsigned int ref = 0; ref <= 3; ++ref)
-      {
-        if (model == 0)
-        {
-          PeriodicCellProblem q = periodic_cell_problem(scene, Partner::none);
-          q.cells_per_wavelength = 8;
-          q.stator_cells = 2;
-          q.stator_cell_ratio = 1;
-          q.degree = degree;
-          q.refinements = ref;
-          const PeriodicCellResult r = solve_periodic_cell(q);
-          rows.push_back({{double(degree), double(ref), double(r.n_dofs), r.frequency_symmetric_hz()}});
-          times.push_back(r.wall_time_s);
-        }
-        else
-        {
-          AxisymmetricProblem q = axi_problem;
-          q.radial_cells = 6;
-          q.strip_cells = 2;
-          q.height_cells = 2;
-          q.radial_cell_ratio = 1;
-          q.degree = degree;
-          q.refinements = ref;
-          const AxisymmetricResult r = solve_axisymmetric(q);
-          rows.push_back({{double(degree), double(ref), double(r.n_dofs), r.frequency_hz()}});
-          times.push_back(r.wall_time_s);
-        }
-      }
-    const double reference = rows.back()[3];
-    json entries = json::array();
-    for (std::size_t i = 0; i < rows.size(); ++i)
-    {
-      const double error = std::abs(rows[i][3] / reference - 1);
-      conv.add({rows[i][0], rows[i][1], rows[i][2], rows[i][3], error, times[i]});
-      json e = {{"degree", int(rows[i][0])}, {"refinements", int(rows[i][1])}, {"dofs", int(rows[i][2])},
-                {"frequency_hz", rows[i][3]}, {"wall_time_s", times[i]}};
-      if (i + 1 < rows.size())
-        e["relative_error"] = error;
-      // observed order in h of the frequency error (degree 3, refinement 1: against its own
-      // refinement, an estimate only)
-      if (rows[i][1] >= 1 && i + 1 < rows.size())
-        e["observed_rate"] = std::log2(std::abs(rows[i - 1][3] / reference - 1) / error);
-      entries.push_back(e);
-    }
-    convergence.push_back({{"model", model == 0 ? "free_stator" : "axisymmetric"}, {"resolutions", entries}});
-    conv_tables.push_back(conv);
-  }
+  const json convergence = convergence_in_h_and_p(scene, axi_problem, conv_tables);
 
   if (writer)
   {
@@ -400,10 +423,7 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
   modal["modulus_factor_equivalent_outer_wavelength"] = beam_modulus_factor(at_outer_radius, omega_axi);
   modal["continuum_modulus_factor_equivalent"] = factor;
   modal["radial_profile_ratio"]        = axi.radial_profile_ratio;
-  modal["tooth_ring"] = {{"model", "teeth over [r_a - s, r_a], slotted (sigma_theta = 0), fill 1"},
-                         {"samples", teeth},
-                         {"reference_frequency_hz", f_target},
-                         {"tooth_height_for_reference_frequency_m", tooth_height_for_reference}};
+  modal["tooth_ring"] = tooth_ring;
   modal["pair_m_orthogonality"]        = free.m_orthogonality;
   modal["pair_splitting_free_hz"]      = std::abs(free.frequency_symmetric_hz() - free.frequency_antisymmetric_hz());
   modal["dofs"] = {{"free", free.n_dofs}, {"full_contact_rigid", rigid.n_dofs},
