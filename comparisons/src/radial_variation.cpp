@@ -239,8 +239,9 @@ std::string annular_convergence_markdown(const json &a)
     std::vector<std::string> members;
     for (const auto &v : f["family"])
       members.push_back(v.is_number() ? fmt::format("{:.7g}", scale * v.get<double>()) : std::string("—"));
-    const double value = f.value("value", json(NAN)).is_number() ? f["value"].get<double>() : NAN;
-    const double bar   = f.value("error", json(nullptr)).is_number() ? f["error"].get<double>() : NAN;
+    // a missing or null entry reads as NaN (operator[] on a const json would not be defined there)
+    const auto   number_or_nan = [&](const char *k) { return f.value(k, json()).is_number() ? f[k].get<double>() : NAN; };
+    const double value = number_or_nan("value"), bar = number_or_nan("error");
     md += fmt::format("| {} | {} | {} | {} | {} | {:.1e} |\n", label, family, fmt::join(members, ", "),
                       f.value("behaviour", std::string("—")),
                       f.value("observed_order", json(nullptr)).is_number() ? fmt::format("{:.2f}", f["observed_order"].get<double>())

@@ -199,31 +199,26 @@ nlohmann::json convergence_in_h_and_p(const usm::Scene &scene, const Axisymmetri
     for (unsigned int degree = 1; degree <= 3; ++degree)
       for (unsigned int ref = 0; ref <= 3; ++ref)
       {
+        // the frequency, unknowns and wall time of one member: the free periodic cell or the annulus
+        double frequency = 0, dofs = 0, seconds = 0;
         if (model == 0)
         {
           PeriodicCellProblem q = periodic_cell_problem(scene, Partner::none);
-          q.cells_per_wavelength = 8;
-          q.stator_cells = 2;
-          q.stator_cell_ratio = 1;
-          q.degree = degree;
-          q.refinements = ref;
+          q.cells_per_wavelength = 8, q.stator_cells = 2, q.stator_cell_ratio = 1;
+          q.degree = degree, q.refinements = ref;
           const PeriodicCellResult r = solve_periodic_cell(q);
-          rows.push_back({{double(degree), double(ref), double(r.n_dofs), r.frequency_symmetric_hz()}});
-          times.push_back(r.wall_time_s);
+          frequency = r.frequency_symmetric_hz(), dofs = r.n_dofs, seconds = r.wall_time_s;
         }
         else
         {
           AxisymmetricProblem q = axi_problem;
-          q.radial_cells = 6;
-          q.strip_cells = 2;
-          q.height_cells = 2;
-          q.radial_cell_ratio = 1;
-          q.degree = degree;
-          q.refinements = ref;
+          q.radial_cells = 6, q.strip_cells = 2, q.height_cells = 2, q.radial_cell_ratio = 1;
+          q.degree = degree, q.refinements = ref;
           const AxisymmetricResult r = solve_axisymmetric(q);
-          rows.push_back({{double(degree), double(ref), double(r.n_dofs), r.frequency_hz()}});
-          times.push_back(r.wall_time_s);
+          frequency = r.frequency_hz(), dofs = r.n_dofs, seconds = r.wall_time_s;
         }
+        rows.push_back({{double(degree), double(ref), dofs, frequency}});
+        times.push_back(seconds);
       }
     const double reference = rows.back()[3];
     json entries = json::array();
