@@ -516,6 +516,7 @@ Scene build(Reader &r, const std::string &file)
       a.mesh_refinements = r.integer(p + "annular.mesh_refinements", 0, 4, a.mesh_refinements);
       a.tooth_height_m   = r.number(p + "annular.tooth_height_m", 0, 1, a.tooth_height_m);
       a.stator_foundation = r.choice(p + "annular.stator_foundation", {"none", "scene"}, "none");
+      a.tangential_feedback = r.boolean(p + "annular.tangential_feedback", false);
       q.annular = a;
     }
     sc.fem = q;

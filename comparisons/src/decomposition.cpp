@@ -304,50 +304,74 @@ void add_error_bars(json &row, const DecompositionStep &st, const std::string &k
 }
 } // namespace
 
-std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const ModulusCalibrator &calibrate)
+namespace
 {
-  std::vector<DecompositionStep> chain;
-  // a "no change" row repeats the last row that was solved
-  auto last_solved = [&] { return chain.back().recomputed ? chain.back().step : chain.back().same_as; };
+/// The label of the last row that was solved ("no change" rows repeat it).
+std::string last_solved(const std::vector<DecompositionStep> &chain)
+{
+  return chain.back().recomputed ? chain.back().step : chain.back().same_as;
+}
 
-  // 0, 0b: the reduced model's own sensitivity to the excitation shape
+/// Rows 0, 0b: the reduced model as given and its own sensitivity to the excitation shape.
+void add_reduced_rows(const Scene &scene, std::vector<DecompositionStep> &chain)
+{
+  DecompositionStep s;
+  s.step   = "0";
+  s.model  = "reduced";
+  s.scene  = scene;
+  s.change = fmt::format("reduced (beam) model, the scene as given ({} excitation)", excitation_name(scene.operating_point.excitation));
+  if (!scene.reduced)
+    s.unavailable = "the scene names no reduced model (models.reduced)";
+  chain.push_back(s);
+  s.step    = "0b";
+  s.setting = DecompositionSetting::excitation;
+  if (scene.operating_point.excitation == Excitation::first_harmonic)
+  {
+    s.recomputed = false;
+    s.same_as    = last_solved(chain);
+    s.change     = "no change (scene has first-harmonic excitation)";
+  }
+  else
+  {
+    s.scene.operating_point.excitation = Excitation::first_harmonic;
+    s.change = "first-harmonic excitation (M^ cos kx) instead of the square wave";
+  }
+  chain.push_back(s);
+}
+
+/// The FE rows' scenes: the scene with one FE configuration, the modulus calibrated where the
+/// configuration asks. The free stator's periodic cell sees the stator, its discretisation and the
+/// plane condition; of the settings the chain moves only the plane condition, so one calibration
+/// per condition (cached).
+class FeRowMaker
+{
+public:
+  FeRowMaker(const Scene &scene, const ModulusCalibrator &calibrate) : scene(scene), calibrate(calibrate) {}
+
+  DecompositionStep step(const std::string &label, const DecompositionSetting setting, const FemConfiguration &c)
   {
     DecompositionStep s;
-    s.step   = "0";
-    s.model  = "reduced";
-    s.scene  = scene;
-    s.change = fmt::format("reduced (beam) model, the scene as given ({} excitation)", excitation_name(scene.operating_point.excitation));
-    if (!scene.reduced)
-      s.unavailable = "the scene names no reduced model (models.reduced)";
-    chain.push_back(s);
-    s.step    = "0b";
-    s.setting = DecompositionSetting::excitation;
-    if (scene.operating_point.excitation == Excitation::first_harmonic)
-    {
-      s.recomputed = false;
-      s.same_as    = last_solved();
-      s.change     = "no change (scene has first-harmonic excitation)";
-    }
-    else
-    {
-      s.scene.operating_point.excitation = Excitation::first_harmonic;
-      s.change = "first-harmonic excitation (M^ cos kx) instead of the square wave";
-    }
-    chain.push_back(s);
+    s.step               = label;
+    s.model              = "fem";
+    s.setting            = setting;
+    s.calibrated_modulus = c.calibrated_modulus;
+    calibration_failure.clear();
+    s.scene = scene_for(c);
+#ifndef USM_HAVE_FEM_PLANAR
+    s.unavailable = "this build has no FE planar model";
+#endif
+    if (!scene.fem)
+      s.unavailable = "the scene names no FE model (models.fem)";
+    else if (c.calibrated_modulus && !calibrate)
+      s.unavailable = "this build cannot calibrate the modulus (no FE modal model)";
+    else if (c.calibrated_modulus && !std::isfinite(s.scene.motor.stator.modulus_factor))
+      s.unavailable = calibration_failure.empty() ? "modulus calibration failed (see the row that calibrated it)" : calibration_failure;
+    return s;
   }
 
-  // 1..7: the FE strip, from the configuration closest to the beam's assumptions to the scene's own
-  const FemConfiguration beam_like{Excitation::first_harmonic, true, "stress", "foundation", true, false};
-  const FemConfiguration own =
-    scene.fem ? FemConfiguration{scene.operating_point.excitation, scene.fem->modulus_calibration == "free_frequency",
-                                 scene.fem->plane_condition,        scene.fem->layer_model,
-                                 scene.motor.rotor.rigid,           scene.fem->tangential_coupling}
-              : beam_like;
-  // The free stator's periodic cell sees the stator, its discretisation and the plane condition;
-  // of the settings the chain moves only the plane condition, so one calibration per condition.
-  std::map<std::string, double> calibrated_factor;
-  std::string                   calibration_failure;
-  auto fem_scene = [&](const FemConfiguration &c) {
+private:
+  Scene scene_for(const FemConfiguration &c)
+  {
     Scene s = scene;
     if (!s.fem)
       return s;
@@ -376,50 +400,30 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
       s.motor.stator.modulus_factor = calibrated_factor[c.plane_condition];
     }
     return s;
-  };
-  auto fem_step = [&](const std::string &step, const DecompositionSetting setting, const FemConfiguration &c) {
-    DecompositionStep s;
-    s.step               = step;
-    s.model              = "fem";
-    s.setting            = setting;
-    s.calibrated_modulus = c.calibrated_modulus;
-    calibration_failure.clear();
-    s.scene = fem_scene(c);
-#ifndef USM_HAVE_FEM_PLANAR
-    s.unavailable = "this build has no FE planar model";
-#endif
-    if (!scene.fem)
-      s.unavailable = "the scene names no FE model (models.fem)";
-    else if (c.calibrated_modulus && !calibrate)
-      s.unavailable = "this build cannot calibrate the modulus (no FE modal model)";
-    else if (c.calibrated_modulus && !std::isfinite(s.scene.motor.stator.modulus_factor))
-      s.unavailable = calibration_failure.empty() ? "modulus calibration failed (see the row that calibrated it)" : calibration_failure;
-    return s;
-  };
-
-  FemConfiguration c = beam_like;
-  {
-    DecompositionStep s = fem_step("1", DecompositionSetting::model, c);
-    s.change = fmt::format("FE strip instead of the beam, in the configuration closest to the beam's assumptions: "
-                           "stator modulus factor {} calibrated so that the strip's free k-mode lies on the beam's "
-                           "free frequency, first-harmonic excitation, plane stress, point (foundation) layer, "
-                           "rigid rotor{}, F_T not fed back",
-                           std::isfinite(s.scene.motor.stator.modulus_factor) && calibrate
-                             ? fmt::format("{:.4f}", s.scene.motor.stator.modulus_factor)
-                             : std::string("(not calibrated)"),
-                           scene.motor.rotor.rigid ? "" : " (the reduced rows: the scene's flexible rotor)");
-    chain.push_back(s);
   }
-  // each move sets one FE setting to the scene's value; where it already is, the row is "no change"
-  struct Move
-  {
-    std::string                                       step;
-    DecompositionSetting                              setting;
-    std::function<bool(const FemConfiguration &)>     differs;
-    std::function<void(FemConfiguration &)>           apply;
-    std::function<std::string(const FemConfiguration &)> change, same; ///< of the configuration before the move
-  };
-  const std::vector<Move> moves{
+
+  const Scene                  &scene;
+  const ModulusCalibrator      &calibrate;
+  std::map<std::string, double> calibrated_factor;
+  std::string                   calibration_failure;
+};
+
+/// One move of the chain: sets one FE setting to the scene's value; where it already is, the row
+/// is "no change".
+struct Move
+{
+  std::string                                          step;
+  DecompositionSetting                                 setting;
+  std::function<bool(const FemConfiguration &)>        differs;
+  std::function<void(FemConfiguration &)>              apply;
+  std::function<std::string(const FemConfiguration &)> change, same; ///< of the configuration before the move
+};
+
+/// Moves 2..7 from the beam-like configuration towards the scene's own (`own`); `chain` is read
+/// when a move describes itself (the calibrated factor of the row before it).
+std::vector<Move> moves_towards(const FemConfiguration &own, const Scene &scene, const std::vector<DecompositionStep> &chain)
+{
+  return {
     {"2", DecompositionSetting::excitation, [&](const FemConfiguration &x) { return x.excitation != own.excitation; },
      [&](FemConfiguration &x) { x.excitation = own.excitation; },
      [&](const FemConfiguration &x) {
@@ -457,11 +461,40 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
      [&](const FemConfiguration &) { return std::string("F_T fed back to the stator"); },
      [&](const FemConfiguration &) { return std::string("no change (scene has F_T not fed back, the paper's decoupling)"); }},
   };
-  for (const auto &m : moves)
+}
+} // namespace
+
+std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const ModulusCalibrator &calibrate)
+{
+  std::vector<DecompositionStep> chain;
+  add_reduced_rows(scene, chain);
+
+  // 1..7: the FE strip, from the configuration closest to the beam's assumptions to the scene's own
+  const FemConfiguration beam_like{Excitation::first_harmonic, true, "stress", "foundation", true, false};
+  const FemConfiguration own =
+    scene.fem ? FemConfiguration{scene.operating_point.excitation, scene.fem->modulus_calibration == "free_frequency",
+                                 scene.fem->plane_condition,        scene.fem->layer_model,
+                                 scene.motor.rotor.rigid,           scene.fem->tangential_coupling}
+              : beam_like;
+  FeRowMaker fe(scene, calibrate);
+  FemConfiguration c = beam_like;
+  {
+    DecompositionStep s = fe.step("1", DecompositionSetting::model, c);
+    s.change = fmt::format("FE strip instead of the beam, in the configuration closest to the beam's assumptions: "
+                           "stator modulus factor {} calibrated so that the strip's free k-mode lies on the beam's "
+                           "free frequency, first-harmonic excitation, plane stress, point (foundation) layer, "
+                           "rigid rotor{}, F_T not fed back",
+                           std::isfinite(s.scene.motor.stator.modulus_factor) && calibrate
+                             ? fmt::format("{:.4f}", s.scene.motor.stator.modulus_factor)
+                             : std::string("(not calibrated)"),
+                           scene.motor.rotor.rigid ? "" : " (the reduced rows: the scene's flexible rotor)");
+    chain.push_back(s);
+  }
+  for (const auto &m : moves_towards(own, scene, chain))
   {
     if (!scene.fem) // nothing to move towards: every FE row says why it is missing
     {
-      DecompositionStep s = fem_step(m.step, m.setting, c);
+      DecompositionStep s = fe.step(m.step, m.setting, c);
       s.change = "FE row (no FE model in the scene)";
       chain.push_back(s);
       continue;
@@ -472,14 +505,14 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
       s.step       = m.step;
       s.setting    = m.setting;
       s.change     = m.same(c);
-      s.same_as    = last_solved();
+      s.same_as    = last_solved(chain);
       s.recomputed = false;
       chain.push_back(s);
       continue;
     }
     const std::string change = m.change(c);
     m.apply(c);
-    DecompositionStep s = fem_step(m.step, m.setting, c);
+    DecompositionStep s = fe.step(m.step, m.setting, c);
     s.change = change;
     chain.push_back(s);
   }

@@ -28,3 +28,5 @@ add_executable(bench_sector_3d sector_benchmark.cpp)
 target_link_libraries(bench_sector_3d usm_common)
 target_compile_definitions(bench_sector_3d PRIVATE USM_SCENE_DIR="${USM_SCENE_DIR}")
 DEAL_II_SETUP_TARGET(bench_sector_3d RELEASE)
+# F_T fed back to the stator (issue 14): tangential compliances, the fixed point, nothing changed without it
+usm_add_test(test_annular_feedback SOURCES test_annular_feedback.cpp LIBS usm_fem_annular LABEL fem TIMEOUT 400)

@@ -107,6 +107,10 @@ struct FemAnnularSettings
   /// scene's stator foundation k_s, as a Winkler foundation k_s / b_s per unit area on the bottom
   /// (the planar models' k_s per unit length of a stator of width b_s)
   std::string stator_foundation = "none";
+  /// true: the tangential contact force F_T acts on the stator as well (the stator's surface
+  /// compliance to circumferential and radial loads, a fixed point between the normal and the
+  /// tangential solve); false (default): the paper's decoupling, F_T on the rotor only
+  bool tangential_feedback = false;
 };
 
 struct FemModelSettings

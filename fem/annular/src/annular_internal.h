@@ -15,6 +15,10 @@ namespace usm::fem
 struct HarmonicCompliance
 {
   Eigen::MatrixXd zz, rz, tz; ///< S x S
+  /// with AnnularProblem::tangential_feedback, the responses to a radial load (pattern cos m phi,
+  /// as u_z) and to a circumferential load (pattern sin m phi, as u_theta; m = 0: constant): the
+  /// same three components; else empty
+  Eigen::MatrixXd zr, rr, tr, zt, rt, tt;
   Eigen::VectorXd ez, er, et; ///< m = 1: response to the unit eigenstrain (base pattern); else empty
 };
 

@@ -184,8 +184,12 @@ void build_compliance(AnnularModel::Impl &impl)
   const unsigned int rank    = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
   impl.info.assign(M + 1, {});
   impl.compliance.assign(M + 1, {});
-  // dense payload per harmonic: zz, rz, tz (S*S each), ez, er, et (S each), info (5 numbers)
-  const std::size_t payload = 3 * S * S + 3 * S + 5;
+  // dense payload per harmonic: per load component (z; with the feedback also r, theta) the
+  // responses z, r, theta (S*S each), then ez, er, et (S each), info (5 numbers)
+  const unsigned int loads = pb.tangential_feedback ? 3 : 1;
+  const std::size_t dense = std::size_t(loads) * 3 * S * S, payload = dense + 3 * S + 5;
+  // the dof of response or load component c (0: z, 1: r, 2: theta) of station j
+  auto dof_of = [&](const unsigned int j, const unsigned int c) { return stations[j].dof[c == 0 ? 2 : (c == 1 ? 0 : 1)]; };
   std::vector<std::vector<double>> data(M + 1, std::vector<double>(payload, 0.0));
   for (unsigned int m = 0; m <= M; ++m)
   {
@@ -212,15 +216,17 @@ void build_compliance(AnnularModel::Impl &impl)
 
     std::vector<double> &out = data[m];
     Vector<double> x(dh.n_dofs());
-    for (unsigned int k = 0; k < S; ++k)
-    {
-      x = 0;
-      x[stations[k].dof[2]] = 1.0;
-      lu.solve(x);
-      for (unsigned int j = 0; j < S; ++j)
-        for (unsigned int c = 0; c < 3; ++c) // column k of the nodal-force compliance, component c
-          out[c * S * S + j * S + k] = x[stations[j].dof[c == 0 ? 2 : (c == 1 ? 0 : 1)]];
-    }
+    for (unsigned int load = 0; load < loads; ++load)
+      for (unsigned int k = 0; k < S; ++k)
+      {
+        x = 0;
+        x[dof_of(k, load)] = 1.0;
+        constraints.set_zero(x); // m = 0 without the clamp: the pinned rotation takes no load
+        lu.solve(x);
+        for (unsigned int j = 0; j < S; ++j)
+          for (unsigned int c = 0; c < 3; ++c) // column k of the nodal-force compliance, component c
+            out[(3 * load + c) * S * S + j * S + k] = x[dof_of(j, c)];
+      }
     if (m == 1)
     {
       // Piezo ring: unit in-plane eigenstrain eps_rr = eps_tt = cos(n_w theta~) in z < h_p; the
@@ -259,9 +265,9 @@ void build_compliance(AnnularModel::Impl &impl)
       lu.solve(f_exc);
       for (unsigned int j = 0; j < S; ++j)
       {
-        out[3 * S * S + j]         = f_exc[stations[j].dof[2]];
-        out[3 * S * S + S + j]     = f_exc[stations[j].dof[0]];
-        out[3 * S * S + 2 * S + j] = f_exc[stations[j].dof[1]];
+        out[dense + j]         = f_exc[stations[j].dof[2]];
+        out[dense + S + j]     = f_exc[stations[j].dof[0]];
+        out[dense + 2 * S + j] = f_exc[stations[j].dof[1]];
       }
     }
     double lambda = std::numeric_limits<double>::quiet_NaN(), residual = lambda;
@@ -303,11 +309,13 @@ void build_compliance(AnnularModel::Impl &impl)
       return Eigen::MatrixXd(g * impl.face_mass);
     };
     c.zz = block(0), c.rz = block(1), c.tz = block(2);
+    if (loads == 3)
+      c.zr = block(3), c.rr = block(4), c.tr = block(5), c.zt = block(6), c.rt = block(7), c.tt = block(8);
     if (m == 1)
     {
-      c.ez = Eigen::Map<const Eigen::VectorXd>(in.data() + 3 * S * S, S);
-      c.er = Eigen::Map<const Eigen::VectorXd>(in.data() + 3 * S * S + S, S);
-      c.et = Eigen::Map<const Eigen::VectorXd>(in.data() + 3 * S * S + 2 * S, S);
+      c.ez = Eigen::Map<const Eigen::VectorXd>(in.data() + dense, S);
+      c.er = Eigen::Map<const Eigen::VectorXd>(in.data() + dense + S, S);
+      c.et = Eigen::Map<const Eigen::VectorXd>(in.data() + dense + 2 * S, S);
     }
     AnnularHarmonic &h = impl.info[m];
     h.m = m;

@@ -38,6 +38,7 @@ AnnularProblem annular_problem(const usm::Scene &scene)
   p.n_waves   = m.n_waves;
   p.omega     = 2 * M_PI * scene.operating_point.frequency_hz;
   p.harmonics = a.harmonics;
+  p.tangential_feedback = a.tangential_feedback;
   // eqs. (28)-(32) give the layer per unit length of a strip of width s; per unit area divide by s
   const Derived d = derive(scene);
   const double s  = m.contact_width_m;
@@ -85,6 +86,14 @@ const std::vector<AnnularHarmonic> &AnnularModel::harmonics() const { return imp
 const std::vector<double> &AnnularModel::station_radii() const { return impl->radii; }
 const std::vector<double> &AnnularModel::station_weights() const { return impl->weights; }
 unsigned int AnnularModel::target_station() const { return impl->target; }
+std::vector<std::vector<double>> AnnularModel::face_mass() const
+{
+  std::vector<std::vector<double>> m(impl->face_mass.rows(), std::vector<double>(impl->face_mass.cols()));
+  for (Eigen::Index j = 0; j < impl->face_mass.rows(); ++j)
+    for (Eigen::Index k = 0; k < impl->face_mass.cols(); ++k)
+      m[j][k] = impl->face_mass(j, k);
+  return m;
+}
 unsigned int AnnularModel::n_dofs() const { return impl->n_dofs; }
 double AnnularModel::setup_time_s() const { return impl->setup_time_s; }
 } // namespace usm::fem

@@ -146,13 +146,77 @@ double AnnularModel::normal_force(const AnnularNormalState &s, const unsigned in
   return p.normal_stiffness_pa_m * g - p.normal_damping_pa_s_m * p.omega * u.dot(d);
 }
 
-AnnularNormalState AnnularModel::solve_normal(const unsigned int M) const
+std::array<std::vector<std::vector<double>>, 3>
+AnnularModel::surface_response(const unsigned int M, const std::vector<std::vector<double>> &t_z,
+                               const std::vector<std::vector<double>> &t_r,
+                               const std::vector<std::vector<double>> &t_theta) const
+{
+  const Impl &I = *impl;
+  const unsigned int S = I.radii.size(), B = 2 * M + 1;
+  if (M > I.problem.harmonics)
+    throw std::invalid_argument(fmt::format("annular model: M = {} outside 0..{}", M, I.problem.harmonics));
+  if ((!t_r.empty() || !t_theta.empty()) && I.compliance[0].tt.size() == 0)
+    throw std::invalid_argument("annular model: tangential surface loads need AnnularProblem::tangential_feedback "
+                                "(models.fem.annular.tangential_feedback), which builds their compliances");
+  for (const auto *t : {&t_z, &t_r, &t_theta})
+    if (!t->empty() && (t->size() != S || std::any_of(t->begin(), t->end(), [&](const auto &c) { return c.size() < B; })))
+      throw std::invalid_argument(fmt::format("annular model: a surface load needs {} stations x {} coefficients", S, B));
+  std::array<std::vector<std::vector<double>>, 3> u;
+  u.fill(std::vector<std::vector<double>>(S, std::vector<double>(B, 0.0)));
+  // Harmonic m's base family (loads z, r ~ cos m phi, theta ~ sin m phi; m = 0: constants) responds
+  // in the same patterns; the family shifted by a quarter period (phi -> phi - pi / 2m) maps
+  // cos -> sin, sin -> -cos, with the same compliance (the operator is real and symmetric).
+  for (unsigned int m = 0; m <= M; ++m)
+  {
+    const HarmonicCompliance &c = I.compliance[m];
+    const unsigned int kc = m == 0 ? 0 : 2 * m - 1, ks = 2 * m, kt = m == 0 ? 0 : ks;
+    const std::array<const Eigen::MatrixXd *, 3> Cz{{&c.zz, &c.rz, &c.tz}}, Cr{{&c.zr, &c.rr, &c.tr}},
+      Ct{{&c.zt, &c.rt, &c.tt}};
+    auto add = [&](const std::vector<std::vector<double>> &t, const std::array<const Eigen::MatrixXd *, 3> &C,
+                   const unsigned int base, const bool theta_load) {
+      if (t.empty())
+        return;
+      for (unsigned int j = 0; j < S; ++j)
+        for (unsigned int l = 0; l < S; ++l)
+        {
+          const double a = t[l][base]; // base family's load amplitude
+          u[0][j][kc] += (*C[0])(j, l) * a, u[1][j][kc] += (*C[1])(j, l) * a, u[2][j][kt] += (*C[2])(j, l) * a;
+          if (m == 0)
+            continue;
+          // shifted family: load amplitude (z, r: the sin coefficient; theta: minus the cos one),
+          // responses z, r in sin, theta in -cos
+          const double b = theta_load ? -t[l][kc] : t[l][ks];
+          u[0][j][ks] += (*C[0])(j, l) * b, u[1][j][ks] += (*C[1])(j, l) * b, u[2][j][kc] -= (*C[2])(j, l) * b;
+        }
+    };
+    add(t_z, Cz, kc, false);
+    add(t_r, Cr, kc, false);
+    add(t_theta, Ct, kt, true);
+  }
+  return u;
+}
+
+AnnularNormalState AnnularModel::solve_normal(const unsigned int M, const AnnularSurfaceTraction *fed_back,
+                                              const AnnularNormalState *start) const
 {
   const Impl &I = *impl;
   const AnnularProblem &p = I.problem;
   if (M > p.harmonics || M < 1)
     throw std::invalid_argument(fmt::format("annular model: M = {} outside 1..{}", M, p.harmonics));
   const unsigned int S = I.radii.size(), B = 2 * M + 1, n = S * B + 3;
+  // the stator's u_z under minus the fed-back F_T (a fixed load in this solve)
+  std::vector<std::vector<double>> minus_theta, minus_r, offset;
+  if (fed_back && !fed_back->empty())
+  {
+    auto minus = [](std::vector<std::vector<double>> t) {
+      for (auto &c : t)
+        for (double &v : c)
+          v = -v;
+      return t;
+    };
+    minus_theta = minus(fed_back->theta), minus_r = minus(fed_back->r);
+    offset = surface_response(M, {}, minus_r, minus_theta)[0];
+  }
   const unsigned int iw = S * B, iac = iw + 1, ias = iw + 2;
   const double kn = p.normal_stiffness_pa_m, dn = p.normal_damping_pa_s_m, Om = p.omega;
   std::vector<double> gx, gw;
@@ -225,6 +289,8 @@ AnnularNormalState AnnularModel::solve_normal(const unsigned int M) const
             r += C(j, l) * P[l](k); // the stator receives -F_N e_z
           if (m == 1)
             r -= I.compliance[1].ez(j) * x(part == 0 ? iac : ias);
+          if (!offset.empty())
+            r -= offset[j][k];
           R(j * B + k) = r;
           if (J)
           {
@@ -270,6 +336,16 @@ AnnularNormalState AnnularModel::solve_normal(const unsigned int M) const
   // Start: the linear full-contact state (every station in contact all round, the preload
   // compressing the layer), then Newton with backtracking on the residual.
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  if (start)
+  {
+    if (start->harmonics != M || start->u_z.size() != S)
+      throw std::invalid_argument("annular model: a warm start needs a state of the same M and mesh");
+    for (unsigned int j = 0; j < S; ++j)
+      for (unsigned int k = 0; k < B; ++k)
+        x(j * B + k) = start->u_z[j][k];
+    x(iw) = start->rotor_position_m, x(iac) = start->excitation_cos, x(ias) = start->excitation_sin;
+  }
+  else
   {
     double W = 0;
     for (double w : I.weights)
@@ -307,37 +383,26 @@ AnnularNormalState AnnularModel::solve_normal(const unsigned int M) const
   st.excitation_cos = x(iac), st.excitation_sin = x(ias);
   st.force_balance_relative = std::abs(st.axial_force_n - Fa) / Fa;
   st.amplitude_error_relative = std::hypot(x(I.target * B + 1) - target, x(I.target * B + 2)) / target;
-  // u_z, and u_r, u_theta from the same loads: base pattern (cos) -> u_r cos, u_theta sin;
-  // shifted (sin) -> u_r sin, u_theta -cos.
+  // u_z, and u_r, u_theta from the same loads (minus F_N, minus the fed-back F_T) and the drive
+  if (fed_back)
+    st.fed_back = *fed_back;
   st.u_z.assign(S, std::vector<double>(B, 0.0));
-  st.u_r = st.u_theta = st.u_z;
   for (unsigned int j = 0; j < S; ++j)
     for (unsigned int k = 0; k < B; ++k)
       st.u_z[j][k] = x(j * B + k);
-  for (unsigned int m = 0; m <= M; ++m)
   {
-    const HarmonicCompliance &c = I.compliance[m];
+    std::vector<std::vector<double>> minus_force(S, std::vector<double>(B));
     for (unsigned int j = 0; j < S; ++j)
+      for (unsigned int k = 0; k < B; ++k)
+        minus_force[j][k] = -st.force[j][k];
+    auto u = surface_response(M, minus_force, minus_r, minus_theta);
+    const HarmonicCompliance &c = I.compliance[1];
+    for (unsigned int j = 0; j < S; ++j) // the drive (m = 1): base pattern cos, shifted sin
     {
-      double rc = 0, rs = 0, tc = 0, ts = 0;
-      const unsigned int kc = m == 0 ? 0 : 2 * m - 1, ks = 2 * m;
-      for (unsigned int l = 0; l < S; ++l)
-      {
-        rc -= c.rz(j, l) * st.force[l][kc];
-        ts -= c.tz(j, l) * st.force[l][kc];
-        if (m > 0)
-          rs -= c.rz(j, l) * st.force[l][ks], tc += c.tz(j, l) * st.force[l][ks];
-      }
-      if (m == 1)
-      {
-        rc += c.er(j) * x(iac), ts += c.et(j) * x(iac);
-        rs += c.er(j) * x(ias), tc -= c.et(j) * x(ias);
-      }
-      st.u_r[j][kc] = rc;
-      if (m > 0)
-        st.u_r[j][ks] = rs, st.u_theta[j][kc] = tc, st.u_theta[j][ks] = ts;
-      // m = 0: a normal load excites no torsion, u_theta mean stays 0
+      u[1][j][1] += c.er(j) * x(iac), u[2][j][2] += c.et(j) * x(iac);
+      u[1][j][2] += c.er(j) * x(ias), u[2][j][1] -= c.et(j) * x(ias);
     }
+    st.u_r = std::move(u[1]), st.u_theta = std::move(u[2]);
   }
   // peak layer compression: sampled, for the admissibility check (layer strain below 1)
   for (unsigned int j = 0; j < S; ++j)

@@ -28,9 +28,11 @@ double seconds_since(const clock_type::time_point t0)
 
 struct Headlines
 {
-  AnnularNormalState     normal;
+  AnnularNormalState     uncoupled; ///< the normal state without F_T (every coupled solve's start)
+  AnnularNormalState     normal;    ///< the reported one: at stall under the fed-back F_T, else = uncoupled
   AnnularTangentialState stall;
   double                 no_load_rad_s = 0;
+  int                    stall_feedback_iterations = 0;
 };
 
 /// Admissibility (README "What converged means"): Newton converged, amplitude target met, axial
@@ -53,11 +55,29 @@ void check(const usm::Scene &scene, const AnnularNormalState &n, const AnnularTa
     throw usm::NotConvergedError(fmt::format("annular (M = {}): {}", M, fmt::join(bad, "; ")));
 }
 
+/// The tangential solve at omega_r as the problem asks (F_T fed back or not); a fixed point that
+/// does not converge throws (nothing written).
+AnnularCoupledState coupled_solve(const AnnularModel &model, const AnnularNormalState &uncoupled, const double omega_r,
+                                  const bool keep_maps = false)
+{
+  AnnularCoupledState c = model.solve_coupled(uncoupled, omega_r, keep_maps);
+  if (!c.converged)
+    throw usm::NotConvergedError(fmt::format("annular (M = {}, omega_r = {:.6g} rad/s): F_T fed back to the stator: the "
+                                             "fixed point did not converge in {} iterations (last change {:.3g}{})",
+                                             uncoupled.harmonics, omega_r, c.iterations, c.change,
+                                             c.normal.converged ? "" : "; normal Newton not converged"));
+  return c;
+}
+
 /// No-load speed: the root of T(omega_r), bracketed by doubling from stall towards the side the
 /// stall torque drives the rotor (negative: the rotor turns against the wave, eq. 8's v_d < 0).
-double no_load_speed(const AnnularModel &model, const AnnularNormalState &n, const double stall_torque)
+/// feed_back false: the march on n alone even where the problem feeds F_T back (the one-change row).
+double no_load_speed(const AnnularModel &model, const AnnularNormalState &n, const double stall_torque,
+                     const bool feed_back = true)
 {
-  auto T = [&](double w) { return model.solve_tangential(n, w).torque_n_m; };
+  auto T = [&](double w) {
+    return feed_back ? coupled_solve(model, n, w).tangential.torque_n_m : model.solve_tangential(n, w).torque_n_m;
+  };
   const double r = model.problem().stator.outer_radius_m, sign = stall_torque < 0 ? -1.0 : 1.0;
   double lo = 0, flo = stall_torque, hi = sign * 0.05 / r, fhi = T(hi); // from 5 cm/s at r_a on
   for (int i = 0; i < 40 && (fhi > 0) == (flo > 0); ++i)
@@ -72,11 +92,13 @@ double no_load_speed(const AnnularModel &model, const AnnularNormalState &n, con
 Headlines headlines(const usm::Scene &scene, const AnnularModel &model, const unsigned int M)
 {
   Headlines h;
-  h.normal = model.solve_normal(M);
-  check(scene, h.normal, nullptr, M);
-  h.stall = model.solve_tangential(h.normal, 0.0);
+  h.uncoupled = model.solve_normal(M);
+  check(scene, h.uncoupled, nullptr, M);
+  AnnularCoupledState stall = coupled_solve(model, h.uncoupled, 0.0);
+  h.normal = std::move(stall.normal), h.stall = std::move(stall.tangential);
+  h.stall_feedback_iterations = stall.iterations;
   check(scene, h.normal, &h.stall, M);
-  h.no_load_rad_s = no_load_speed(model, h.normal, h.stall.torque_n_m);
+  h.no_load_rad_s = no_load_speed(model, h.uncoupled, h.stall.torque_n_m);
   return h;
 }
 
@@ -200,11 +222,13 @@ nlohmann::json contact_estimates(const std::vector<std::array<ContactValues, 2>>
 }
 
 /// F_N and stick/slip over (r, r theta~) at rotor speed omega_r: the march's steps, arc length
-/// about the crest.
-usm::Table contact_map(const AnnularModel &model, const AnnularNormalState &n, const double omega_r)
+/// about the crest (with F_T fed back, of the normal state under it at omega_r).
+usm::Table contact_map(const AnnularModel &model, const AnnularNormalState &uncoupled, const double omega_r)
 {
   usm::Table map({"radius_m", "arc_m", "normal_force_pa", "slip"});
-  const AnnularTangentialState maps = model.solve_tangential(n, omega_r, true);
+  const AnnularCoupledState c = coupled_solve(model, uncoupled, omega_r, true);
+  const AnnularNormalState &n = c.normal;
+  const AnnularTangentialState &maps = c.tangential;
   const auto &radii = model.station_radii();
   const unsigned int steps = model.problem().theta_steps, nw = model.problem().n_waves;
   for (unsigned int j = 0; j < radii.size(); ++j)
@@ -296,8 +320,9 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
   for (int i = 0; i < points; ++i)
   {
     const double w = beyond * H.no_load_rad_s * i / (points - 1);
-    const AnnularTangentialState t = model.solve_tangential(H.normal, w);
-    check(scene, H.normal, &t, M);
+    const AnnularCoupledState c = coupled_solve(model, H.uncoupled, w);
+    const AnnularTangentialState &t = c.tangential;
+    check(scene, c.normal, &t, M);
     curve.add({w, t.torque_n_m, t.slip_fraction, t.balance_relative});
     torque_speed.push_back({{"rotor_speed_rad_s", w}, {"torque_n_m", t.torque_n_m}});
   }
@@ -353,7 +378,9 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
   json summary = {
     {"model", std::string("stator annulus in 3D elasticity by circumferential harmonics in the wave frame, clamped at r_i; rigid "
               "rotor ring with the point Kelvin-Voigt layer; normal zone per radial station (layer at the rotor at "
-              "rest, Sec. 3.3; F_N = H(g) <k g + d dg/dt>_+, eqs. 40-41)") + (p.compression_cut ? "" : " [without H(g)]") + "; stick/slip with the Coulomb circle, F_T not fed back to the stator"},
+              "rest, Sec. 3.3; F_N = H(g) <k g + d dg/dt>_+, eqs. 40-41)") + (p.compression_cut ? "" : " [without H(g)]") +
+              (p.tangential_feedback ? "; stick/slip with the Coulomb circle, F_T fed back to the stator (fixed point with the normal solve)"
+                                     : "; stick/slip with the Coulomb circle, F_T not fed back to the stator")},
     {"harmonics", M},
     {"n_waves", p.n_waves},
     {"harmonic_family", Ms},
@@ -383,7 +410,8 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     {"mesh_family", mf.description},
     {"timings_s", {{"compliance_setup", setup_s}, {"operating_point", op_s}, {"torque_speed_curve", curve_s},
                    {"total", seconds_since(t0)}}},
-    {"left_out", {"F_T fed back to the stator",
+    {"left_out", {p.tangential_feedback ? "nothing of F_T (fed back; models.fem.annular.tangential_feedback)"
+                                        : "F_T fed back to the stator (models.fem.annular.tangential_feedback = true adds it)",
                   p.stator.foundation_n_m3 > 0
                     ? "stator loss (eta_s)"
                     : "stator loss (eta_s) and the scene's foundation k_s (the clamp at r_i supports the annulus, as in "
@@ -396,7 +424,17 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
   estimates["f_free_hz"] = e_free;
   summary["error_estimates"] = estimates;
   // F_N and stick/slip over (r, theta~): at stall (all slip there) and at half the no-load speed
-  const usm::Table map = contact_map(model, H.normal, 0.0), half_map = contact_map(model, H.normal, 0.5 * H.no_load_rad_s);
+  if (p.tangential_feedback)
+  {
+    // one change: the same model and M with F_T not fed back (the march on the normal state without it)
+    const AnnularTangentialState s0 = model.solve_tangential(H.uncoupled, 0.0);
+    const double w0 = no_load_speed(model, H.uncoupled, s0.torque_n_m, false);
+    summary["tangential_feedback"] = {{"stall_iterations", H.stall_feedback_iterations},
+                                      {"tolerance", p.feedback.tolerance},
+                                      {"relaxation", p.feedback.relaxation},
+                                      {"without_feedback", {{"stall_torque_n_m", s0.torque_n_m}, {"no_load_speed_rad_s", w0}}}};
+  }
+  const usm::Table map = contact_map(model, H.uncoupled, 0.0), half_map = contact_map(model, H.uncoupled, 0.5 * H.no_load_rad_s);
   if (usm::is_writer())
   {
     std::filesystem::create_directories(out_dir);

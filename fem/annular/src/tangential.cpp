@@ -6,8 +6,8 @@
 // the layer's force on the rotor is F_T = k_t xi + d_t dxi/dt (eq. 43 per unit area). Slip:
 // |F_T| = mu F_N, projected on the Coulomb circle along the trial force (backward-Euler radial
 // return, so the slip velocity is parallel to F_T and the friction power F_T . s is >= 0).
-// F_T is not fed back to the stator (the paper's decoupling; the planar FE's optional coupling is
-// left out here). Torque T = n_w int int r F_T,theta r dr dtheta~.
+// The march takes the stator's surface as given; feeding F_T back (solve_coupled, coupled.cpp)
+// iterates it with the normal solve. Torque T = n_w int int r F_T,theta r dr dtheta~.
 // Power, ring total and time average: the stator surface delivers F_N dg/dt + F_T . v_s; the
 // layer dissipates d_n (dg/dt)^2, d_t |dxi/dt|^2 and F_T . s in slip, carries the elastic energy
 // it still holds at the zone's exit away (convected) and passes F_T . v_r = T omega_r to the rotor.
@@ -38,6 +38,8 @@ AnnularTangentialState AnnularModel::solve_tangential(const AnnularNormalState &
   gauss_legendre(2 * M + 24, gx, gw);
   if (keep_maps)
     out.slip_map.assign(S, {});
+  out.traction.theta.assign(S, std::vector<double>(B, 0.0));
+  out.traction.r = out.traction.theta;
   for (unsigned int j = 0; j < S; ++j)
   {
     const double r = I.radii[j], W = I.weights[j], vr = omega_r * r;
@@ -98,6 +100,11 @@ AnnularTangentialState AnnularModel::solve_tangential(const AnnularNormalState &
         out.tangential_dissipation_w += W * dphi * dt_ * (xdt * xdt + xdr * xdr);
         // backward Euler's own loss k_t |dxi|^2 / 2 per step: counted as the scheme's, O(dphi)
         T_int += dphi * Ft;
+        for (unsigned int k = 0; k < B; ++k) // projections on 1 / (2 pi), cos / pi, sin / pi
+        {
+          const double c = dphi * v(k) / (k == 0 ? 2 * M_PI : M_PI);
+          out.traction.theta[j][k] += c * Ft, out.traction.r[j][k] += c * Fr;
+        }
         out.coulomb_violation = std::max(out.coulomb_violation, Fmag > 0 ? std::hypot(Ft, Fr) - mu * FN : 0.0);
         slip_w += slip ? W * dphi : 0.0;
         all_w += W * dphi;

@@ -53,6 +53,17 @@ struct AnnularProblem
   /// per harmonic the free frequency nearest m Omega (block inverse iteration on the harmonic's own
   /// factorisation: the check against the modal model); the lowest one of order n_w is always found
   bool         nearest_free_frequencies = true;
+  /// F_T fed back to the stator (models.fem.annular.tangential_feedback): the compliances to
+  /// circumferential and radial surface loads are built as well (two more back-substitutions per
+  /// station and harmonic), and every tangential solve becomes a fixed point of the normal solve
+  /// under the fed-back F_T and the stick/slip march (AnnularModel::solve_coupled).
+  bool tangential_feedback = false;
+  struct FeedbackSettings
+  {
+    double tolerance      = 1e-9; ///< max |F_T change| / max |F_T| over the coefficients ends the iteration
+    int    max_iterations = 100;
+    double relaxation     = 1.0;  ///< F_T <- F_T + relaxation (F_T new - F_T) (1: plain Picard)
+  } feedback;
   unsigned int theta_steps = 400; ///< backward-Euler steps of the stick/slip march per zone
   double       tolerance   = 1e-10;
   int          max_iterations = 60;
@@ -74,6 +85,14 @@ struct AnnularHarmonic
   int    rank = 0;                ///< MPI rank that factorised it
 };
 
+/// Surface tractions on the strip per station, as Fourier coefficients in phi (the state's layout):
+/// circumferential and radial components [Pa]. Empty vectors: none.
+struct AnnularSurfaceTraction
+{
+  std::vector<std::vector<double>> theta, r; ///< [station][coefficient]
+  bool empty() const { return theta.empty() && r.empty(); }
+};
+
 /// Steady normal state on the strip: per station j (radius r_j), Fourier coefficients in
 /// phi = n_w theta~ (index 0: mean, 2m-1: cos m phi, 2m: sin m phi) of the top surface's
 /// displacement, the rotor position and the excitation.
@@ -83,6 +102,9 @@ struct AnnularNormalState
   std::vector<std::vector<double>> u_z, u_r, u_theta; ///< [station][coefficient]
   std::vector<std::vector<double>> force;             ///< F_N coefficients (projection), [Pa]
   std::vector<std::vector<std::array<double, 2>>> segments; ///< contact segments [phi_a, phi_b] per station
+  /// the layer's tangential force on the rotor that was fed back to the stator (which receives
+  /// minus it) in this solve; empty: none
+  AnnularSurfaceTraction fed_back;
   double rotor_position_m = 0;     ///< w_r0: layer rest position above the stator top at rest
   double excitation_cos = 0, excitation_sin = 0; ///< eigenstrain amplitudes
   double axial_force_n = 0;        ///< n_w int int F_N r dr dtheta~
@@ -108,6 +130,20 @@ struct AnnularTangentialState
   double output_w = 0;             ///< T omega_r
   double balance_relative = 0;     ///< |input - (dissipation + convected + output)| / input
   std::vector<std::vector<double>> slip_map; ///< per station, per step: 0 stick, 1 slip (for plots)
+  /// F_T on the rotor projected on the state's Fourier basis per station (the march's rectangle
+  /// rule, as its torque): what solve_coupled feeds back
+  AnnularSurfaceTraction traction;
+};
+
+/// A tangential solve with F_T fed back: the normal state under the converged F_T, the march on
+/// it, and the fixed point's record.
+struct AnnularCoupledState
+{
+  AnnularNormalState     normal;
+  AnnularTangentialState tangential;
+  int    iterations = 0;      ///< fixed-point iterations (0: F_T not fed back, one pass)
+  double change     = 0;      ///< the last iteration's max |F_T change| / max |F_T|
+  bool   converged  = true;   ///< the fixed point met AnnularProblem::feedback.tolerance
 };
 
 /// The model: compliance of every harmonic 0..problem.harmonics built in the constructor
@@ -125,18 +161,36 @@ public:
   const std::vector<AnnularHarmonic> &harmonics() const;
   const std::vector<double> &station_radii() const;
   const std::vector<double> &station_weights() const; ///< W_j = int N_j r dr over the strip top
+  /// int N_j N_k r dr over the strip top: the consistent nodal loads of a traction are this times
+  /// its station values (so the work of traction t on displacement u is t . face_mass u per coefficient)
+  std::vector<std::vector<double>> face_mass() const;
   unsigned int target_station() const;
   unsigned int n_dofs() const;
   double setup_time_s() const; ///< wall time of the constructor
 
   /// Normal problem with harmonics 0..M (M <= problem().harmonics), the layer at the rotor at rest
   /// (as the paper's Sec. 3.3 and the reduced model by default).
-  AnnularNormalState solve_normal(unsigned int M) const;
+  /// With `fed_back`, the stator also receives minus that tangential force (needs
+  /// problem().tangential_feedback); `start` warm-starts Newton from a state of the same M.
+  AnnularNormalState solve_normal(unsigned int M, const AnnularSurfaceTraction *fed_back = nullptr,
+                                  const AnnularNormalState *start = nullptr) const;
+  /// Top-surface displacement (u_z, u_r, u_theta coefficients per station, the state's layout) of
+  /// tractions t_z, t_r, t_theta acting on the stator (coefficients per station; an empty one is
+  /// zero), harmonics 0..M; the drive not included. t_r, t_theta need problem().tangential_feedback.
+  std::array<std::vector<std::vector<double>>, 3>
+  surface_response(unsigned int M, const std::vector<std::vector<double>> &t_z, const std::vector<std::vector<double>> &t_r,
+                   const std::vector<std::vector<double>> &t_theta) const;
   /// F_N(phi) of station j.
   double normal_force(const AnnularNormalState &s, unsigned int j, double phi) const;
   /// Stick/slip march on every station at rotor speed omega_r (F_T not fed back to the stator).
   AnnularTangentialState solve_tangential(const AnnularNormalState &s, double rotor_speed_rad_s,
                                           bool keep_maps = false) const;
+  /// The tangential solve at rotor speed omega_r as the problem asks: with tangential_feedback the
+  /// fixed point F_T -> normal solve under -F_T on the stator -> stick/slip march -> F_T, started
+  /// from `uncoupled` (the normal state without F_T, the same M); without it, the march on
+  /// `uncoupled` (one pass, iterations 0).
+  AnnularCoupledState solve_coupled(const AnnularNormalState &uncoupled, double rotor_speed_rad_s,
+                                    bool keep_maps = false) const;
 
   /// The same model with the piezo drive's surface response (u_z, u_r, u_theta per unit
   /// eigenstrain) of station j copied to every station: the travelling wave made uniform across the
