@@ -3,6 +3,7 @@ set(scene ${USM_SCENE_DIR}/reference.json)
 set(regression ${USM_SCENE_DIR}/regression.json)
 set(baselines ${CMAKE_SOURCE_DIR}/comparisons/baselines)
 set(out ${CMAKE_CURRENT_BINARY_DIR}/out)
+set(runs ${CMAKE_SOURCE_DIR}/tests/support/program_runs.sh)
 
 add_test(NAME cli_unknown_override COMMAND usm-reduced ${scene} --set motor.stator.colour=3 --out ${out}/cli1)
 set_tests_properties(cli_unknown_override PROPERTIES LABELS unit
@@ -16,39 +17,31 @@ set_tests_properties(cli_unknown_study PROPERTIES LABELS unit PASS_REGULAR_EXPRE
 
 # A Newton run limited to one iteration: exit status 2, the study marked not converged, and no
 # converged-looking result for it.
-add_test(NAME cli_not_converged COMMAND bash -c
-  "$<TARGET_FILE:usm-reduced> ${scene} --study normal_contact --set models.reduced.max_iterations=1 --out ${out}/nc --quiet; \
-   rc=$?; test $rc -eq 2 && grep -q '\"converged\": false' ${out}/nc/summary.json && ! grep -q '\"b_m\"' ${out}/nc/summary.json")
+add_test(NAME cli_not_converged COMMAND bash ${runs} not_converged ${out}/nc --
+  $<TARGET_FILE:usm-reduced> ${scene} --study normal_contact --set models.reduced.max_iterations=1 --quiet)
 set_tests_properties(cli_not_converged PROPERTIES LABELS unit)
 
-add_test(NAME regression_reduced COMMAND bash -c
-  "$<TARGET_FILE:usm-reduced> ${regression} --out ${out}/regression_reduced --quiet && \
-   $<TARGET_FILE:usm-regress> ${out}/regression_reduced/summary.json ${baselines}/regression_reduced.json")
+add_test(NAME regression_reduced COMMAND bash ${runs} regression ${out}/regression_reduced
+  ${baselines}/regression_reduced.json $<TARGET_FILE:usm-regress> -- $<TARGET_FILE:usm-reduced> ${regression} --quiet)
 set_tests_properties(regression_reduced PROPERTIES LABELS regression TIMEOUT 300)
 
 if(TARGET usm-fem)
   find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec)
-  add_test(NAME regression_fem_mpirun=2 COMMAND bash -c
-    "${MPIEXEC_PROGRAM} -np 2 $<TARGET_FILE:usm-fem> ${regression} --out ${out}/regression_fem && \
-     $<TARGET_FILE:usm-regress> ${out}/regression_fem/summary.json ${baselines}/regression_fem.json")
+  add_test(NAME regression_fem_mpirun=2 COMMAND bash ${runs} regression ${out}/regression_fem
+    ${baselines}/regression_fem.json $<TARGET_FILE:usm-regress> -- ${MPIEXEC_PROGRAM} -np 2 $<TARGET_FILE:usm-fem> ${regression})
   set_tests_properties(regression_fem_mpirun=2 PROPERTIES LABELS "regression;fem" TIMEOUT 600
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   # the flexible rotor strip: contact zone, rotor load and no-load speed against their baseline
-  add_test(NAME regression_fem_flexible_rotor COMMAND bash -c
-    "$<TARGET_FILE:usm-fem> ${regression} --set motor.rotor.rigid=false --set models.fem.cells_per_wavelength=128 --study speed_force \
-       --set models.fem.speed_force_points=3 --quiet --out ${out}/regression_fem_flexible && \
-     $<TARGET_FILE:usm-regress> ${out}/regression_fem_flexible/summary.json ${baselines}/regression_fem_flexible.json")
+  add_test(NAME regression_fem_flexible_rotor COMMAND bash ${runs} regression ${out}/regression_fem_flexible
+    ${baselines}/regression_fem_flexible.json $<TARGET_FILE:usm-regress> -- $<TARGET_FILE:usm-fem> ${regression}
+    --set motor.rotor.rigid=false --set models.fem.cells_per_wavelength=128 --study speed_force
+    --set models.fem.speed_force_points=3 --quiet)
   set_tests_properties(regression_fem_flexible_rotor PROPERTIES LABELS "regression;fem" TIMEOUT 600)
   # mpirun -np 2 (rows distributed to PETSc, MUMPS) against one process (UMFPACK): the same
   # contact zone, stick/slip state and speed-force curve to solver tolerance (1e-8 relative)
-  set(fem_small "--study speed_force --set models.fem.speed_force_points=3 --quiet")
-  add_test(NAME fem_mpirun_np2_matches_np1 COMMAND bash -c
-    "$<TARGET_FILE:usm-fem> ${regression} ${fem_small} --out ${out}/mpi_np1 && \
-     ${MPIEXEC_PROGRAM} -np 2 $<TARGET_FILE:usm-fem> ${regression} ${fem_small} --out ${out}/mpi_np2 && \
-     grep -q '\"mpi_processes\": 2' ${out}/mpi_np2/summary.json && \
-     cp ${CMAKE_CURRENT_SOURCE_DIR}/mpi_consistency.json ${out}/mpi_np1/consistency.json && \
-     $<TARGET_FILE:usm-regress> ${out}/mpi_np1/summary.json ${out}/mpi_np1/consistency.json --update && \
-     $<TARGET_FILE:usm-regress> ${out}/mpi_np2/summary.json ${out}/mpi_np1/consistency.json")
+  add_test(NAME fem_mpirun_np2_matches_np1 COMMAND bash ${runs} mpi_matches ${out}/mpi
+    ${CMAKE_CURRENT_SOURCE_DIR}/mpi_consistency.json $<TARGET_FILE:usm-regress> ${MPIEXEC_PROGRAM} --
+    $<TARGET_FILE:usm-fem> ${regression} --study speed_force --set models.fem.speed_force_points=3 --quiet)
   set_tests_properties(fem_mpirun_np2_matches_np1 PROPERTIES LABELS "regression;fem" TIMEOUT 600
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endif()

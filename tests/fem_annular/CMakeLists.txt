@@ -10,17 +10,18 @@ usm_add_test(test_annular_slender SOURCES test_annular_slender.cpp LIBS usm_fem_
 if(TARGET usm-fem AND TARGET usm-regress)
   find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec)
   set(annular_out ${CMAKE_CURRENT_BINARY_DIR}/out)
-  set(annular_small "--set models.fem.cells_per_wavelength=16 --set models.fem.stator_cells_through_height=4 --set models.fem.annular.harmonics=4 --set models.fem.speed_force_points=8 --quiet")
-  set(annular_scene ${USM_SCENE_DIR}/annular.json)
-  add_test(NAME annular_mpirun_np2_matches_np1 COMMAND bash -c
-    "$<TARGET_FILE:usm-fem> ${annular_scene} ${annular_small} --out ${annular_out}/np1 && \
-     ${MPIEXEC_PROGRAM} -np 2 $<TARGET_FILE:usm-fem> ${annular_scene} ${annular_small} --out ${annular_out}/np2 && \
-     grep -q '\"mpi_processes\": 2' ${annular_out}/np2/summary.json && \
-     cp ${CMAKE_CURRENT_SOURCE_DIR}/mpi_consistency.json ${annular_out}/np1/consistency.json && \
-     $<TARGET_FILE:usm-regress> ${annular_out}/np1/summary.json ${annular_out}/np1/consistency.json --update && \
-     $<TARGET_FILE:usm-regress> ${annular_out}/np2/summary.json ${annular_out}/np1/consistency.json")
-  set_tests_properties(annular_mpirun_np2_matches_np1 PROPERTIES LABELS "fem" TIMEOUT 300
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  set(annular_small --set models.fem.cells_per_wavelength=16 --set models.fem.stator_cells_through_height=4
+      --set models.fem.annular.harmonics=4 --set models.fem.speed_force_points=8 --quiet)
+  set(runs ${CMAKE_SOURCE_DIR}/tests/support/program_runs.sh)
+  # also with F_T fed back (three compliance blocks per harmonic broadcast, the fixed point per point)
+  foreach(feedback false true)
+    add_test(NAME annular_mpirun_np2_matches_np1_feedback_${feedback} COMMAND bash ${runs} mpi_matches
+      ${annular_out}/feedback_${feedback} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_consistency.json
+      $<TARGET_FILE:usm-regress> ${MPIEXEC_PROGRAM} -- $<TARGET_FILE:usm-fem> ${USM_SCENE_DIR}/annular.json ${annular_small}
+      --set models.fem.annular.tangential_feedback=${feedback})
+    set_tests_properties(annular_mpirun_np2_matches_np1_feedback_${feedback} PROPERTIES LABELS "fem" TIMEOUT 300
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
 endif()
 # The 3D sector's cost (issue 14, on paper with a measured extrapolation): a benchmark run by hand,
 # also under mpirun -np 2; not a test

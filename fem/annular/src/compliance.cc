@@ -105,18 +105,13 @@ std::pair<double, double> nearest_eigenvalue(const SparseDirectUMFPACK &lu, cons
 }
 
 double hz(const double omega2) { return std::sqrt(std::max(omega2, 0.0)) / (2 * M_PI); }
-} // namespace
 
-void build_compliance(AnnularModel::Impl &impl)
+/// The contact strip's surface nodes: the support points on the top face over [r_a - s, r_a] (the
+/// tooth tops), by radius, with their U_r, U_theta, U_z dofs.
+std::vector<StationDofs> strip_stations(const AnnulusHarmonicOperator &op, const AnnularProblem &pb)
 {
-  Timer total;
-  const AnnularProblem &pb = impl.problem;
-  const AnnulusHarmonicOperator op(pb.stator);
   const auto &dh = op.dof_handler();
   const auto &fe = op.fe();
-  impl.n_dofs = dh.n_dofs();
-
-  // Strip stations: the support points on the top face over [r_a - s, r_a] (the tooth tops).
   std::vector<Point<2>> support(dh.n_dofs());
   DoFTools::map_dofs_to_support_points(op.mapping(), dh, support);
   const double r0 = pb.stator.outer_radius_m - pb.stator.contact_width_m * (1 + 1e-9);
@@ -132,44 +127,227 @@ void build_compliance(AnnularModel::Impl &impl)
             by_radius[support[face_dofs[i]][0]][fe.face_system_to_component_index(i).first] = face_dofs[i];
       }
   std::vector<StationDofs> stations;
-  std::map<types::global_dof_index, unsigned int> station_of_z;
   for (const auto &[r, d] : by_radius)
-  {
-    station_of_z[d[2]] = stations.size();
     stations.push_back({r, d});
+  AssertThrow(stations.size() >= 2, ExcMessage("annular model: fewer than two surface nodes on the contact strip"));
+  return stations;
+}
+
+/// The top face's r-weighted mass matrix of u_z over the strip: consistent nodal loads of a
+/// traction interpolated by its station values (W_j = its row sums = int N_j r dr).
+Eigen::MatrixXd strip_face_mass(const AnnulusHarmonicOperator &op, const AnnularProblem &pb,
+                                const std::vector<StationDofs> &stations)
+{
+  const auto &dh = op.dof_handler();
+  const auto &fe = op.fe();
+  const double r0 = pb.stator.outer_radius_m - pb.stator.contact_width_m * (1 + 1e-9);
+  std::map<types::global_dof_index, unsigned int> station_of_z;
+  for (unsigned int j = 0; j < stations.size(); ++j)
+    station_of_z[stations[j].dof[2]] = j;
+  Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(stations.size(), stations.size());
+  const QGauss<1> fq(pb.stator.degree + 2);
+  FEFaceValues<2> fv(op.mapping(), fe, fq, update_values | update_quadrature_points | update_JxW_values);
+  for (const auto &cell : dh.active_cell_iterators())
+    for (const unsigned int f : cell->face_indices())
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == AnnulusHarmonicOperator::top_id &&
+          cell->face(f)->center()[0] > r0)
+      {
+        fv.reinit(cell, f);
+        std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+        cell->get_dof_indices(dofs);
+        for (unsigned int q = 0; q < fq.size(); ++q)
+          for (unsigned int i = 0; i < dofs.size(); ++i)
+            for (unsigned int l = 0; l < dofs.size(); ++l)
+              if (fe.system_to_component_index(i).first == 2 && fe.system_to_component_index(l).first == 2 &&
+                  station_of_z.count(dofs[i]) && station_of_z.count(dofs[l]))
+                mass(station_of_z[dofs[i]], station_of_z[dofs[l]]) +=
+                  fv.shape_value(i, q) * fv.shape_value(l, q) * fv.quadrature_point(q)[0] * fv.JxW(q);
+      }
+  return mass;
+}
+
+/// The drive's equivalent load of order n (base pattern): the piezo ring's unit in-plane
+/// eigenstrain eps_rr = eps_tt = cos(n_w theta~) in z < h_p, int B^T D eps* r dr dz; or the bending
+/// eigenstress sigma0_tt = (z - h/2) / h cos(n_w theta~) (the planar eq. 21), int B_tt sigma0_tt r dr dz.
+Vector<double> excitation_load(const AnnulusHarmonicOperator &op, const AnnularProblem &pb, const double n)
+{
+  const auto &dh = op.dof_handler();
+  const auto &fe = op.fe();
+  Vector<double> f_exc(dh.n_dofs());
+  const QGauss<2> quadrature(pb.stator.degree + 1);
+  FEValues<2> fv(op.mapping(), fe, quadrature, update_values | update_gradients | update_quadrature_points | update_JxW_values);
+  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+  for (const auto &cell : dh.active_cell_iterators())
+  {
+    fv.reinit(cell);
+    cell->get_dof_indices(dofs);
+    const FullMatrix<double> &D = op.elasticity(cell->material_id() == AnnulusHarmonicOperator::tooth_material_id);
+    for (unsigned int q = 0; q < quadrature.size(); ++q)
+    {
+      const double z = fv.quadrature_point(q)[1];
+      if (!pb.excitation_bending_eigenstress && z >= pb.excitation_layer_height_m)
+        continue;
+      const double r = fv.quadrature_point(q)[0], w = r * fv.JxW(q);
+      for (unsigned int i = 0; i < dofs.size(); ++i)
+      {
+        const auto B = AnnulusHarmonicOperator::strain_row(fe.system_to_component_index(i).first,
+                                                           fv.shape_value(i, q), fv.shape_grad(i, q), r, n);
+        double e = 0;
+        if (pb.excitation_bending_eigenstress)
+          e = B[1] * (z - 0.5 * pb.stator.height_m) / pb.stator.height_m;
+        else
+          for (unsigned int a = 0; a < 6; ++a)
+            e += B[a] * (D(a, 0) + D(a, 1));
+        f_exc[dofs[i]] += e * w;
+      }
+    }
   }
+  return f_exc;
+}
+
+/// The dense payload of one harmonic, as one rank computes and broadcasts it: per load component
+/// (z; with the feedback also r, theta) the responses z, r, theta (S x S each, nodal-force
+/// compliance), then the drive's ez, er, et (S each, m = 1), then 5 numbers of AnnularHarmonic.
+struct PayloadLayout
+{
+  unsigned int S, loads;
+  std::size_t  dense() const { return std::size_t(loads) * 3 * S * S; }
+  std::size_t  size() const { return dense() + 3 * S + 5; }
+  std::size_t  block(const unsigned int load, const unsigned int component) const
+  {
+    return std::size_t(3 * load + component) * S * S;
+  }
+};
+
+/// Harmonic m's payload: K(m n_w) - (m Omega)^2 M assembled and factorised once, back-substituted
+/// for a unit load on every strip station (and the drive for m = 1), its nearest free frequency
+/// and (m <= 1) the lowest one.
+std::vector<double> harmonic_payload(const AnnulusHarmonicOperator &op, const AnnularProblem &pb,
+                                     const SparsityPattern &sparsity, const std::vector<StationDofs> &stations,
+                                     const PayloadLayout &layout, const unsigned int m, const unsigned int rank)
+{
+  Timer timer;
+  const auto &dh = op.dof_handler();
+  const unsigned int S = layout.S;
+  const double n = double(m) * pb.n_waves, sigma = std::pow(m * pb.omega, 2);
+  // without the clamp, m = 0 has the rigid rotation pinned (AnnulusHarmonicOperator::constraints(n))
+  const AffineConstraints<double> &constraints = op.constraints(n);
+  SparseMatrix<double> K(sparsity), Mm(sparsity), A(sparsity);
+  op.for_each_cell_matrix(n, [&](const FullMatrix<double> &cK, const FullMatrix<double> &cM,
+                                 const std::vector<types::global_dof_index> &dofs) {
+    constraints.distribute_local_to_global(cK, dofs, K);
+    constraints.distribute_local_to_global(cM, dofs, Mm);
+  });
+  A.copy_from(K);
+  A.add(-sigma, Mm);
+  for (unsigned int i = 0; i < dh.n_dofs(); ++i) // the clamp's rows: keep K's diagonal, not K - sigma M
+    if (constraints.is_constrained(i))
+      A.set(i, i, K.diag_element(i));
+  SparseDirectUMFPACK lu;
+  lu.factorize(A);
+
+  std::vector<double> out(layout.size(), 0.0);
+  // the dof of response or load component c (0: z, 1: r, 2: theta) of station j
+  auto dof_of = [&](const unsigned int j, const unsigned int c) { return stations[j].dof[c == 0 ? 2 : (c == 1 ? 0 : 1)]; };
+  Vector<double> x(dh.n_dofs());
+  for (unsigned int load = 0; load < layout.loads; ++load)
+    for (unsigned int k = 0; k < S; ++k)
+    {
+      x = 0;
+      x[dof_of(k, load)] = 1.0;
+      constraints.set_zero(x); // m = 0 without the clamp: the pinned rotation takes no load
+      lu.solve(x);
+      for (unsigned int j = 0; j < S; ++j)
+        for (unsigned int c = 0; c < 3; ++c) // column k of the nodal-force compliance, component c
+          out[layout.block(load, c) + j * S + k] = x[dof_of(j, c)];
+    }
+  if (m == 1)
+  {
+    Vector<double> f_exc = excitation_load(op, pb, n);
+    constraints.set_zero(f_exc);
+    lu.solve(f_exc);
+    for (unsigned int j = 0; j < S; ++j)
+      for (unsigned int c = 0; c < 3; ++c)
+        out[layout.dense() + c * S + j] = f_exc[dof_of(j, c)];
+  }
+  double lambda = std::numeric_limits<double>::quiet_NaN(), residual = lambda;
+  if (pb.nearest_free_frequencies || m == 0)
+    std::tie(lambda, residual) = nearest_eigenvalue(lu, K, Mm, constraints, sigma);
+  double lowest = std::numeric_limits<double>::quiet_NaN();
+  if (m == 1)
+  {
+    // the lowest free mode of order n_w (the operational one of the modal model): shift 0
+    SparseMatrix<double> K0(sparsity);
+    K0.copy_from(K);
+    SparseDirectUMFPACK lu0;
+    lu0.factorize(K0);
+    lowest = hz(nearest_eigenvalue(lu0, K, Mm, constraints, 0.0).first);
+  }
+  else if (m == 0)
+    lowest = hz(lambda);
+  const std::size_t info = layout.size() - 5;
+  out[info]     = hz(lambda);
+  out[info + 1] = lowest;
+  out[info + 2] = residual;
+  out[info + 3] = timer.wall_time();
+  out[info + 4] = rank;
+  return out;
+}
+
+/// Harmonic m's compliances per unit nodal traction (nodal-force compliance times the face mass)
+/// and its record, from its payload.
+void unpack(AnnularModel::Impl &impl, const std::vector<double> &in, const PayloadLayout &layout, const unsigned int m)
+{
+  const unsigned int S = layout.S;
+  const AnnularProblem &pb = impl.problem;
+  HarmonicCompliance &c = impl.compliance[m];
+  auto block = [&](const unsigned int load, const unsigned int component) {
+    Eigen::MatrixXd g(S, S);
+    for (unsigned int j = 0; j < S; ++j)
+      for (unsigned int k = 0; k < S; ++k)
+        g(j, k) = in[layout.block(load, component) + j * S + k];
+    return Eigen::MatrixXd(g * impl.face_mass);
+  };
+  c.zz = block(0, 0), c.rz = block(0, 1), c.tz = block(0, 2);
+  if (layout.loads == 3)
+    c.zr = block(1, 0), c.rr = block(1, 1), c.tr = block(1, 2), c.zt = block(2, 0), c.rt = block(2, 1), c.tt = block(2, 2);
+  if (m == 1)
+  {
+    c.ez = Eigen::Map<const Eigen::VectorXd>(in.data() + layout.dense(), S);
+    c.er = Eigen::Map<const Eigen::VectorXd>(in.data() + layout.dense() + S, S);
+    c.et = Eigen::Map<const Eigen::VectorXd>(in.data() + layout.dense() + 2 * S, S);
+  }
+  const std::size_t info = layout.size() - 5;
+  AnnularHarmonic &h = impl.info[m];
+  h.m = m;
+  h.order = m * pb.n_waves;
+  h.frequency_hz = m * pb.omega / (2 * M_PI);
+  h.nearest_free_hz = in[info];
+  h.lowest_free_hz  = in[info + 1];
+  h.eigen_residual  = in[info + 2];
+  h.setup_time_s    = in[info + 3];
+  h.rank            = int(in[info + 4]);
+}
+} // namespace
+
+
+void build_compliance(AnnularModel::Impl &impl)
+{
+  Timer total;
+  const AnnularProblem &pb = impl.problem;
+  const AnnulusHarmonicOperator op(pb.stator);
+  const auto &dh = op.dof_handler();
+  impl.n_dofs = dh.n_dofs();
+
+  const std::vector<StationDofs> stations = strip_stations(op, pb);
   const unsigned int S = stations.size();
-  AssertThrow(S >= 2, ExcMessage("annular model: fewer than two surface nodes on the contact strip"));
   impl.radii.resize(S);
   for (unsigned int j = 0; j < S; ++j)
     impl.radii[j] = stations[j].r;
   impl.target = std::min_element(impl.radii.begin(), impl.radii.end(), [&](double a, double b) {
                   return std::abs(a - pb.target_radius_m) < std::abs(b - pb.target_radius_m);
                 }) - impl.radii.begin();
-
-  // Top face's r-weighted mass matrix of u_z over the strip: consistent nodal loads of a traction
-  // interpolated by its station values; W_j = its row sums = int N_j r dr.
-  impl.face_mass = Eigen::MatrixXd::Zero(S, S);
-  {
-    const QGauss<1> fq(pb.stator.degree + 2);
-    FEFaceValues<2> fv(op.mapping(), fe, fq, update_values | update_quadrature_points | update_JxW_values);
-    for (const auto &cell : dh.active_cell_iterators())
-      for (const unsigned int f : cell->face_indices())
-        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == AnnulusHarmonicOperator::top_id &&
-            cell->face(f)->center()[0] > r0)
-        {
-          fv.reinit(cell, f);
-          std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-          cell->get_dof_indices(dofs);
-          for (unsigned int q = 0; q < fq.size(); ++q)
-            for (unsigned int i = 0; i < dofs.size(); ++i)
-              for (unsigned int l = 0; l < dofs.size(); ++l)
-                if (fe.system_to_component_index(i).first == 2 && fe.system_to_component_index(l).first == 2 &&
-                    station_of_z.count(dofs[i]) && station_of_z.count(dofs[l]))
-                  impl.face_mass(station_of_z[dofs[i]], station_of_z[dofs[l]]) +=
-                    fv.shape_value(i, q) * fv.shape_value(l, q) * fv.quadrature_point(q)[0] * fv.JxW(q);
-        }
-  }
+  impl.face_mass = strip_face_mass(op, pb, stations);
   impl.weights.resize(S);
   for (unsigned int j = 0; j < S; ++j)
     impl.weights[j] = impl.face_mass.row(j).sum();
@@ -184,148 +362,19 @@ void build_compliance(AnnularModel::Impl &impl)
   const unsigned int rank    = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
   impl.info.assign(M + 1, {});
   impl.compliance.assign(M + 1, {});
-  // dense payload per harmonic: per load component (z; with the feedback also r, theta) the
-  // responses z, r, theta (S*S each), then ez, er, et (S each), info (5 numbers)
-  const unsigned int loads = pb.tangential_feedback ? 3 : 1;
-  const std::size_t dense = std::size_t(loads) * 3 * S * S, payload = dense + 3 * S + 5;
-  // the dof of response or load component c (0: z, 1: r, 2: theta) of station j
-  auto dof_of = [&](const unsigned int j, const unsigned int c) { return stations[j].dof[c == 0 ? 2 : (c == 1 ? 0 : 1)]; };
-  std::vector<std::vector<double>> data(M + 1, std::vector<double>(payload, 0.0));
+  const PayloadLayout layout{S, pb.tangential_feedback ? 3u : 1u};
+  std::vector<std::vector<double>> data(M + 1, std::vector<double>(layout.size(), 0.0));
   for (unsigned int m = 0; m <= M; ++m)
-  {
-    if (m % n_ranks != rank)
-      continue;
-    Timer timer;
-    const double n = double(m) * pb.n_waves, sigma = std::pow(m * pb.omega, 2);
-    // without the clamp, m = 0 has the rigid rotation pinned (AnnulusHarmonicOperator::constraints(n))
-    const AffineConstraints<double> &constraints = op.constraints(n);
-    SparseMatrix<double> K(sparsity), Mm(sparsity), A(sparsity);
-    Vector<double> f_exc(dh.n_dofs());
-    op.for_each_cell_matrix(n, [&](const FullMatrix<double> &cK, const FullMatrix<double> &cM,
-                                   const std::vector<types::global_dof_index> &dofs) {
-      constraints.distribute_local_to_global(cK, dofs, K);
-      constraints.distribute_local_to_global(cM, dofs, Mm);
-    });
-    A.copy_from(K);
-    A.add(-sigma, Mm);
-    for (unsigned int i = 0; i < dh.n_dofs(); ++i) // the clamp's rows: keep K's diagonal, not K - sigma M
-      if (constraints.is_constrained(i))
-        A.set(i, i, K.diag_element(i));
-    SparseDirectUMFPACK lu;
-    lu.factorize(A);
-
-    std::vector<double> &out = data[m];
-    Vector<double> x(dh.n_dofs());
-    for (unsigned int load = 0; load < loads; ++load)
-      for (unsigned int k = 0; k < S; ++k)
-      {
-        x = 0;
-        x[dof_of(k, load)] = 1.0;
-        constraints.set_zero(x); // m = 0 without the clamp: the pinned rotation takes no load
-        lu.solve(x);
-        for (unsigned int j = 0; j < S; ++j)
-          for (unsigned int c = 0; c < 3; ++c) // column k of the nodal-force compliance, component c
-            out[(3 * load + c) * S * S + j * S + k] = x[dof_of(j, c)];
-      }
-    if (m == 1)
-    {
-      // Piezo ring: unit in-plane eigenstrain eps_rr = eps_tt = cos(n_w theta~) in z < h_p; the
-      // equivalent load int B^T D eps* r dr dz (base pattern). Or the bending eigenstress
-      // sigma0_tt = (z - h/2) / h cos(n_w theta~): int B_tt sigma0_tt r dr dz.
-      const QGauss<2> quadrature(pb.stator.degree + 1);
-      FEValues<2> fv(op.mapping(), fe, quadrature,
-                     update_values | update_gradients | update_quadrature_points | update_JxW_values);
-      std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-      for (const auto &cell : dh.active_cell_iterators())
-      {
-        fv.reinit(cell);
-        cell->get_dof_indices(dofs);
-        const FullMatrix<double> &D = op.elasticity(cell->material_id() == AnnulusHarmonicOperator::tooth_material_id);
-        for (unsigned int q = 0; q < quadrature.size(); ++q)
-        {
-          const double z = fv.quadrature_point(q)[1];
-          if (!pb.excitation_bending_eigenstress && z >= pb.excitation_layer_height_m)
-            continue;
-          const double r = fv.quadrature_point(q)[0], w = r * fv.JxW(q);
-          for (unsigned int i = 0; i < dofs.size(); ++i)
-          {
-            const auto B = AnnulusHarmonicOperator::strain_row(fe.system_to_component_index(i).first,
-                                                               fv.shape_value(i, q), fv.shape_grad(i, q), r, n);
-            double e = 0;
-            if (pb.excitation_bending_eigenstress) // sigma0_tt = (z - h/2) / h (the planar eq. 21)
-              e = B[1] * (z - 0.5 * pb.stator.height_m) / pb.stator.height_m;
-            else
-              for (unsigned int a = 0; a < 6; ++a)
-                e += B[a] * (D(a, 0) + D(a, 1));
-            f_exc[dofs[i]] += e * w;
-          }
-        }
-      }
-      constraints.set_zero(f_exc);
-      lu.solve(f_exc);
-      for (unsigned int j = 0; j < S; ++j)
-      {
-        out[dense + j]         = f_exc[stations[j].dof[2]];
-        out[dense + S + j]     = f_exc[stations[j].dof[0]];
-        out[dense + 2 * S + j] = f_exc[stations[j].dof[1]];
-      }
-    }
-    double lambda = std::numeric_limits<double>::quiet_NaN(), residual = lambda;
-    if (pb.nearest_free_frequencies || m == 0)
-      std::tie(lambda, residual) = nearest_eigenvalue(lu, K, Mm, constraints, sigma);
-    double lowest = std::numeric_limits<double>::quiet_NaN();
-    if (m == 1)
-    {
-      // the lowest free mode of order n_w (the operational one of the modal model): shift 0
-      SparseMatrix<double> K0(sparsity);
-      K0.copy_from(K);
-      SparseDirectUMFPACK lu0;
-      lu0.factorize(K0);
-      lowest = hz(nearest_eigenvalue(lu0, K, Mm, constraints, 0.0).first);
-    }
-    else if (m == 0)
-      lowest = hz(lambda);
-    out[payload - 5] = hz(lambda);
-    out[payload - 4] = lowest;
-    out[payload - 3] = residual;
-    out[payload - 2] = timer.wall_time();
-    out[payload - 1] = rank;
-  }
+    if (m % n_ranks == rank)
+      data[m] = harmonic_payload(op, pb, sparsity, stations, layout, m, rank);
   for (unsigned int m = 0; m <= M; ++m)
   {
     if (n_ranks > 1)
     {
-      const int ierr = MPI_Bcast(data[m].data(), int(payload), MPI_DOUBLE, int(m % n_ranks), MPI_COMM_WORLD);
+      const int ierr = MPI_Bcast(data[m].data(), int(layout.size()), MPI_DOUBLE, int(m % n_ranks), MPI_COMM_WORLD);
       AssertThrowMPI(ierr);
     }
-    const std::vector<double> &in = data[m];
-    HarmonicCompliance &c = impl.compliance[m];
-    // nodal-force compliance times the face mass: per unit nodal traction value
-    auto block = [&](unsigned int b) {
-      Eigen::MatrixXd g(S, S);
-      for (unsigned int j = 0; j < S; ++j)
-        for (unsigned int k = 0; k < S; ++k)
-          g(j, k) = in[b * S * S + j * S + k];
-      return Eigen::MatrixXd(g * impl.face_mass);
-    };
-    c.zz = block(0), c.rz = block(1), c.tz = block(2);
-    if (loads == 3)
-      c.zr = block(3), c.rr = block(4), c.tr = block(5), c.zt = block(6), c.rt = block(7), c.tt = block(8);
-    if (m == 1)
-    {
-      c.ez = Eigen::Map<const Eigen::VectorXd>(in.data() + dense, S);
-      c.er = Eigen::Map<const Eigen::VectorXd>(in.data() + dense + S, S);
-      c.et = Eigen::Map<const Eigen::VectorXd>(in.data() + dense + 2 * S, S);
-    }
-    AnnularHarmonic &h = impl.info[m];
-    h.m = m;
-    h.order = m * pb.n_waves;
-    h.frequency_hz = m * pb.omega / (2 * M_PI);
-    h.nearest_free_hz = in[payload - 5];
-    h.lowest_free_hz  = in[payload - 4];
-    h.eigen_residual  = in[payload - 3];
-    h.setup_time_s    = in[payload - 2];
-    h.rank            = int(in[payload - 1]);
+    unpack(impl, data[m], layout, m);
   }
   impl.setup_time_s = total.wall_time();
 }

@@ -196,35 +196,24 @@ AnnularModel::surface_response(const unsigned int M, const std::vector<std::vect
   return u;
 }
 
-AnnularNormalState AnnularModel::solve_normal(const unsigned int M, const AnnularSurfaceTraction *fed_back,
-                                              const AnnularNormalState *start) const
+namespace
 {
-  const Impl &I = *impl;
-  const AnnularProblem &p = I.problem;
-  if (M > p.harmonics || M < 1)
-    throw std::invalid_argument(fmt::format("annular model: M = {} outside 1..{}", M, p.harmonics));
-  const unsigned int S = I.radii.size(), B = 2 * M + 1, n = S * B + 3;
-  // the stator's u_z under minus the fed-back F_T (a fixed load in this solve)
-  std::vector<std::vector<double>> minus_theta, minus_r, offset;
-  if (fed_back && !fed_back->empty())
+/// The normal problem of harmonics 0..M (see the file's head): unknowns x = (u_z coefficients of
+/// every station, w_r0, the cos and sin eigenstrain amplitudes), its residual and exact Jacobian.
+struct NormalSystem
+{
+  NormalSystem(const AnnularModel::Impl &impl, const unsigned int harmonics, std::vector<std::vector<double>> fed_back_u_z)
+    : I(impl), p(impl.problem), M(harmonics), S(impl.radii.size()), B(2 * harmonics + 1), n(S * B + 3), iw(S * B),
+      iac(iw + 1), ias(iw + 2), kn(p.normal_stiffness_pa_m), dn(p.normal_damping_pa_s_m), Om(p.omega),
+      target(p.target_amplitude_m), Fa(p.axial_force_n), offset(std::move(fed_back_u_z))
   {
-    auto minus = [](std::vector<std::vector<double>> t) {
-      for (auto &c : t)
-        for (double &v : c)
-          v = -v;
-      return t;
-    };
-    minus_theta = minus(fed_back->theta), minus_r = minus(fed_back->r);
-    offset = surface_response(M, {}, minus_r, minus_theta)[0];
+    gauss_legendre(2 * M + 24, gx, gw);
   }
-  const unsigned int iw = S * B, iac = iw + 1, ias = iw + 2;
-  const double kn = p.normal_stiffness_pa_m, dn = p.normal_damping_pa_s_m, Om = p.omega;
-  std::vector<double> gx, gw;
-  gauss_legendre(2 * M + 24, gx, gw);
 
   // F_N projections of station j and their derivatives; the zone's segments.
-  auto project = [&](const Eigen::VectorXd &x, const unsigned int j, Eigen::VectorXd &P, Eigen::MatrixXd &dP,
-                     Eigen::VectorXd &dPw, std::vector<std::array<double, 2>> *segments) {
+  void project(const Eigen::VectorXd &x, const unsigned int j, Eigen::VectorXd &P, Eigen::MatrixXd &dP,
+               Eigen::VectorXd &dPw, std::vector<std::array<double, 2>> *segments) const
+  {
     const Eigen::VectorXd u = x.segment(j * B, B);
     const double w = x(iw);
     Eigen::VectorXd v, d;
@@ -264,10 +253,11 @@ AnnularNormalState AnnularModel::solve_normal(const unsigned int M, const Annula
         }
     if (segments)
       *segments = seg;
-  };
+  }
 
-  const double target = p.target_amplitude_m, Fa = p.axial_force_n;
-  auto residual = [&](const Eigen::VectorXd &x, Eigen::VectorXd &R, Eigen::MatrixXd *J, AnnularNormalState *st) {
+  /// R(x), its Jacobian if J, the state's axial force, F_N projections and segments if st.
+  void residual(const Eigen::VectorXd &x, Eigen::VectorXd &R, Eigen::MatrixXd *J, AnnularNormalState *st) const
+  {
     R.setZero(n);
     if (J)
       J->setZero(n, n);
@@ -331,7 +321,68 @@ AnnularNormalState AnnularModel::solve_normal(const unsigned int M, const Annula
       for (unsigned int j = 0; j < S; ++j)
         st->force[j].assign(P[j].data(), P[j].data() + B);
     }
-  };
+  }
+
+  const AnnularModel::Impl &I;
+  const AnnularProblem     &p;
+  const unsigned int        M, S, B, n, iw, iac, ias;
+  const double              kn, dn, Om, target, Fa;
+  std::vector<double>       gx, gw;
+  /// u_z of the stator under minus the fed-back F_T (a fixed load in this solve); empty: none
+  const std::vector<std::vector<double>> offset;
+};
+
+/// Newton with backtracking on |R| / target from x; returns the iterations taken.
+int newton(const NormalSystem &sys, Eigen::VectorXd &x)
+{
+  Eigen::VectorXd R;
+  Eigen::MatrixXd J;
+  int it = 0;
+  for (; it < sys.p.max_iterations; ++it)
+  {
+    sys.residual(x, R, &J, nullptr);
+    const double norm = R.norm() / sys.target;
+    if (norm < sys.p.tolerance)
+      break;
+    const Eigen::VectorXd dx = J.partialPivLu().solve(-R);
+    double step = 1;
+    for (int ls = 0; ls < 30; ++ls, step *= 0.5)
+    {
+      Eigen::VectorXd Rt;
+      sys.residual(x + step * dx, Rt, nullptr, nullptr);
+      if (Rt.norm() / sys.target < (1 - 1e-4 * step) * norm || ls == 29)
+        break;
+    }
+    x += step * dx;
+  }
+  return it;
+}
+} // namespace
+
+AnnularNormalState AnnularModel::solve_normal(const unsigned int M, const AnnularSurfaceTraction *fed_back,
+                                              const AnnularNormalState *start) const
+{
+  const Impl &I = *impl;
+  const AnnularProblem &p = I.problem;
+  if (M > p.harmonics || M < 1)
+    throw std::invalid_argument(fmt::format("annular model: M = {} outside 1..{}", M, p.harmonics));
+  const unsigned int S = I.radii.size(), B = 2 * M + 1, n = S * B + 3;
+  // the stator's u_z under minus the fed-back F_T (a fixed load in this solve)
+  std::vector<std::vector<double>> minus_theta, minus_r, offset;
+  if (fed_back && !fed_back->empty())
+  {
+    auto minus = [](std::vector<std::vector<double>> t) {
+      for (auto &c : t)
+        for (double &v : c)
+          v = -v;
+      return t;
+    };
+    minus_theta = minus(fed_back->theta), minus_r = minus(fed_back->r);
+    offset = surface_response(M, {}, minus_r, minus_theta)[0];
+  }
+  const NormalSystem sys(I, M, std::move(offset));
+  const unsigned int iw = sys.iw, iac = sys.iac, ias = sys.ias;
+  const double target = sys.target, Fa = sys.Fa;
 
   // Start: the linear full-contact state (every station in contact all round, the preload
   // compressing the layer), then Newton with backtracking on the residual.
@@ -350,33 +401,14 @@ AnnularNormalState AnnularModel::solve_normal(const unsigned int M, const Annula
     double W = 0;
     for (double w : I.weights)
       W += w;
-    x(iw) = -Fa / (2 * M_PI * W * kn) * 10; // deeply in contact: every station compressed all round
+    x(iw) = -Fa / (2 * M_PI * W * sys.kn) * 10; // deeply in contact: every station compressed all round
   }
-  Eigen::VectorXd R;
-  Eigen::MatrixXd J;
   AnnularNormalState st;
   st.harmonics = M;
   st.segments.resize(S), st.force.resize(S);
-  double norm = 0;
-  int it = 0;
-  for (; it < p.max_iterations; ++it)
-  {
-    residual(x, R, &J, nullptr);
-    norm = R.norm() / target;
-    if (norm < p.tolerance)
-      break;
-    const Eigen::VectorXd dx = J.partialPivLu().solve(-R);
-    double step = 1;
-    for (int ls = 0; ls < 30; ++ls, step *= 0.5)
-    {
-      Eigen::VectorXd Rt;
-      residual(x + step * dx, Rt, nullptr, nullptr);
-      if (Rt.norm() / target < (1 - 1e-4 * step) * norm || ls == 29)
-        break;
-    }
-    x += step * dx;
-  }
-  residual(x, R, nullptr, &st);
+  const int it = newton(sys, x);
+  Eigen::VectorXd R;
+  sys.residual(x, R, nullptr, &st);
   st.iterations = it;
   st.converged  = R.norm() / target < p.tolerance;
   st.rotor_position_m = x(iw);
