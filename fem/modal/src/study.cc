@@ -280,6 +280,116 @@ nlohmann::json tooth_ring_study(const AxisymmetricProblem &axi_problem, const do
           {"tooth_height_for_reference_frequency_m", tooth_height_for_reference}};
 }
 
+/// f(alpha): contact linearised about a zone |x| <= alpha lambda / 2 at the crest, for both layer
+/// models; frequency_hz follows the scene's layer model. The bonded continuum acts node by node:
+/// alpha is sampled on the node grid so that the zone ends on nodes. The Winkler springs are
+/// integrated exactly on the zone. The table (f_alpha.csv) and the summary's array.
+std::pair<usm::Table, nlohmann::json> frequency_over_contact_length(const usm::Scene &scene,
+                                                                    const PeriodicCellProblem::Partner partner)
+{
+  using nlohmann::json;
+  PeriodicCellProblem cont = periodic_cell_problem(scene, partner);
+  const bool scene_point_layer = cont.layer_model == PeriodicCellProblem::LayerModel::foundation;
+  cont.layer_model          = PeriodicCellProblem::LayerModel::continuum;
+  PeriodicCellProblem point = cont;
+  point.layer_model         = PeriodicCellProblem::LayerModel::foundation;
+  const unsigned int node_intervals = (cont.cells_per_wavelength * cont.degree) << cont.refinements;
+  const unsigned int steps = std::max(1u, node_intervals / 2 / 16); // node pairs per alpha step
+  const double d_alpha = 2.0 * steps / node_intervals;
+  usm::Table curve({"alpha", "frequency_hz", "frequency_antisymmetric_hz", "frequency_continuum_hz",
+                    "frequency_continuum_antisymmetric_hz", "frequency_point_layer_hz",
+                    "frequency_point_layer_antisymmetric_hz", "beam_estimate_hz"});
+  json f_alpha = json::array();
+  for (double alpha = 0; alpha <= 1 + 1e-12; alpha += d_alpha)
+  {
+    cont.alpha = point.alpha = std::min(alpha, 1.0);
+    const PeriodicCellResult rc = solve_periodic_cell(cont);
+    const PeriodicCellResult rp = solve_periodic_cell(point);
+    const PeriodicCellResult &rs = scene_point_layer ? rp : rc;
+    const double beam_hz = std::sqrt(rp.beam_estimate_omega2) / (2 * M_PI);
+    curve.add({cont.alpha, rs.frequency_symmetric_hz(), rs.frequency_antisymmetric_hz(), rc.frequency_symmetric_hz(),
+               rc.frequency_antisymmetric_hz(), rp.frequency_symmetric_hz(), rp.frequency_antisymmetric_hz(), beam_hz});
+    f_alpha.push_back({{"alpha", cont.alpha},
+                       {"frequency_hz", rs.frequency_symmetric_hz()},
+                       {"frequency_antisymmetric_hz", rs.frequency_antisymmetric_hz()},
+                       {"frequency_continuum_hz", rc.frequency_symmetric_hz()},
+                       {"frequency_continuum_antisymmetric_hz", rc.frequency_antisymmetric_hz()},
+                       {"frequency_point_layer_hz", rp.frequency_symmetric_hz()},
+                       {"frequency_point_layer_antisymmetric_hz", rp.frequency_antisymmetric_hz()},
+                       {"beam_estimate_hz", beam_hz}});
+  }
+
+  return {curve, f_alpha};
+}
+
+/// The modulus factor that makes the 2D continuum cell (not the beam) match the axisymmetric
+/// frequency: omega^2 scales with E up to the foundation, so two fixed-point steps suffice.
+double continuum_modulus_factor(const usm::Scene &scene, const double f_free_hz, const double f_axisymmetric_hz)
+{
+  PeriodicCellProblem calibrated = periodic_cell_problem(scene, PeriodicCellProblem::Partner::none);
+  double factor = scene.motor.stator.modulus_factor, f_calibrated = f_free_hz;
+  for (int it = 0; it < 2; ++it)
+  {
+    factor *= std::pow(f_axisymmetric_hz / f_calibrated, 2);
+    calibrated.stator.youngs_modulus_pa = factor * scene.motor.stator.youngs_modulus_pa;
+    f_calibrated = solve_periodic_cell(calibrated).frequency_symmetric_hz();
+  }
+  return factor;
+}
+
+/// The modal summary's frequencies, factors, mode checks and parameters (contracts.md `modal`).
+nlohmann::json modal_summary(const usm::Scene &scene, const PeriodicCellResult &free, const PeriodicCellResult &rigid,
+                             const PeriodicCellResult &flexible, const AxisymmetricProblem &axi_problem,
+                             const AxisymmetricResult &axi, const double factor,
+                             const std::optional<ModulusCalibration> &calibration)
+{
+  using nlohmann::json;
+  using Partner = PeriodicCellProblem::Partner;
+  const double omega_axi = 2 * M_PI * axi.frequency_hz();
+  const PeriodicCellProblem used = periodic_cell_problem(scene, Partner::none);
+  const double f_rigid = rigid.frequency_symmetric_hz(), f_flex = flexible.frequency_symmetric_hz();
+  json modal;
+  modal["f_free_hz"]                   = free.frequency_symmetric_hz();
+  modal["f_full_contact_hz"]           = scene.motor.rotor.rigid ? f_rigid : f_flex;
+  modal["f_axisymmetric_hz"]           = axi.frequency_hz();
+  modal["f_full_contact_rigid_hz"]     = f_rigid;
+  modal["f_full_contact_flexible_hz"]  = f_flex;
+  modal["f_free_beam_hz"]              = std::sqrt(free.beam_estimate_omega2) / (2 * M_PI);
+  modal["f_full_contact_beam_hz"]      = std::sqrt(rigid.beam_estimate_omega2) / (2 * M_PI);
+  modal["modulus_factor_equivalent"]   = beam_modulus_factor(scene, omega_axi);
+  // Table 1's lambda (23.4 mm) is not 2 pi r_a / n_w (17.1 mm at r_a = 30 mm): the same factor
+  // for a beam with the outer circumference's wavelength.
+  usm::Scene at_outer_radius = scene;
+  at_outer_radius.motor.wavelength_m = 2 * M_PI * scene.motor.outer_radius_m / scene.motor.n_waves;
+  modal["modulus_factor_equivalent_outer_wavelength"] = beam_modulus_factor(at_outer_radius, omega_axi);
+  modal["continuum_modulus_factor_equivalent"] = factor;
+  modal["radial_profile_ratio"]        = axi.radial_profile_ratio;
+  modal["pair_m_orthogonality"]        = free.m_orthogonality;
+  modal["pair_splitting_free_hz"]      = std::abs(free.frequency_symmetric_hz() - free.frequency_antisymmetric_hz());
+  modal["dofs"] = {{"free", free.n_dofs}, {"full_contact_rigid", rigid.n_dofs},
+                   {"full_contact_flexible", flexible.n_dofs}, {"axisymmetric", axi.n_dofs}};
+  modal["parameters"] = {
+    {"degree", used.degree}, {"cells_per_wavelength", used.cells_per_wavelength},
+    {"stator_cells_through_height", used.stator_cells}, {"plane_condition", used.plane_stress ? "stress" : "strain"},
+    {"layer_model_full_contact", used.layer_model == PeriodicCellProblem::LayerModel::foundation ? "foundation" : "continuum"},
+    {"stator_foundation_per_area_n_m3", used.stator_foundation_n_m2 / used.stator.width_m},
+    {"axisymmetric_harmonic", axi_problem.harmonic}, {"axisymmetric_degree", axi_problem.degree},
+    {"axisymmetric_cells", {axi_problem.radial_cells, axi_problem.strip_cells, axi_problem.height_cells}},
+    {"axisymmetric_clamped_at_inner_radius", axi_problem.clamp_inner}};
+  if (calibration)
+  {
+    modal["calibrated_modulus_factor"] = calibration->factor;
+    modal["calibration_target_hz"]     = calibration->target_hz;
+    modal["calibration_achieved_hz"]   = calibration->achieved_hz;
+    modal["calibration_iterations"]    = calibration->iterations;
+    json history = json::array(); // the first entry is the uncalibrated cell
+    for (const auto &[factor, hz] : calibration->history)
+      history.push_back({{"modulus_factor", factor}, {"frequency_hz", hz}});
+    modal["calibration_history"] = history;
+  }
+  return modal;
+}
+
 } // namespace
 
 nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string &out_dir, const bool verbose,
@@ -317,41 +427,8 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
   const PeriodicCellResult flexible = solve_periodic_cell(periodic_cell_problem(scene, Partner::flexible),
                                                           file("mode_full_contact_flexible.vtu"));
 
-  // f(alpha): contact linearised about a zone |x| <= alpha lambda / 2 at the crest, for both layer
-  // models; frequency_hz follows the scene's layer model. The bonded continuum acts node by node:
-  // alpha is sampled on the node grid so that the zone ends on nodes. The Winkler springs are
-  // integrated exactly on the zone.
   say("modal: f(alpha)");
-  PeriodicCellProblem cont = periodic_cell_problem(scene, scene_partner);
-  const bool scene_point_layer = cont.layer_model == PeriodicCellProblem::LayerModel::foundation;
-  cont.layer_model          = PeriodicCellProblem::LayerModel::continuum;
-  PeriodicCellProblem point = cont;
-  point.layer_model         = PeriodicCellProblem::LayerModel::foundation;
-  const unsigned int node_intervals = (cont.cells_per_wavelength * cont.degree) << cont.refinements;
-  const unsigned int steps = std::max(1u, node_intervals / 2 / 16); // node pairs per alpha step
-  const double d_alpha = 2.0 * steps / node_intervals;
-  usm::Table curve({"alpha", "frequency_hz", "frequency_antisymmetric_hz", "frequency_continuum_hz",
-                    "frequency_continuum_antisymmetric_hz", "frequency_point_layer_hz",
-                    "frequency_point_layer_antisymmetric_hz", "beam_estimate_hz"});
-  json f_alpha = json::array();
-  for (double alpha = 0; alpha <= 1 + 1e-12; alpha += d_alpha)
-  {
-    cont.alpha = point.alpha = std::min(alpha, 1.0);
-    const PeriodicCellResult rc = solve_periodic_cell(cont);
-    const PeriodicCellResult rp = solve_periodic_cell(point);
-    const PeriodicCellResult &rs = scene_point_layer ? rp : rc;
-    const double beam_hz = std::sqrt(rp.beam_estimate_omega2) / (2 * M_PI);
-    curve.add({cont.alpha, rs.frequency_symmetric_hz(), rs.frequency_antisymmetric_hz(), rc.frequency_symmetric_hz(),
-               rc.frequency_antisymmetric_hz(), rp.frequency_symmetric_hz(), rp.frequency_antisymmetric_hz(), beam_hz});
-    f_alpha.push_back({{"alpha", cont.alpha},
-                       {"frequency_hz", rs.frequency_symmetric_hz()},
-                       {"frequency_antisymmetric_hz", rs.frequency_antisymmetric_hz()},
-                       {"frequency_continuum_hz", rc.frequency_symmetric_hz()},
-                       {"frequency_continuum_antisymmetric_hz", rc.frequency_antisymmetric_hz()},
-                       {"frequency_point_layer_hz", rp.frequency_symmetric_hz()},
-                       {"frequency_point_layer_antisymmetric_hz", rp.frequency_antisymmetric_hz()},
-                       {"beam_estimate_hz", beam_hz}});
-  }
+  const auto [curve, f_alpha] = frequency_over_contact_length(scene, scene_partner);
 
   // Issue 11: distance of every contact-force harmonic from the dispersion branches of the
   // reduced model's beam (the scene's modulus factor) and of this study's strip (its factor,
@@ -368,21 +445,11 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
   say("modal: axisymmetric stator");
   const AxisymmetricProblem axi_problem = axisymmetric_problem(scene);
   const AxisymmetricResult  axi = solve_axisymmetric(axi_problem, file("mode_axisymmetric.vtu"));
-  const double omega_axi = 2 * M_PI * axi.frequency_hz();
 
   say("modal: tooth ring");
   const json tooth_ring = tooth_ring_study(axi_problem, axi.frequency_hz(), scene.motor.reference_frequency_hz);
 
-  // The modulus factor that makes the 2D continuum cell (not the beam) match: omega^2 scales with
-  // E up to the foundation, so two fixed-point steps suffice.
-  PeriodicCellProblem calibrated = periodic_cell_problem(scene, Partner::none);
-  double factor = scene.motor.stator.modulus_factor, f_calibrated = free.frequency_symmetric_hz();
-  for (int it = 0; it < 2; ++it)
-  {
-    factor *= std::pow(axi.frequency_hz() / f_calibrated, 2);
-    calibrated.stator.youngs_modulus_pa = factor * scene.motor.stator.youngs_modulus_pa;
-    f_calibrated = solve_periodic_cell(calibrated).frequency_symmetric_hz();
-  }
+  const double factor = continuum_modulus_factor(scene, free.frequency_symmetric_hz(), axi.frequency_hz());
 
   say("modal: convergence in h and p");
   std::vector<usm::Table> conv_tables;
@@ -399,49 +466,9 @@ nlohmann::json run_modal_study(const usm::Scene &given_scene, const std::string 
     usm::write_csv(path_in(out_dir, "radial_profile.csv"), profile);
   }
 
-  const PeriodicCellProblem used = periodic_cell_problem(scene, Partner::none);
-  const double f_rigid = rigid.frequency_symmetric_hz(), f_flex = flexible.frequency_symmetric_hz();
-  json modal;
-  modal["f_free_hz"]                   = free.frequency_symmetric_hz();
-  modal["f_full_contact_hz"]           = scene.motor.rotor.rigid ? f_rigid : f_flex;
-  modal["f_axisymmetric_hz"]           = axi.frequency_hz();
-  modal["f_full_contact_rigid_hz"]     = f_rigid;
-  modal["f_full_contact_flexible_hz"]  = f_flex;
-  modal["f_free_beam_hz"]              = std::sqrt(free.beam_estimate_omega2) / (2 * M_PI);
-  modal["f_full_contact_beam_hz"]      = std::sqrt(rigid.beam_estimate_omega2) / (2 * M_PI);
-  modal["f_alpha"]                     = f_alpha;
-  modal["modulus_factor_equivalent"]   = beam_modulus_factor(scene, omega_axi);
-  // Table 1's lambda (23.4 mm) is not 2 pi r_a / n_w (17.1 mm at r_a = 30 mm): the same factor
-  // for a beam with the outer circumference's wavelength.
-  usm::Scene at_outer_radius = scene;
-  at_outer_radius.motor.wavelength_m = 2 * M_PI * scene.motor.outer_radius_m / scene.motor.n_waves;
-  modal["modulus_factor_equivalent_outer_wavelength"] = beam_modulus_factor(at_outer_radius, omega_axi);
-  modal["continuum_modulus_factor_equivalent"] = factor;
-  modal["radial_profile_ratio"]        = axi.radial_profile_ratio;
-  modal["tooth_ring"] = tooth_ring;
-  modal["pair_m_orthogonality"]        = free.m_orthogonality;
-  modal["pair_splitting_free_hz"]      = std::abs(free.frequency_symmetric_hz() - free.frequency_antisymmetric_hz());
-  modal["dofs"] = {{"free", free.n_dofs}, {"full_contact_rigid", rigid.n_dofs},
-                   {"full_contact_flexible", flexible.n_dofs}, {"axisymmetric", axi.n_dofs}};
-  modal["parameters"] = {
-    {"degree", used.degree}, {"cells_per_wavelength", used.cells_per_wavelength},
-    {"stator_cells_through_height", used.stator_cells}, {"plane_condition", used.plane_stress ? "stress" : "strain"},
-    {"layer_model_full_contact", used.layer_model == PeriodicCellProblem::LayerModel::foundation ? "foundation" : "continuum"},
-    {"stator_foundation_per_area_n_m3", used.stator_foundation_n_m2 / used.stator.width_m},
-    {"axisymmetric_harmonic", axi_problem.harmonic}, {"axisymmetric_degree", axi_problem.degree},
-    {"axisymmetric_cells", {axi_problem.radial_cells, axi_problem.strip_cells, axi_problem.height_cells}},
-    {"axisymmetric_clamped_at_inner_radius", axi_problem.clamp_inner}};
-  if (calibration)
-  {
-    modal["calibrated_modulus_factor"] = calibration->factor;
-    modal["calibration_target_hz"]     = calibration->target_hz;
-    modal["calibration_achieved_hz"]   = calibration->achieved_hz;
-    modal["calibration_iterations"]    = calibration->iterations;
-    json history = json::array(); // the first entry is the uncalibrated cell
-    for (const auto &[factor, hz] : calibration->history)
-      history.push_back({{"modulus_factor", factor}, {"frequency_hz", hz}});
-    modal["calibration_history"] = history;
-  }
+  json modal = modal_summary(scene, free, rigid, flexible, axi_problem, axi, factor, calibration);
+  modal["f_alpha"]     = f_alpha;
+  modal["tooth_ring"]  = tooth_ring;
   modal["dispersion"]  = dispersion;
   modal["convergence"] = convergence;
   modal["wall_time_s"] = timer.wall_time();
