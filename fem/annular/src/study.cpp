@@ -254,51 +254,49 @@ void write_contact_map(const std::string &png, const std::string &title, const u
                  &map, "arc_m", "radius_m", column, 1e3, 1e3, force ? 1e-6 : 1.0};
   usm::write_heat_map(png, h);
 }
-} // namespace
-
-nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out_dir, const bool verbose)
+/// The harmonics' family M/2, M, 2M (M alone where M is odd) on the model's mesh: headlines and
+/// the contact values of both drives per member; `middle` is M's index.
+struct HarmonicFamily
 {
-  using nlohmann::json;
-  auto say = [&](const std::string &m) { if (verbose && usm::is_writer()) usm::progress(m); };
-  const auto t0 = clock_type::now();
-  AnnularProblem p = annular_problem(scene);
-  const unsigned int M = p.harmonics, M_lo = M / 2;
-  p.harmonics = 2 * M; // the family M/2, M, 2M shares the compliances of 0..2M
-  p.nearest_free_frequencies = false; // the test's check; the study needs the lowest of order n_w
-  say(fmt::format("annular: compliances of harmonics 0..{} (order m n_w = 0..{})", 2 * M, 2 * M * p.n_waves));
-  const AnnularModel model(p);
-  const double setup_s = model.setup_time_s();
+  std::vector<unsigned int>                 Ms;
+  unsigned int                              middle = 0;
+  std::vector<Headlines>                    headlines;
+  std::vector<std::array<ContactValues, 2>> values;
+  double                                    operating_point_s = 0; ///< M's headlines, wall
+};
 
-  say("annular: operating point and no-load speed, M/2, M, 2M, drive as computed and uniform across the strip");
-  std::vector<Headlines> family;
-  std::vector<unsigned int> Ms;
-  if (M_lo >= 1 && 2 * M_lo == M)
-    Ms.push_back(M_lo);
-  Ms.push_back(M);
-  Ms.push_back(2 * M);
-  const unsigned int middle = Ms.size() == 3 ? 1 : 0;
-  double op_s = 0;
+HarmonicFamily harmonic_family(const usm::Scene &scene, const AnnularModel &model, const unsigned int M)
+{
+  HarmonicFamily f;
+  if (M / 2 >= 1 && 2 * (M / 2) == M)
+    f.Ms.push_back(M / 2);
+  f.Ms.push_back(M);
+  f.Ms.push_back(2 * M);
+  f.middle = f.Ms.size() == 3 ? 1 : 0;
   const auto uniform = model.with_drive_of_station(model.target_station());
-  std::vector<std::array<ContactValues, 2>> harmonic_values;
-  for (const unsigned int m : Ms)
+  for (const unsigned int m : f.Ms)
   {
     const auto t = clock_type::now();
-    family.push_back(headlines(scene, model, m));
+    f.headlines.push_back(headlines(scene, model, m));
     if (m == M)
-      op_s = seconds_since(t);
-    harmonic_values.push_back(both_drives(scene, model, family.back(), *uniform, m));
+      f.operating_point_s = seconds_since(t);
+    f.values.push_back(both_drives(scene, model, f.headlines.back(), *uniform, m));
   }
-  const Headlines &H = family[middle];
+  return f;
+}
 
-  // The contact values' mesh family (M harmonics): the other members' compliances are built here.
-  const MeshFamily mf = mesh_family(p.stator);
-  say("annular: contact values on the mesh family " + mf.description);
+/// The contact values of both drives on the mesh family (M harmonics); the reported member's are
+/// `reported_values` (from the harmonics' family), the other members' compliances are built here.
+std::vector<std::array<ContactValues, 2>> mesh_family_values(const usm::Scene &scene, const AnnularProblem &p,
+                                                             const unsigned int M, const MeshFamily &mf,
+                                                             const std::array<ContactValues, 2> &reported_values)
+{
   std::vector<std::array<ContactValues, 2>> mesh_values;
   for (std::size_t i = 0; i < mf.levels.size(); ++i)
   {
     if (i == mf.reported)
     {
-      mesh_values.push_back(harmonic_values[middle]);
+      mesh_values.push_back(reported_values);
       continue;
     }
     AnnularProblem q = p;
@@ -308,15 +306,18 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     mesh_values.push_back(both_drives(scene, member, headlines(scene, member, M),
                                       *member.with_drive_of_station(member.target_station()), M));
   }
-  const json e_contact = contact_estimates(harmonic_values, middle, mesh_values, mf, 0),
-             e_uniform = contact_estimates(harmonic_values, middle, mesh_values, mf, 1);
+  return mesh_values;
+}
 
-  say("annular: torque-speed curve");
-  const auto t_curve = clock_type::now();
+/// The torque-speed curve from stall to `beyond` times the no-load speed (annular_torque_speed.csv
+/// and the summary's points), every point admissible.
+std::pair<usm::Table, nlohmann::json> torque_speed_curve(const usm::Scene &scene, const AnnularModel &model,
+                                                         const Headlines &H, const unsigned int M)
+{
   const int points = scene.fem->speed_force_points;
   const double beyond = scene.studies.speed_force ? scene.studies.speed_force->beyond_no_load : 1.2;
   usm::Table curve({"rotor_speed_rad_s", "torque_n_m", "slip_fraction", "power_balance_relative"});
-  json torque_speed = json::array();
+  nlohmann::json torque_speed = nlohmann::json::array();
   for (int i = 0; i < points; ++i)
   {
     const double w = beyond * H.no_load_rad_s * i / (points - 1);
@@ -326,21 +327,113 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     curve.add({w, t.torque_n_m, t.slip_fraction, t.balance_relative});
     torque_speed.push_back({{"rotor_speed_rad_s", w}, {"torque_n_m", t.torque_n_m}});
   }
+  return {curve, torque_speed};
+}
+
+/// The free frequency's mesh family: the same operator (harmonic n_w, lowest mode) on the scene's
+/// mesh coarsened by 2 (half the cell counts), the scene's mesh and one global refinement.
+nlohmann::json free_frequency_estimate(const AnnularProblem &p, const AnnularModel &model)
+{
+  std::vector<double> f_free;
+  AxisymmetricProblem q = p.stator;
+  q.harmonic = p.n_waves;
+  q.solver.n_eigenpairs = 4;
+  f_free.push_back(solve_axisymmetric(mesh_member(q, -1)).modes[0].frequency_hz);
+  f_free.push_back(model.harmonics()[1].lowest_free_hz);
+  f_free.push_back(solve_axisymmetric(mesh_member(q, 1)).modes[0].frequency_hz);
+  return error_json(f_free, 2, 1, usm::fe_estimate_settings(usm::FeQuantity::eigenvalue, p.stator.degree));
+}
+
+/// Every harmonic's record (the summary's harmonic_compliances).
+nlohmann::json harmonics_json(const AnnularModel &model)
+{
+  using nlohmann::json;
+  json harmonics = json::array();
+  for (const auto &h : model.harmonics())
+    harmonics.push_back({{"m", h.m}, {"order", h.order}, {"frequency_hz", h.frequency_hz},
+                         {"nearest_free_hz", std::isfinite(h.nearest_free_hz) ? json(h.nearest_free_hz) : json()},
+                         {"lowest_free_hz", std::isfinite(h.lowest_free_hz) ? json(h.lowest_free_hz) : json()},
+                         {"eigen_residual", std::isfinite(h.eigen_residual) ? json(h.eigen_residual) : json()}, {"setup_time_s", h.setup_time_s}, {"rank", h.rank}});
+  return harmonics;
+}
+
+/// The rows "as_computed" and "uniform_drive" of the contact values with their bars and alpha at
+/// the mean and outer radius.
+nlohmann::json radial_variation_rows(const nlohmann::json &e_contact, const nlohmann::json &e_uniform, const double r_mean,
+                                     const double r_outer, const int n_waves)
+{
+  using nlohmann::json;
+  json radial_variation = json::object();
+  for (const auto &[name, e] : {std::pair<std::string, const json &>{"as_computed", e_contact}, {"uniform_drive", e_uniform}})
+  {
+    json row = json::object();
+    for (const auto *k : ContactValues::keys)
+      row[k] = e[k]["value"], row[std::string(k) + "_error_estimate"] = e[k]["error"];
+    row["alpha_mean_radius"] = (e["b_mean_radius_m"]["value"].get<double>() + e["c_mean_radius_m"]["value"].get<double>()) /
+                               (2 * M_PI * r_mean / n_waves);
+    row["alpha_outer_radius"] = (e["b_outer_radius_m"]["value"].get<double>() + e["c_outer_radius_m"]["value"].get<double>()) /
+                                (2 * M_PI * r_outer / n_waves);
+    radial_variation[name] = row;
+  }
+  return radial_variation;
+}
+
+/// The study's files (rank 0): maps, zone, curve and their PNGs.
+void write_annular_outputs(const std::string &out_dir, const usm::Table &map, const usm::Table &half_map,
+                           const usm::Table &zone_table, const usm::Table &curve, const double half_no_load_rad_s)
+{
+  if (!usm::is_writer())
+    return;
+  std::filesystem::create_directories(out_dir);
+  usm::write_csv(out_dir + "/annular_stall_map.csv", map);
+  usm::write_csv(out_dir + "/annular_zone.csv", zone_table);
+  usm::write_csv(out_dir + "/annular_torque_speed.csv", curve);
+  usm::Plot plot{"annular model: torque-speed", "rotor speed [rad/s]", "torque [N m]",
+                 {{&curve, "rotor_speed_rad_s", "torque_n_m", "annular", 1.0, 1.0, "linespoints"}}, ""};
+  usm::write_plot(out_dir + "/annular_torque_speed.png", plot);
+  write_contact_map(out_dir + "/annular_normal_force_map.png", "annular model", map, "normal_force_pa");
+  write_contact_map(out_dir + "/annular_stall_slip_map.png", "annular model at stall", map, "slip");
+  usm::write_csv(out_dir + "/annular_half_no_load_map.csv", half_map);
+  write_contact_map(out_dir + "/annular_half_no_load_slip_map.png",
+                    fmt::format("annular model at omega_r = {:.3g} rad/s (half no-load)", half_no_load_rad_s), half_map, "slip");
+}
+} // namespace
+
+nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out_dir, const bool verbose)
+{
+  using nlohmann::json;
+  auto say = [&](const std::string &m) { if (verbose && usm::is_writer()) usm::progress(m); };
+  const auto t0 = clock_type::now();
+  AnnularProblem p = annular_problem(scene);
+  const unsigned int M = p.harmonics;
+  p.harmonics = 2 * M; // the family M/2, M, 2M shares the compliances of 0..2M
+  p.nearest_free_frequencies = false; // the test's check; the study needs the lowest of order n_w
+  say(fmt::format("annular: compliances of harmonics 0..{} (order m n_w = 0..{})", 2 * M, 2 * M * p.n_waves));
+  const AnnularModel model(p);
+  const double setup_s = model.setup_time_s();
+
+  say("annular: operating point and no-load speed, M/2, M, 2M, drive as computed and uniform across the strip");
+  const HarmonicFamily hf = harmonic_family(scene, model, M);
+  const std::vector<unsigned int> &Ms = hf.Ms;
+  const unsigned int middle = hf.middle;
+  const double op_s = hf.operating_point_s;
+  const std::vector<std::array<ContactValues, 2>> &harmonic_values = hf.values;
+  const Headlines &H = hf.headlines[middle];
+
+  // The contact values' mesh family (M harmonics): the other members' compliances are built here.
+  const MeshFamily mf = mesh_family(p.stator);
+  say("annular: contact values on the mesh family " + mf.description);
+  const std::vector<std::array<ContactValues, 2>> mesh_values = mesh_family_values(scene, p, M, mf, harmonic_values[middle]);
+  const json e_contact = contact_estimates(harmonic_values, middle, mesh_values, mf, 0),
+             e_uniform = contact_estimates(harmonic_values, middle, mesh_values, mf, 1);
+
+  say("annular: torque-speed curve");
+  const auto t_curve = clock_type::now();
+  const auto [curve, torque_speed] = torque_speed_curve(scene, model, H, M);
   const double curve_s = seconds_since(t_curve);
 
-  // The free frequency's mesh family: the same operator (harmonic n_w, lowest mode) on the scene's
-  // mesh coarsened by 2 (half the cell counts), the scene's mesh and one global refinement.
   say("annular: free frequency on the mesh family");
-  std::vector<double> f_free;
-  {
-    AxisymmetricProblem q = p.stator;
-    q.harmonic = p.n_waves;
-    q.solver.n_eigenpairs = 4;
-    f_free.push_back(solve_axisymmetric(mesh_member(q, -1)).modes[0].frequency_hz);
-    f_free.push_back(model.harmonics()[1].lowest_free_hz);
-    f_free.push_back(solve_axisymmetric(mesh_member(q, 1)).modes[0].frequency_hz);
-  }
-  const json e_free = error_json(f_free, 2, 1, usm::fe_estimate_settings(usm::FeQuantity::eigenvalue, p.stator.degree));
+  const json e_free = free_frequency_estimate(p, model);
 
   json zone = json::array();
   usm::Table zone_table({"radius_m", "b_m", "c_m", "segments", "mean_force_pa"});
@@ -351,29 +444,13 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
     zone.push_back({{"radius_m", radii[j]}, {"b_m", bc[0]}, {"c_m", bc[1]}});
     zone_table.add({radii[j], bc[0], bc[1], double(H.normal.segments[j].size()), H.normal.force[j][0]});
   }
-  json harmonics = json::array();
-  for (const auto &h : model.harmonics())
-    harmonics.push_back({{"m", h.m}, {"order", h.order}, {"frequency_hz", h.frequency_hz},
-                         {"nearest_free_hz", std::isfinite(h.nearest_free_hz) ? json(h.nearest_free_hz) : json()},
-                         {"lowest_free_hz", std::isfinite(h.lowest_free_hz) ? json(h.lowest_free_hz) : json()},
-                         {"eigen_residual", std::isfinite(h.eigen_residual) ? json(h.eigen_residual) : json()}, {"setup_time_s", h.setup_time_s}, {"rank", h.rank}});
+  const json harmonics = harmonics_json(model);
   const AnnularTangentialState &st = H.stall;
   const double r_mean = radii[model.target_station()], r_outer = radii.back();
   // the uniform-drive row: one change against the model as given (its values and bars)
   json uniform_drive = {{"change", "the drive's surface wave of the mean-radius station copied to every station "
                                    "(compliances to the contact force unchanged)"}};
-  json radial_variation = json::object();
-  for (const auto &[name, e] : {std::pair<std::string, const json &>{"as_computed", e_contact}, {"uniform_drive", e_uniform}})
-  {
-    json row = json::object();
-    for (const auto *k : ContactValues::keys)
-      row[k] = e[k]["value"], row[std::string(k) + "_error_estimate"] = e[k]["error"];
-    row["alpha_mean_radius"] = (e["b_mean_radius_m"]["value"].get<double>() + e["c_mean_radius_m"]["value"].get<double>()) /
-                               (2 * M_PI * r_mean / p.n_waves);
-    row["alpha_outer_radius"] = (e["b_outer_radius_m"]["value"].get<double>() + e["c_outer_radius_m"]["value"].get<double>()) /
-                                (2 * M_PI * r_outer / p.n_waves);
-    radial_variation[name] = row;
-  }
+  json radial_variation = radial_variation_rows(e_contact, e_uniform, r_mean, r_outer, p.n_waves);
   uniform_drive.update(radial_variation["uniform_drive"]);
   json summary = {
     {"model", std::string("stator annulus in 3D elasticity by circumferential harmonics in the wave frame, clamped at r_i; rigid "
@@ -435,23 +512,9 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
                                       {"without_feedback", {{"stall_torque_n_m", s0.torque_n_m}, {"no_load_speed_rad_s", w0}}}};
   }
   const usm::Table map = contact_map(model, H.uncoupled, 0.0), half_map = contact_map(model, H.uncoupled, 0.5 * H.no_load_rad_s);
-  if (usm::is_writer())
-  {
-    std::filesystem::create_directories(out_dir);
-    usm::write_csv(out_dir + "/annular_stall_map.csv", map);
-    usm::write_csv(out_dir + "/annular_zone.csv", zone_table);
-    usm::write_csv(out_dir + "/annular_torque_speed.csv", curve);
-    usm::Plot plot{"annular model: torque-speed", "rotor speed [rad/s]", "torque [N m]",
-                   {{&curve, "rotor_speed_rad_s", "torque_n_m", "annular", 1.0, 1.0, "linespoints"}}, ""};
-    usm::write_plot(out_dir + "/annular_torque_speed.png", plot);
-    write_contact_map(out_dir + "/annular_normal_force_map.png", "annular model", map, "normal_force_pa");
-    write_contact_map(out_dir + "/annular_stall_slip_map.png", "annular model at stall", map, "slip");
-    usm::write_csv(out_dir + "/annular_half_no_load_map.csv", half_map);
-    write_contact_map(out_dir + "/annular_half_no_load_slip_map.png",
-                      fmt::format("annular model at omega_r = {:.3g} rad/s (half no-load)", 0.5 * H.no_load_rad_s), half_map, "slip");
-  }
+  write_annular_outputs(out_dir, map, half_map, zone_table, curve, 0.5 * H.no_load_rad_s);
   say(fmt::format("annular: f_free {:.1f} Hz, stall torque {:.4g} N m, no-load {:.4g} rad/s ({:.1f} s)",
-                  f_free[1], H.stall.torque_n_m, H.no_load_rad_s, seconds_since(t0)));
+                  model.harmonics()[1].lowest_free_hz, H.stall.torque_n_m, H.no_load_rad_s, seconds_since(t0)));
   return summary;
 }
 } // namespace usm::fem
