@@ -1,8 +1,9 @@
 // F_T fed back to the stator in the annular model (issue 14): the compliances to circumferential
 // and radial surface loads (reciprocity with the normal ones, rotation invariance of the
 // quarter-period-shifted family, the thin disk's torsion), the fixed point of the normal solve and
-// the stick/slip march (self-consistent, Coulomb, axial force and power balance), and that without
-// the feedback nothing changes. Coarse mesh of the reference scene, M = 4.
+// the stick/slip march (self-consistent, Coulomb, axial force and power balance; the power balance
+// closing at the march's O(dphi) for every M and mesh, fed back or not), and that without the
+// feedback nothing changes. Coarse mesh of the reference scene, M = 4 (and 2, and the mesh x 2).
 #define BOOST_TEST_MODULE annular_feedback
 #include "../support/parallel_fixture.hpp"
 
@@ -206,9 +207,8 @@ BOOST_AUTO_TEST_CASE(fed_back_fixed_point_is_consistent_and_admissible)
     // a fixed point: the F_T the march gives on the reported state is the one fed back into it
     Coefficients ft = c.normal.fed_back.theta;
     BOOST_TEST(max_abs_difference(t.traction.theta, ft) <= p.feedback.tolerance * max_abs(t.traction.theta) * 1.0001);
-    // and the reported surface is the stator's response to minus (F_N, F_T) plus the drive: u_theta
-    // and u_r from surface_response, the drive's part from the difference of two states with the
-    // same drive amplitudes not available here, so check u_z of every harmonic m >= 2 (no drive)
+    // and the reported surface is the stator's response to minus (F_N, F_T) plus the drive; the
+    // drive acts on m = 1 only, so u_z of every harmonic m >= 2 is the response alone
     Coefficients fz(S), fr = c.normal.fed_back.r, fth = ft;
     for (unsigned int j = 0; j < S; ++j)
     {
@@ -228,4 +228,37 @@ BOOST_AUTO_TEST_CASE(fed_back_fixed_point_is_consistent_and_admissible)
   BOOST_TEST_MESSAGE("stall torque: fed back " << T1 << ", not fed back " << T0);
   BOOST_TEST(T1 != T0);
   BOOST_TEST(std::abs(T1 / T0 - 1) < 0.2);
+}
+
+BOOST_AUTO_TEST_CASE(power_balance_closes_in_harmonics_and_mesh_with_and_without_feedback)
+{
+  // input = dissipation + convected + output at the layer; what is left is the march's backward
+  // Euler loss, O(dphi): it neither grows with the harmonics M nor with the (r, z) mesh, and it
+  // falls to about a quarter when the march's steps are quadrupled, for F_T fed back or not.
+  for (const bool feedback : {false, true})
+    for (const unsigned int refine : {0u, 1u})
+    {
+      std::vector<double> imbalance; // [steps][M]
+      for (const unsigned int steps : {400u, 1600u})
+      {
+        usm::fem::AnnularProblem q = coarse_problem(feedback);
+        q.stator.radial_cells <<= refine, q.stator.strip_cells <<= refine, q.stator.height_cells <<= refine;
+        q.theta_steps = steps;
+        const usm::fem::AnnularModel m(q);
+        for (const unsigned int M : {2u, 4u})
+        {
+          const usm::fem::AnnularCoupledState c = m.solve_coupled(m.solve_normal(M), -5.0);
+          BOOST_REQUIRE(c.converged);
+          BOOST_TEST(c.tangential.output_w > 0);
+          imbalance.push_back(c.tangential.balance_relative);
+        }
+      }
+      BOOST_TEST_MESSAGE("feedback " << feedback << ", mesh x" << (1 << refine) << ": imbalance M = 2, 4 at 400 steps "
+                         << imbalance[0] << ", " << imbalance[1] << "; at 1600 steps " << imbalance[2] << ", " << imbalance[3]);
+      for (unsigned int k = 0; k < 2; ++k)
+      {
+        BOOST_TEST(imbalance[k] < 2e-3);
+        BOOST_TEST(imbalance[2 + k] < imbalance[k] / 3); // first order: a quarter
+      }
+    }
 }
