@@ -9,7 +9,12 @@
 // largest two, and prints the extrapolation to the requested full size. A benchmark, not a test:
 // run it by hand, also under mpirun -np 2.
 //
-//   bench_sector_3d [scene.json] [--levels 1,2,4] [--full-theta-cells 32]
+//   bench_sector_3d [scene.json] [--levels 1,2,4] [--full-theta-cells 32] [--teeth N]
+//                   [--tooth-height-fraction 0.5]
+// --teeth N: discrete teeth over the contact strip, N per wavelength, each tooth and each slot
+// half a pitch wide and the given fraction of the height deep (Table 1 gives no tooth geometry;
+// the cells in the slots are removed, so the mesh resolves every tooth with the theta cells of half
+// a pitch).
 #include <usm/exit_status.hpp>
 #include <usm/results.hpp>
 #include <usm/scene.hpp>
@@ -29,6 +34,7 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/petsc_precondition.h>
@@ -43,6 +49,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,6 +61,7 @@ namespace
 struct Cost
 {
   unsigned int theta_cells = 0, radial_cells = 0, height_cells = 0;
+  types::global_cell_index cells = 0; ///< active cells (fewer than the product with teeth)
   types::global_dof_index unknowns = 0;
   double setup_s = 0, assembly_s = 0, amg_setup_s = 0, solve_s = 0, peak_mib = 0;
   unsigned int iterations = 0;
@@ -62,8 +70,65 @@ struct Cost
 
 /// One solve of the wave-frame operator (K with the inertia -rho v_w^2 (u_x, v_x)) u = f on the sector box
 /// [0, lambda_m] x [r_i, r_a] x [0, h].
+/// Discrete teeth: per wavelength, the slots' cells are removed over the strip's top.
+struct Teeth
+{
+  unsigned int per_wavelength  = 0; ///< 0: the solid section
+  double       height_fraction = 0.5;
+};
+
+/// The sector box [0, lambda_m] x [r_i, r_a] x [0, h] with nt x nr x nz cells, the slots between
+/// the teeth removed; boundary ids by position: theta faces 0, 1 (periodic), r_i 2 (clamped),
+/// top z = h 5 (the tooth tops or the whole top: loaded on the strip), every other face 6.
+void sector_mesh(Triangulation<3> &result, const usm::MotorData &m, const double lambda, const unsigned int nt,
+                 const unsigned int nr, const unsigned int nz, const Teeth &teeth)
+{
+  Triangulation<3> box;
+  GridGenerator::subdivided_hyper_rectangle(box, {nt, nr, nz}, Point<3>(0, m.inner_radius_m, 0),
+                                            Point<3>(lambda, m.outer_radius_m, m.stator.height_m));
+  std::set<Triangulation<3>::active_cell_iterator> slots;
+  if (teeth.per_wavelength > 0)
+  {
+    // teeth centred on theta~ = 0, so that the periodic faces see a tooth at both ends: a
+    // quarter pitch must be whole cells
+    if (nt % (4 * teeth.per_wavelength) != 0)
+      throw std::invalid_argument(fmt::format("--teeth {}: {} theta cells do not split into teeth and slots of half a "
+                                              "pitch each, centred on the periodic ends (need a multiple of {})",
+                                              teeth.per_wavelength, nt, 4 * teeth.per_wavelength));
+    const double pitch = lambda / teeth.per_wavelength, strip = m.outer_radius_m - m.contact_width_m,
+                 slot_bottom = m.stator.height_m * (1 - teeth.height_fraction);
+    for (const auto &cell : box.active_cell_iterators())
+    {
+      const Point<3> c = cell->center();
+      if (c[1] > strip && c[2] > slot_bottom && std::fmod(c[0] + 0.25 * pitch, pitch) > 0.5 * pitch)
+        slots.insert(cell);
+    }
+  }
+  if (slots.empty())
+    result.copy_triangulation(box);
+  else
+    GridGenerator::create_triangulation_with_removed_cells(box, slots, result);
+  const double eps = 1e-9 * lambda;
+  for (const auto &cell : result.active_cell_iterators())
+    for (const unsigned int f : cell->face_indices())
+      if (cell->face(f)->at_boundary())
+      {
+        const Point<3> c = cell->face(f)->center();
+        types::boundary_id id = 6;
+        if (std::abs(c[0]) < eps)
+          id = 0;
+        else if (std::abs(c[0] - lambda) < eps)
+          id = 1;
+        else if (std::abs(c[1] - m.inner_radius_m) < eps)
+          id = 2;
+        else if (std::abs(c[2] - m.stator.height_m) < eps)
+          id = 5;
+        cell->face(f)->set_boundary_id(id);
+      }
+}
+
 Cost solve_sector(const usm::Scene &scene, const unsigned int nt, const unsigned int nr, const unsigned int nz,
-                  const MPI_Comm comm)
+                  const Teeth &teeth, const MPI_Comm comm)
 {
   const auto  &m = scene.motor;
   const double r_m = 0.5 * (m.inner_radius_m + m.outer_radius_m), lambda = 2 * M_PI * r_m / m.n_waves;
@@ -77,9 +142,12 @@ Cost solve_sector(const usm::Scene &scene, const unsigned int nt, const unsigned
   Timer timer(comm, true);
 
   parallel::distributed::Triangulation<3> tria(comm);
-  GridGenerator::subdivided_hyper_rectangle(tria, {nt, nr, nz}, Point<3>(0, m.inner_radius_m, 0),
-                                            Point<3>(lambda, m.outer_radius_m, m.stator.height_m), true);
-  // colorized: x = theta faces 0, 1 (periodic), y = r_i face 2 (clamped), z top 5 (loaded)
+  {
+    Triangulation<3> coarse;
+    sector_mesh(coarse, m, lambda, nt, nr, nz, teeth);
+    tria.copy_triangulation(coarse);
+  }
+  c.cells = tria.n_global_active_cells();
   std::vector<GridTools::PeriodicFacePair<typename parallel::distributed::Triangulation<3>::cell_iterator>> periodic;
   GridTools::collect_periodic_faces(tria, 0, 1, 0, periodic);
   tria.add_periodicity(periodic);
@@ -185,6 +253,7 @@ int main(int argc, char **argv)
   std::string        scene_file = std::string(USM_SCENE_DIR) + "/reference.json";
   std::vector<unsigned int> levels{1, 2, 4};
   unsigned int              full_theta_cells = 32;
+  Teeth                     teeth;
   try
   {
     for (int i = 1; i < argc; ++i)
@@ -194,28 +263,39 @@ int main(int argc, char **argv)
         levels = parse_levels(argv[++i]);
       else if (a == "--full-theta-cells" && i + 1 < argc)
         full_theta_cells = static_cast<unsigned int>(std::stoul(argv[++i]));
+      else if (a == "--teeth" && i + 1 < argc)
+        teeth.per_wavelength = static_cast<unsigned int>(std::stoul(argv[++i]));
+      else if (a == "--tooth-height-fraction" && i + 1 < argc)
+      {
+        teeth.height_fraction = std::stod(argv[++i]);
+        if (!(teeth.height_fraction > 0 && teeth.height_fraction < 1))
+          throw std::invalid_argument("--tooth-height-fraction must lie in (0, 1)");
+      }
       else if (!a.empty() && a[0] != '-')
         scene_file = a;
       else
         throw std::invalid_argument("unknown argument '" + a + "' (usage: bench_sector_3d [scene.json] [--levels 1,2,4] "
-                                    "[--full-theta-cells 32])");
+                                    "[--full-theta-cells 32] [--teeth N] [--tooth-height-fraction 0.5])");
     }
     const usm::Scene scene = usm::load_scene(scene_file);
     // the annular study's (r, z) mesh of this scene: (40 + 16) x 16 cells for the reference scene;
     // level l has (56 x 16) / (4 / l) cells in (r, z) and theta cells in the same proportion
     const unsigned int full_r = 56, full_z = 16;
-    out << fmt::format("3D sector of one wavelength (Q2 elasticity, periodic, clamped at r_i, wave-frame inertia), "
+    out << fmt::format("3D sector of one wavelength (Q2 elasticity, periodic, clamped at r_i, wave-frame inertia{}), "
                        "{} MPI process(es), BoomerAMG + CG to 1e-8\n",
+                       teeth.per_wavelength ? fmt::format(", {} teeth per wavelength {:.2g} of the height deep",
+                                                          teeth.per_wavelength, teeth.height_fraction)
+                                            : std::string(),
                        Utilities::MPI::n_mpi_processes(comm))
-        << "| cells (theta x r x z) | unknowns | set-up [s] | assembly [s] | AMG set-up [s] | CG [s] | iterations | "
+        << "| cells (theta x r x z; active) | unknowns | set-up [s] | assembly [s] | AMG set-up [s] | CG [s] | iterations | "
            "total [s] | peak memory rank 0 [MiB] |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     std::vector<Cost> costs;
     for (const unsigned int l : levels)
     {
-      const Cost c = solve_sector(scene, full_theta_cells * l / 4, full_r * l / 4, full_z * l / 4, comm);
+      const Cost c = solve_sector(scene, full_theta_cells * l / 4, full_r * l / 4, full_z * l / 4, teeth, comm);
       costs.push_back(c);
-      out << fmt::format("| {} x {} x {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {:.2f} | {:.0f} |\n", c.theta_cells,
-                         c.radial_cells, c.height_cells, c.unknowns, c.setup_s, c.assembly_s, c.amg_setup_s, c.solve_s,
+      out << fmt::format("| {} x {} x {} ({}) | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {:.2f} | {:.0f} |\n", c.theta_cells,
+                         c.radial_cells, c.height_cells, c.cells, c.unknowns, c.setup_s, c.assembly_s, c.amg_setup_s, c.solve_s,
                          c.iterations, c.total(), c.peak_mib)
           << std::flush;
     }
@@ -224,7 +304,9 @@ int main(int argc, char **argv)
       const Cost  &a = costs[costs.size() - 2], &b = costs.back();
       const double exponent = std::log(b.total() / a.total()) / std::log(double(b.unknowns) / a.unknowns);
       // as DoFHandler counts them: Q2 nodes of every cell layer, the periodic copies included
-      const double full_unknowns = 3.0 * (2 * full_theta_cells + 1) * (2 * full_r + 1) * (2 * full_z + 1);
+      // with teeth: the largest mesh's count scaled with the cells (every direction refines alike)
+      const double full_unknowns = teeth.per_wavelength ? b.unknowns * std::pow(double(full_theta_cells) / b.theta_cells, 3)
+                                                        : 3.0 * (2 * full_theta_cells + 1) * (2 * full_r + 1) * (2 * full_z + 1);
       out << fmt::format("\ntime ~ unknowns^{:.2f} between the two largest; one solve at the full sector ({} x {} x {} "
                          "cells, {:.0f} unknowns): ",
                          exponent, full_theta_cells, full_r, full_z, full_unknowns);
