@@ -390,25 +390,29 @@ StudySettings read_studies(Reader &r)
   return s;
 }
 
-Scene build(Reader &r, const std::string &file)
+/// name: a plain file name (it becomes a folder under --out).
+std::string read_name(Reader &r)
 {
-  Scene sc;
-  sc.source_file = file;
-  sc.name        = r.string("name");
+  const std::string name = r.string("name");
   // the name becomes a folder under --out (out/<name>, usm-compare's per-scene folders): a plain
   // file name, so that a scene from somebody else cannot write outside the output folder
   {
-    const bool plain = sc.name.size() <= 100 && std::isalnum(static_cast<unsigned char>(sc.name[0])) &&
-                       std::all_of(sc.name.begin(), sc.name.end(), [](const char ch) {
+    const bool plain = name.size() <= 100 && std::isalnum(static_cast<unsigned char>(name[0])) &&
+                       std::all_of(name.begin(), name.end(), [](const char ch) {
                          return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
                        });
     if (!plain)
       r.fail("name", fmt::format("'{}' is not a plain name: use letters, digits, '_', '-' and '.' (it names the "
                                  "output folder), starting with a letter or digit, at most 100 characters",
-                                 sc.name));
+                                 name));
   }
+  return name;
+}
 
-  MotorData &m = sc.motor;
+/// motor.*: Table 1's motor, stator, rotor and layer.
+MotorData read_motor(Reader &r)
+{
+  MotorData m;
   const double big = 1e30;
   m.wavelength_m           = r.number("motor.wavelength_m", 0, 10, {}, true);
   m.n_waves                = r.integer("motor.n_waves", 1, 10000);
@@ -449,7 +453,14 @@ Scene build(Reader &r, const std::string &file)
   c.normal_damping_factor       = r.number("motor.layer.normal_damping_factor", 0, 1e6, 1.0);
   c.tangential_stiffness_factor = r.number("motor.layer.tangential_stiffness_factor", 0, 1e12, 1.0, true);
 
-  OperatingPoint &op = sc.operating_point;
+  return m;
+}
+
+/// operating_point.*: frequency, rotor speed, the amplitude (exactly one of two) and the excitation.
+OperatingPoint read_operating_point(Reader &r)
+{
+  OperatingPoint op;
+  const double big = 1e30;
   // a travelling-wave ultrasonic motor: below 100 Hz the layer hardly moves through the zone in the
   // wave frame and the stick/slip march needs of the order of 1/f subzones (7 s at 1 Hz, 76 s at 0.1 Hz)
   op.frequency_hz    = r.number("operating_point.frequency_hz", 0, 1e9, {}, true);
@@ -472,67 +483,97 @@ Scene build(Reader &r, const std::string &file)
                     ? Excitation::square_wave
                     : Excitation::first_harmonic;
 
-  if (r.section("models.reduced"))
-  {
-    ReducedModelSettings q;
-    const std::string p = "models.reduced.";
-    q.harmonics             = r.integer(p + "harmonics", 1, 4096);
-    q.coupled               = r.boolean(p + "coupled", false);
-    q.normal_at_rotor_speed = r.boolean(p + "normal_at_rotor_speed", false);
-    q.paper_load_vector     = r.choice(p + "load_vector", {"projected", "paper"}, "projected") == "paper";
-    q.tolerance             = r.number(p + "tolerance", 0, 1e-2, 1e-11, true);
-    q.max_iterations        = r.integer(p + "max_iterations", 1, 100000, 60);
-    sc.reduced = q;
-  }
-  if (r.section("models.fem"))
-  {
-    FemModelSettings q;
-    const std::string p = "models.fem.";
-    q.degree               = r.integer(p + "degree", 1, 6);
-    q.cells_per_wavelength = r.integer(p + "cells_per_wavelength", 4, 1 << 16);
-    q.plane_condition      = r.choice(p + "plane_condition", {"strain", "stress"});
-    q.layer_model          = r.choice(p + "layer_model", {"continuum", "foundation"});
-    q.stator_cells_through_height = r.integer(p + "stator_cells_through_height", 1, 4096, 4);
-    q.layer_cells_through_height  = r.integer(p + "layer_cells_through_height", 1, 4096, 1);
-    q.rotor_cells_through_height  = r.integer(p + "rotor_cells_through_height", 1, 4096, 2);
-    q.normal_penalty_factor       = r.number(p + "normal_penalty_factor", 0, 1e12, 1e3, true);
-    q.tangential_penalty_factor   = r.number(p + "tangential_penalty_factor", 0, 1e12, 1e3, true);
-    q.tolerance                   = r.number(p + "tolerance", 0, 1e-2, 1e-10, true);
-    q.max_iterations              = r.integer(p + "max_iterations", 1, 100000, 50);
-    q.layer_inertia               = r.boolean(p + "layer_inertia", false);
-    q.tangential_coupling         = r.boolean(p + "tangential_coupling", true);
-    q.speed_force_points          = r.integer(p + "speed_force_points", 2, 10000, 30);
-    if (r.has(p + "resonance_frequency_min_hz"))
-      q.resonance_frequency_min_hz = r.number(p + "resonance_frequency_min_hz", 1.0, 1e8);
-    if (r.has(p + "resonance_frequency_max_hz"))
-      q.resonance_frequency_max_hz = r.number(p + "resonance_frequency_max_hz", 1.0, 1e8);
-    if (r.has(p + "resonance_cells_per_wavelength"))
-      q.resonance_cells_per_wavelength = r.integer(p + "resonance_cells_per_wavelength", 4, 1 << 16);
-    q.modulus_calibration = r.choice(p + "modulus_calibration", {"none", "free_frequency"}, "none");
-    if (r.section(p + "annular"))
-    {
-      FemAnnularSettings a;
-      a.harmonics        = r.integer(p + "annular.harmonics", 1, 256, a.harmonics);
-      a.mesh_refinements = r.integer(p + "annular.mesh_refinements", 0, 4, a.mesh_refinements);
-      a.tooth_height_m   = r.number(p + "annular.tooth_height_m", 0, 1, a.tooth_height_m);
-      a.stator_foundation = r.choice(p + "annular.stator_foundation", {"none", "scene"}, "none");
-      a.tangential_feedback = r.boolean(p + "annular.tangential_feedback", false);
-      q.annular = a;
-    }
-    sc.fem = q;
-  }
+  return op;
+}
+
+/// models.reduced.* (absent: no reduced model).
+std::optional<ReducedModelSettings> read_reduced(Reader &r)
+{
+  if (!r.section("models.reduced"))
+    return std::nullopt;
+  ReducedModelSettings q;
+  const std::string p = "models.reduced.";
+  q.harmonics             = r.integer(p + "harmonics", 1, 4096);
+  q.coupled               = r.boolean(p + "coupled", false);
+  q.normal_at_rotor_speed = r.boolean(p + "normal_at_rotor_speed", false);
+  q.paper_load_vector     = r.choice(p + "load_vector", {"projected", "paper"}, "projected") == "paper";
+  q.tolerance             = r.number(p + "tolerance", 0, 1e-2, 1e-11, true);
+  q.max_iterations        = r.integer(p + "max_iterations", 1, 100000, 60);
+  return q;
+}
+
+/// models.fem.annular.* (absent: defaults where the annular model runs).
+std::optional<FemAnnularSettings> read_fem_annular(Reader &r, const std::string &p)
+{
+  if (!r.section(p + "annular"))
+    return std::nullopt;
+  FemAnnularSettings a;
+  a.harmonics           = r.integer(p + "annular.harmonics", 1, 256, a.harmonics);
+  a.mesh_refinements    = r.integer(p + "annular.mesh_refinements", 0, 4, a.mesh_refinements);
+  a.tooth_height_m      = r.number(p + "annular.tooth_height_m", 0, 1, a.tooth_height_m);
+  a.stator_foundation   = r.choice(p + "annular.stator_foundation", {"none", "scene"}, "none");
+  a.tangential_feedback = r.boolean(p + "annular.tangential_feedback", false);
+  return a;
+}
+
+/// models.fem.* (absent: no FE model).
+std::optional<FemModelSettings> read_fem(Reader &r)
+{
+  if (!r.section("models.fem"))
+    return std::nullopt;
+  FemModelSettings q;
+  const std::string p = "models.fem.";
+  q.degree               = r.integer(p + "degree", 1, 6);
+  q.cells_per_wavelength = r.integer(p + "cells_per_wavelength", 4, 1 << 16);
+  q.plane_condition      = r.choice(p + "plane_condition", {"strain", "stress"});
+  q.layer_model          = r.choice(p + "layer_model", {"continuum", "foundation"});
+  q.stator_cells_through_height = r.integer(p + "stator_cells_through_height", 1, 4096, 4);
+  q.layer_cells_through_height  = r.integer(p + "layer_cells_through_height", 1, 4096, 1);
+  q.rotor_cells_through_height  = r.integer(p + "rotor_cells_through_height", 1, 4096, 2);
+  q.normal_penalty_factor       = r.number(p + "normal_penalty_factor", 0, 1e12, 1e3, true);
+  q.tangential_penalty_factor   = r.number(p + "tangential_penalty_factor", 0, 1e12, 1e3, true);
+  q.tolerance                   = r.number(p + "tolerance", 0, 1e-2, 1e-10, true);
+  q.max_iterations              = r.integer(p + "max_iterations", 1, 100000, 50);
+  q.layer_inertia               = r.boolean(p + "layer_inertia", false);
+  q.tangential_coupling         = r.boolean(p + "tangential_coupling", true);
+  q.speed_force_points          = r.integer(p + "speed_force_points", 2, 10000, 30);
+  if (r.has(p + "resonance_frequency_min_hz"))
+    q.resonance_frequency_min_hz = r.number(p + "resonance_frequency_min_hz", 1.0, 1e8);
+  if (r.has(p + "resonance_frequency_max_hz"))
+    q.resonance_frequency_max_hz = r.number(p + "resonance_frequency_max_hz", 1.0, 1e8);
+  if (r.has(p + "resonance_cells_per_wavelength"))
+    q.resonance_cells_per_wavelength = r.integer(p + "resonance_cells_per_wavelength", 4, 1 << 16);
+  q.modulus_calibration = r.choice(p + "modulus_calibration", {"none", "free_frequency"}, "none");
+  q.annular = read_fem_annular(r, p);
+  return q;
+}
+
+/// checks.* (absent: the defaults of AdmissibilityLimits).
+AdmissibilityLimits read_checks(Reader &r)
+{
+  AdmissibilityLimits c;
+  if (!r.section("checks"))
+    return c;
+  c.amplitude_relative     = r.number("checks.amplitude_relative", 0, 1e300, c.amplitude_relative, true);
+  c.layer_strain_max       = r.number("checks.layer_strain_max", 0, 1e300, c.layer_strain_max, true);
+  c.bending_strain_max     = r.number("checks.bending_strain_max", 0, 1e300, c.bending_strain_max, true);
+  c.coulomb_relative       = r.number("checks.coulomb_relative", 0, 1e300, c.coulomb_relative, true);
+  c.force_balance_relative = r.number("checks.force_balance_relative", 0, 1e300, c.force_balance_relative, true);
+  return c;
+}
+
+Scene build(Reader &r, const std::string &file)
+{
+  Scene sc;
+  sc.source_file     = file;
+  sc.name            = read_name(r);
+  sc.motor           = read_motor(r);
+  sc.operating_point = read_operating_point(r);
+  sc.reduced         = read_reduced(r);
+  sc.fem             = read_fem(r);
   if (!sc.reduced && !sc.fem)
     r.fail("models", "the scene names no model (models.reduced and/or models.fem)");
-
-  if (r.section("checks"))
-  {
-    AdmissibilityLimits &c = sc.checks;
-    c.amplitude_relative     = r.number("checks.amplitude_relative", 0, 1e300, c.amplitude_relative, true);
-    c.layer_strain_max       = r.number("checks.layer_strain_max", 0, 1e300, c.layer_strain_max, true);
-    c.bending_strain_max     = r.number("checks.bending_strain_max", 0, 1e300, c.bending_strain_max, true);
-    c.coulomb_relative       = r.number("checks.coulomb_relative", 0, 1e300, c.coulomb_relative, true);
-    c.force_balance_relative = r.number("checks.force_balance_relative", 0, 1e300, c.force_balance_relative, true);
-  }
+  sc.checks = read_checks(r);
   r.section("studies");
   sc.studies = read_studies(r);
   r.reject_unknown();

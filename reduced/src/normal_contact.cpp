@@ -230,6 +230,34 @@ Eigen::MatrixXd NormalContactModel::gap_map(const int columns) const
   return G;
 }
 
+Eigen::VectorXd NormalContactModel::residual_row_scales(const int n, const bool amplitude_mode, const double v_w,
+                                                        const double v_d) const
+{
+  const int    N = basis_.harmonics(), ib = 4 * N + 1, ic = 4 * N + 2, iM = 4 * N + 3;
+  const double k = basis_.wave_number(), lambda = wavelength(), half = 0.5 * lambda, kz = d_.k_z;
+  const bool   rigid = scene_.motor.rotor.rigid;
+  const double a0 = amplitude_scale(), F0 = kz * a0 * lambda;
+  Eigen::VectorXd rs = Eigen::VectorXd::Constant(n, 1.0 / F0);
+  for (int i = 1; i <= N; ++i)
+  {
+    // beam rows: scaled by the size of their own terms, so that stiff beams (large E I (nk)^4)
+    // do not put the Newton tolerance below round-off
+    const double q = i * k;
+    const double S = std::abs(scene_.motor.stator.foundation_n_m2 + d_.EI_s * std::pow(q, 4)) + d_.rhoA_s * v_w * v_w * q * q;
+    const double R = std::abs(scene_.motor.rotor.foundation_n_m2 + d_.EI_r * std::pow(q, 4)) + d_.rhoA_r * v_d * v_d * q * q;
+    rs(i - 1) = rs(N + i - 1) = 1.0 / (F0 + half * S * a0);
+    if (!rigid)
+      rs(2 * N + i - 1) = rs(3 * N + i - 1) = 1.0 / (F0 + half * R * a0);
+  }
+  rs(ib) = 1.0 / a0;
+  rs(ic) = 1.0 / (kz * a0);
+  if (amplitude_mode)
+    rs(iM) = 1.0 / a0;
+  for (int i = 2 * N; i < 4 * N && rigid; ++i)
+    rs(i) = 1.0 / a0;
+  return rs;
+}
+
 void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool amplitude_mode,
                                        const double target, const double moment, const double omega,
                                        Eigen::VectorXd &r, Eigen::MatrixXd *jac,
@@ -347,24 +375,8 @@ void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool ampl
 
   // scaling: rows to O(1), columns to the unknowns' natural size
   const double a0 = amplitude_scale(), F0 = kz * a0 * lambda;
-  Eigen::VectorXd rs = Eigen::VectorXd::Constant(n, 1.0 / F0), cs(n);
-  for (int i = 1; i <= N; ++i)
-  {
-    // beam rows: scaled by the size of their own terms, so that stiff beams (large E I (nk)^4)
-    // do not put the Newton tolerance below round-off
-    const double q = i * k;
-    const double S = std::abs(scene_.motor.stator.foundation_n_m2 + d_.EI_s * std::pow(q, 4)) + d_.rhoA_s * v_w * v_w * q * q;
-    const double R = std::abs(scene_.motor.rotor.foundation_n_m2 + d_.EI_r * std::pow(q, 4)) + d_.rhoA_r * v_d * v_d * q * q;
-    rs(i - 1) = rs(N + i - 1) = 1.0 / (F0 + half * S * a0);
-    if (!rigid)
-      rs(2 * N + i - 1) = rs(3 * N + i - 1) = 1.0 / (F0 + half * R * a0);
-  }
-  rs(ib) = 1.0 / a0;
-  rs(ic) = 1.0 / (kz * a0);
-  if (amplitude_mode)
-    rs(iM) = 1.0 / a0;
-  for (int i = 2 * N; i < 4 * N && rigid; ++i)
-    rs(i) = 1.0 / a0;
+  const Eigen::VectorXd rs = residual_row_scales(n, amplitude_mode, v_w, v_d);
+  Eigen::VectorXd cs(n);
   cs.head(ny) = column_scales();
   if (amplitude_mode)
     cs(iM) = F0 / std::abs(load_(TrigBasis::cos_index(1)));

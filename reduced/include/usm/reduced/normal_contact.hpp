@@ -133,6 +133,9 @@ private:
   void            add_harmonic_rows(Eigen::MatrixXd &A, const Eigen::MatrixXd &projection, double v_w, double v_d) const;
   Eigen::MatrixXd gap_map(int columns) const;
   double         amplitude_scale() const;
+  /// full_residual's row scales (n rows): every row to O(1), a beam row by the size of its own
+  /// terms at (v_w, v_d), so that stiff beams (large E I (nk)^4) keep the tolerance above round-off.
+  Eigen::VectorXd residual_row_scales(int n, bool amplitude_mode, double v_w, double v_d) const;
 
   Scene           scene_;
   TrigBasis       basis_;
