@@ -221,14 +221,11 @@ nlohmann::json contact_estimates(const std::vector<std::array<ContactValues, 2>>
   return out;
 }
 
-/// F_N and stick/slip over (r, r theta~) at rotor speed omega_r: the march's steps, arc length
-/// about the crest (with F_T fed back, of the normal state under it at omega_r).
-usm::Table contact_map(const AnnularModel &model, const AnnularNormalState &uncoupled, const double omega_r)
+/// F_N and stick/slip over (r, r theta~) for the normal state n (with F_T fed back, the one under
+/// it) and the march on it that kept its slip map: the march's steps, arc length about the crest.
+usm::Table contact_map(const AnnularModel &model, const AnnularNormalState &n, const AnnularTangentialState &maps)
 {
   usm::Table map({"radius_m", "arc_m", "normal_force_pa", "slip"});
-  const AnnularCoupledState c = coupled_solve(model, uncoupled, omega_r, true);
-  const AnnularNormalState &n = c.normal;
-  const AnnularTangentialState &maps = c.tangential;
   const auto &radii = model.station_radii();
   const unsigned int steps = model.problem().theta_steps, nw = model.problem().n_waves;
   for (unsigned int j = 0; j < radii.size(); ++j)
@@ -321,7 +318,8 @@ std::pair<usm::Table, nlohmann::json> torque_speed_curve(const usm::Scene &scene
   for (int i = 0; i < points; ++i)
   {
     const double w = beyond * H.no_load_rad_s * i / (points - 1);
-    const AnnularCoupledState c = coupled_solve(model, H.uncoupled, w);
+    // the stall point is the headlines' (with F_T fed back, a fixed point not to solve again)
+    const AnnularCoupledState c = i == 0 ? AnnularCoupledState{H.normal, H.stall} : coupled_solve(model, H.uncoupled, w);
     const AnnularTangentialState &t = c.tangential;
     check(scene, c.normal, &t, M);
     curve.add({w, t.torque_n_m, t.slip_fraction, t.balance_relative});
@@ -511,7 +509,10 @@ nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out
                                       {"relaxation", p.feedback.relaxation},
                                       {"without_feedback", {{"stall_torque_n_m", s0.torque_n_m}, {"no_load_speed_rad_s", w0}}}};
   }
-  const usm::Table map = contact_map(model, H.uncoupled, 0.0), half_map = contact_map(model, H.uncoupled, 0.5 * H.no_load_rad_s);
+  // the stall map from the headlines' fixed point (its march again, keeping the slip map)
+  const usm::Table map = contact_map(model, H.normal, model.solve_tangential(H.normal, 0.0, true));
+  const AnnularCoupledState half = coupled_solve(model, H.uncoupled, 0.5 * H.no_load_rad_s, true);
+  const usm::Table half_map = contact_map(model, half.normal, half.tangential);
   write_annular_outputs(out_dir, map, half_map, zone_table, curve, 0.5 * H.no_load_rad_s);
   say(fmt::format("annular: f_free {:.1f} Hz, stall torque {:.4g} N m, no-load {:.4g} rad/s ({:.1f} s)",
                   model.harmonics()[1].lowest_free_hz, H.stall.torque_n_m, H.no_load_rad_s, seconds_since(t0)));

@@ -38,8 +38,13 @@ AnnularTangentialState AnnularModel::solve_tangential(const AnnularNormalState &
   gauss_legendre(2 * M + 24, gx, gw);
   if (keep_maps)
     out.slip_map.assign(S, {});
-  out.traction.theta.assign(S, std::vector<double>(B, 0.0));
-  out.traction.r = out.traction.theta;
+  // F_T's projections are what solve_coupled feeds back; nothing reads them otherwise
+  const bool project = p.tangential_feedback;
+  if (project)
+  {
+    out.traction.theta.assign(S, std::vector<double>(B, 0.0));
+    out.traction.r = out.traction.theta;
+  }
   for (unsigned int j = 0; j < S; ++j)
   {
     const double r = I.radii[j], W = I.weights[j], vr = omega_r * r;
@@ -100,7 +105,7 @@ AnnularTangentialState AnnularModel::solve_tangential(const AnnularNormalState &
         out.tangential_dissipation_w += W * dphi * dt_ * (xdt * xdt + xdr * xdr);
         // backward Euler's own loss k_t |dxi|^2 / 2 per step: counted as the scheme's, O(dphi)
         T_int += dphi * Ft;
-        for (unsigned int k = 0; k < B; ++k) // projections on 1 / (2 pi), cos / pi, sin / pi
+        for (unsigned int k = 0; project && k < B; ++k) // projections on 1 / (2 pi), cos / pi, sin / pi
         {
           const double c = dphi * v(k) / (k == 0 ? 2 * M_PI : M_PI);
           out.traction.theta[j][k] += c * Ft, out.traction.r[j][k] += c * Fr;

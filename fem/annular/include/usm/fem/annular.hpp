@@ -131,7 +131,7 @@ struct AnnularTangentialState
   double balance_relative = 0;     ///< |input - (dissipation + convected + output)| / input
   std::vector<std::vector<double>> slip_map; ///< per station, per step: 0 stick, 1 slip (for plots)
   /// F_T on the rotor projected on the state's Fourier basis per station (the march's rectangle
-  /// rule, as its torque): what solve_coupled feeds back
+  /// rule, as its torque): what solve_coupled feeds back; empty unless the problem feeds F_T back
   AnnularSurfaceTraction traction;
 };
 
