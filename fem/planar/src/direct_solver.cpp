@@ -17,12 +17,18 @@ namespace usm::fem::planar
 {
 using namespace dealii;
 
+// MPI_COMM_SELF is answered without asking MPI: models on it may live in threads (the resonance's
+// concurrent traces) of a process whose MPI allows calls from its main thread only
 unsigned int n_processes(const MPI_Comm communicator)
 {
+  if (communicator == MPI_COMM_SELF)
+    return 1;
   return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::n_mpi_processes(communicator) : 1;
 }
 unsigned int process_rank(const MPI_Comm communicator)
 {
+  if (communicator == MPI_COMM_SELF)
+    return 0;
   return Utilities::MPI::job_supports_mpi() ? Utilities::MPI::this_mpi_process(communicator) : 0;
 }
 

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <functional>
+#include <future>
 #include <iostream>
 
 namespace usm::fem
@@ -180,56 +182,91 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
   SolveOptions    o = options;
   o.tangential      = false;
   o.vtu_file.clear();
+  // each trace on its own model, so that they can run at once; in one process the threads' models
+  // solve alone (MPI_COMM_SELF: no MPI call leaves a thread)
+  const bool concurrent = options.solver.resonance.concurrent_traces && planar::n_processes(options.communicator) == 1;
+  if (concurrent)
+    o.communicator = MPI_COMM_SELF;
   try
   {
-    std::vector<std::array<double, 4>> down, up;
+    // the operating point: M^ for the sweeps and the start of the traces through it
+    PlanarModel first(scene, o);
+    const NormalContactResult start = first.run();
+    if (!start.converged)
     {
-      PlanarModel model(scene, o);
-      const NormalContactResult start = model.run();
-      if (!start.converged)
-      {
-        out.failure = "operating point: " + start.failure;
-        return out;
-      }
-      out.moment_amplitude_n = start.moment_amplitude_n;
-      model.hold_moment();
-      const auto cp = model.checkpoint();
-      const auto p0 = model.branch_point();
-      model.trace_frequency(-1, model.stator_harmonic(), f_min, f_max, max_steps, step, down, out.low_end, out.steps);
-      model.restore(cp);
-      model.hold_moment();
-      // both traces' arclength norms scale with the operating point's harmonic (the upward one used
-      // to take the downward trace's last assembly: a defect, issue 13)
-      model.trace_frequency(+1, model.stator_harmonic(), f_min, f_max, max_steps, step, up, out.high_end, out.steps);
-      out.points.assign(down.rbegin(), down.rend());
-      out.points.push_back(p0);
-      out.points.insert(out.points.end(), up.begin(), up.end());
+      out.failure = "operating point: " + start.failure;
+      return out;
     }
-    out.traces.push_back({"from operating point, down", out.low_end, down});
-    out.traces.push_back({"from operating point, up", out.high_end, up});
+    out.moment_amplitude_n = start.moment_amplitude_n;
+    const auto p0 = first.branch_point();
+
+    struct Job
+    {
+      ResonanceResult::Trace trace;
+      int                    steps = 0;
+    };
+    std::array<Job, 4> jobs;
+    jobs[0].trace.name = "from operating point, down";
+    jobs[1].trace.name = "from operating point, up";
+    jobs[2].trace.name = "sweep up from f_min";
+    jobs[3].trace.name = "sweep down from f_max";
+    // down and up from the operating point (the up trace on a model of its own that solves the
+    // operating point again: the same state)
+    auto from_operating_point = [&](PlanarModel &model, const int dir, Job &job) {
+      model.hold_moment();
+      model.trace_frequency(dir, model.stator_harmonic(), f_min, f_max, max_steps, step, job.trace.points, job.trace.end,
+                            job.steps);
+    };
     // the jump frequencies: sweeps at fixed M^ from the ends of the range (the branch through
     // the operating point need not be the one a sweep follows)
-    for (const int dir : {+1, -1})
-    {
+    auto sweep = [&](const int dir, Job &job) {
       Scene s = scene;
       s.operating_point.frequency_hz       = dir > 0 ? f_min : f_max;
       s.operating_point.stator_amplitude_m = std::nullopt;
       s.operating_point.moment_amplitude_n = out.moment_amplitude_n;
       PlanarModel model(s, o);
-      ResonanceResult::Trace t{dir > 0 ? "sweep up from f_min" : "sweep down from f_max", "", {}};
-      const NormalContactResult start = model.run();
-      if (!start.converged)
-        t.end = "no converged start: " + start.failure;
-      else
+      const NormalContactResult sweep_start = model.run();
+      if (!sweep_start.converged)
       {
-        model.hold_moment();
-        t.points.push_back(model.branch_point());
-        const double m = options.solver.resonance.range_margin;
-        model.trace_frequency(dir, model.stator_harmonic(), f_min * (1 - m), f_max * (1 + m), max_steps, step, t.points,
-                              t.end, out.steps);
+        job.trace.end = "no converged start: " + sweep_start.failure;
+        return;
       }
-      out.traces.push_back(t);
+      model.hold_moment();
+      job.trace.points.push_back(model.branch_point());
+      const double m = options.solver.resonance.range_margin;
+      model.trace_frequency(dir, model.stator_harmonic(), f_min * (1 - m), f_max * (1 + m), max_steps, step,
+                            job.trace.points, job.trace.end, job.steps);
+    };
+    std::array<std::function<void()>, 4> work{
+      {[&] { from_operating_point(first, -1, jobs[0]); },
+       [&] {
+         PlanarModel model(scene, o);
+         const NormalContactResult again = model.run();
+         if (!again.converged)
+           throw std::runtime_error("resonance: the operating point did not converge a second time: " + again.failure);
+         from_operating_point(model, +1, jobs[1]);
+       },
+       [&] { sweep(+1, jobs[2]); }, [&] { sweep(-1, jobs[3]); }}};
+    if (concurrent)
+    {
+      std::vector<std::future<void>> running;
+      for (auto &w : work)
+        running.push_back(std::async(std::launch::async, w));
+      for (auto &r : running)
+        r.get(); // a trace's exception comes out here, after every trace has ended
     }
+    else
+      for (auto &w : work)
+        w();
+    for (const auto &j : jobs)
+      out.steps += j.steps;
+    out.low_end  = jobs[0].trace.end;
+    out.high_end = jobs[1].trace.end;
+    out.points.assign(jobs[0].trace.points.rbegin(), jobs[0].trace.points.rend());
+    out.points.push_back(p0);
+    out.points.insert(out.points.end(), jobs[1].trace.points.begin(), jobs[1].trace.points.end());
+    for (auto &j : jobs)
+      out.traces.push_back(std::move(j.trace));
     // turning points: local extrema of f along each trace, refined by a parabola in arclength
     for (std::size_t ti = 0; ti < out.traces.size(); ++ti)
     {

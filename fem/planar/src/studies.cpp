@@ -159,7 +159,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpeedForceSettings, march_step, march_floor_m
                                    root_iterations)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ResonanceSettings, derivative_step, tolerance_floor, arclength_tolerance,
                                    corrector_iterations, step_cut, min_step, fold_step_cut, amplitude_change,
-                                   fold_min_step, step_growth, max_step, alpha_end, amplitude_end, range_margin)
+                                   fold_min_step, step_growth, max_step, alpha_end, amplitude_end, range_margin, concurrent_traces)
 
 nlohmann::json solver_settings_json(const SolverSettings &s)
 {

@@ -161,6 +161,10 @@ struct ResonanceSettings
   double alpha_end            = 0.02;      ///< the trace ends where alpha falls below this
   double amplitude_end        = 10.0;      ///< or the amplitude exceeds this x the start's
   double range_margin         = 1e-9;      ///< the sweeps from the range ends run in [f_min (1 - m), f_max (1 + m)]
+  /// the four traces (down and up from the operating point, the two sweeps) are independent: in
+  /// one process each runs in its own thread on its own model (the same points as one after the
+  /// other); under mpirun they run one after the other on the processes' shared solver
+  bool   concurrent_traces    = true;
 };
 
 struct SolverSettings
