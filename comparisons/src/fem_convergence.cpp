@@ -50,7 +50,8 @@ struct Run
 #ifdef USM_HAVE_FEM_PLANAR
 /// One member of the study: the normal-contact study, the stick/slip probe at probe_speed and the
 /// periodic cell's two frequencies on the scene's mesh s.
-Run run_level(const Scene &s, const int p, const int level, const double probe_speed, const fem::SolveOptions &options)
+Run run_level(const Scene &s, const int p, const int level, const double probe_speed, const fem::SolveOptions &options,
+              const bool frequencies = true)
 {
   Run r;
   r.degree = p, r.level = level, r.cells = s.fem->cells_per_wavelength, r.stator_cells = s.fem->stator_cells_through_height;
@@ -78,6 +79,8 @@ Run run_level(const Scene &s, const int p, const int level, const double probe_s
 #ifdef USM_HAVE_FEM_MODAL
   try
   {
+    if (!frequencies)
+      return r;
     using Partner = fem::PeriodicCellProblem::Partner;
     const auto t2 = Clock::now();
     r.v["f_free_hz"] = fem::solve_periodic_cell(fem::periodic_cell_problem(s, Partner::none)).frequency_symmetric_hz();
@@ -95,6 +98,69 @@ Run run_level(const Scene &s, const int p, const int level, const double probe_s
 #endif
 
 double value(const Run &r, const std::string &k) { return r.v.count(k) ? r.v.at(k) : NAN; }
+
+/// One change against the finest three levels of the study's highest degree: the layer undamped
+/// (motor.layer.loss_tangent = 0), the same meshes, normal contact only. With damping the
+/// Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) starts at d_z dc/dt > 0 where the layer
+/// enters the zone (c = 0, x = -b): the load on the stator jumps there; undamped it starts at 0.
+/// The rows say whether that jump is what holds b's observed order near 1.
+json undamped_layer_family(const Scene &scene, const StudySettings::FemConvergence &q, const std::vector<Run> &runs,
+                           const ProgressFn &progress
+#ifdef USM_HAVE_FEM_PLANAR
+                           ,
+                           const fem::SolveOptions &options
+#endif
+)
+{
+  const int p = q.degrees.empty() ? 0 : q.degrees.back();
+  std::vector<const Run *> damped;
+  for (const auto &r : runs)
+    if (r.degree == p && r.converged)
+      damped.push_back(&r);
+  if (damped.size() < 3 || !(scene.motor.layer.loss_tangent > 0))
+    return nullptr; // no family of three to change, or the scene's layer is undamped already
+  damped.erase(damped.begin(), damped.end() - 3);
+  const auto t0 = Clock::now();
+  std::vector<Run> undamped;
+#ifdef USM_HAVE_FEM_PLANAR
+  for (const Run *d : damped)
+  {
+    Scene s                    = convergence_level_scene(scene, q, p, d->level);
+    s.motor.layer.loss_tangent = 0;
+    undamped.push_back(run_level(s, p, d->level, NAN, options, false));
+    if (progress)
+      progress(fmt::format("  FE p = {}, {} x {} cells, layer undamped: b = {:.6f} mm", p, undamped.back().cells,
+                           undamped.back().stator_cells, 1e3 * value(undamped.back(), "b_m")));
+  }
+#else
+  (void)progress;
+#endif
+  const ConvergenceEstimateSettings settings = fe_estimate_settings(FeQuantity::contact, p);
+  auto family = [&](auto member, const char *key) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < damped.size(); ++i)
+      v.push_back(value(member(i), key));
+    if (std::any_of(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }))
+      return json{{"values", v}};
+    const ConvergenceEstimate e = estimate_discretisation_error(v, 2.0, settings);
+    return json{{"values", v},
+                {"behaviour", e.behaviour},
+                {"observed_order", num(e.observed_order)},
+                {"relative_error_estimate", num(e.error.empty() ? NAN : e.error.back() / std::abs(v.back()))}};
+  };
+  json quantities_json = json::object(), cells = json::array();
+  for (const Run *d : damped)
+    cells.push_back({{"cells_per_wavelength", d->cells}, {"stator_cells_through_height", d->stator_cells}});
+  for (const char *key : {"alpha", "b_m", "c_m"})
+    quantities_json[key] = {{"with_damping", family([&](std::size_t i) -> const Run & { return *damped[i]; }, key)},
+                            {"without_damping", family([&](std::size_t i) -> const Run & { return undamped[i]; }, key)}};
+  return {{"change", fmt::format("the layer undamped: motor.layer.loss_tangent {:g} -> 0, the same meshes, normal contact only",
+                                 scene.motor.layer.loss_tangent)},
+          {"degree", p},
+          {"meshes", cells},
+          {"quantities", quantities_json},
+          {"wall_time_s", seconds_since(t0)}};
+}
 
 /// Per degree and quantity: Richardson / GCI from the finest three levels of that degree.
 struct Estimates
@@ -296,6 +362,12 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
               {"estimates_checked", checked},
               {"estimates_holding", bracketed},
               {"cheapest_all_below_1e-3", cheapest},
+              {"order_cause", undamped_layer_family(scene, q, runs, progress
+#ifdef USM_HAVE_FEM_PLANAR
+                                                    ,
+                                                    options
+#endif
+                                                    )},
               {"wall_time_s", seconds_since(t_start)}};
 }
 } // namespace usm::compare

@@ -152,6 +152,48 @@ std::string audit_markdown(const json &r)
   return md;
 }
 
+/// The FE convergence study's one-change family (layer undamped, fem_convergence.cpp): b, c and
+/// alpha with and without the layer's damping on the same meshes; the sentence follows the rows.
+std::string order_cause_markdown(const json &oc)
+{
+  std::string meshes;
+  for (const auto &m : oc["meshes"])
+    meshes += (meshes.empty() ? "" : ", ") + fmt::format("{} × {}", m["cells_per_wavelength"].get<int>(), m["stator_cells_through_height"].get<int>());
+  std::string md = fmt::format("Why b converges slowly, one change at a time ({}; p{}, {} cells): with damping the layer's "
+                               "force F_N = k_z c + d_z dc/dt (eq. 40) starts at d_z dc/dt > 0 where the layer enters the "
+                               "zone (x = −b), so the load on the stator jumps there; undamped it starts at zero.\n\n"
+                               "| quantity | layer | values on the three meshes | behaviour | observed order | relative error estimate |\n"
+                               "|---|---|---|---|---|---|\n",
+                               oc["change"].get<std::string>(), oc["degree"].get<int>(), meshes);
+  for (const auto &[k, q] : oc["quantities"].items())
+    for (const char *side : {"with_damping", "without_damping"})
+    {
+      const json &e = q[side];
+      std::string values;
+      for (const auto &v : e["values"])
+        values += (values.empty() ? "" : ", ") + cell(v, "{:.7g}");
+      md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", k, std::string(side) == "with_damping" ? "damped" : "undamped", values,
+                        e.value("behaviour", std::string("—")), cell(e.value("observed_order", json(nullptr)), "{:.2f}"),
+                        cell(e.value("relative_error_estimate", json(nullptr)), "{:.1e}"));
+    }
+  const json &b = oc["quantities"]["b_m"];
+  const double with = b["with_damping"].value("relative_error_estimate", json(NAN)).is_number() ? b["with_damping"]["relative_error_estimate"].get<double>() : NAN,
+               without = b["without_damping"].value("relative_error_estimate", json(NAN)).is_number() ? b["without_damping"]["relative_error_estimate"].get<double>() : NAN;
+  if (std::isfinite(with) && std::isfinite(without))
+    md += without < 0.5 * with
+            ? fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the jump of "
+                          "F_N at the zone's entry is what holds b back. Grading the mesh in x towards x = −b would address it; "
+                          "not tried (the planar mesh is uniform in x). F_motor was not run without the damping (its "
+                          "probe costs most of the study), so the cause of its order near 1 is not isolated here.\n\n",
+                          without, with)
+            : fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the change "
+                          "does not isolate the cause of b's slow convergence.\n\n",
+                          without, with);
+  else
+    md += "\n";
+  return md;
+}
+
 /// Convergence and cost: the reduced model in N, the FE model refined in every direction, the
 /// annular study's families, the FE penalty study.
 std::string convergence_markdown(const json &r, const std::string &top, const std::string &name)
@@ -227,6 +269,8 @@ std::string convergence_markdown(const json &r, const std::string &top, const st
                                                                              f["cheapest_all_below_1e-3"]["cells_per_wavelength"].get<int>(),
                                                                              f["cheapest_all_below_1e-3"]["stator_cells_through_height"].get<int>(),
                                                                              f["cheapest_all_below_1e-3"]["wall_time_s"].get<double>()));
+      if (f.contains("order_cause") && f["order_cause"].is_object())
+        md += order_cause_markdown(f["order_cause"]);
       md += image(top, name + "/work_precision.png", "work-precision") + image(top, name + "/fem_convergence.png", "FE convergence");
     }
     if (r.contains("models") && r["models"].contains("fem") && r["models"]["fem"].contains("annular"))

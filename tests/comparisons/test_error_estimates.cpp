@@ -104,3 +104,40 @@ BOOST_AUTO_TEST_CASE(fem_estimates_are_written_beside_the_values)
   BOOST_TEST(summary["normal_contact"]["c_m_error_estimate"].get<double>() == 1.25 * 0.01875 / 3.0, // GCI: F_s |f_3 - f_2| / (r^p - 1)
              boost::test_tools::tolerance(1e-9));
 }
+
+BOOST_AUTO_TEST_CASE(order_cause_changes_only_the_layer_damping)
+{
+  // the convergence study's one-change family: the same meshes as the study's finest three of its
+  // highest degree, the layer undamped; every row is a solve the test repeats on its own
+  const usm::Scene s = cheap_scene(16, 4);
+  BOOST_REQUIRE(s.motor.layer.loss_tangent > 0);
+  usm::StudySettings::FemConvergence q{8, 2, 3, {2}, 1000000, {}};
+  usm::fem::SolveOptions o;
+  o.verbose      = false;
+  const json out = usm::compare::fem_convergence_study(s, q, NAN, "", nullptr, o);
+  BOOST_REQUIRE(out["order_cause"].is_object());
+  const json &oc = out["order_cause"];
+  BOOST_TEST(oc["degree"].get<int>() == 2);
+  const json &b = oc["quantities"]["b_m"], &c = oc["quantities"]["c_m"];
+  for (int level = 0; level < 3; ++level)
+  {
+    usm::Scene u                = usm::compare::convergence_level_scene(s, q, 2, level);
+    BOOST_TEST(oc["meshes"][level]["cells_per_wavelength"].get<int>() == u.fem->cells_per_wavelength);
+    // the damped rows are the study's own points
+    BOOST_TEST(b["with_damping"]["values"][level].get<double>() == out["points"][level]["values"]["b_m"].get<double>());
+    u.motor.layer.loss_tangent = 0;
+    const auto r = usm::fem::solve_normal_contact(u, o);
+    BOOST_REQUIRE_MESSAGE(r.converged, r.failure);
+    BOOST_TEST(b["without_damping"]["values"][level].get<double>() == r.b_m);
+    // undamped, the first-harmonic wave loads a zone symmetric about the crest; damped it is not
+    BOOST_TEST(std::abs(r.b_m - r.c_m) <= 1e-9 * r.c_m);
+    BOOST_TEST(std::abs(b["with_damping"]["values"][level].get<double>() - c["with_damping"]["values"][level].get<double>()) >
+               1e-3 * r.c_m);
+  }
+  BOOST_TEST_MESSAGE("b's order damped " << b["with_damping"]["observed_order"] << ", undamped "
+                                         << b["without_damping"]["observed_order"]);
+  // a scene whose layer is undamped has nothing to change
+  usm::Scene undamped = s;
+  undamped.motor.layer.loss_tangent = 0;
+  BOOST_TEST(usm::compare::fem_convergence_study(undamped, q, NAN, "", nullptr, o)["order_cause"].is_null());
+}
