@@ -93,6 +93,9 @@ private:
   void assemble_system();
   void add_face_springs(DynamicSparsityPattern *dsp);
   PeriodicCellResult solve();
+  double   beam_estimate_omega2() const;
+  ModeInfo classify_mode(const Vector<double> &phi, unsigned int m, FEValues<2> &fe_values) const;
+  void     choose_operational_pair(PeriodicCellResult &result) const;
   void compute_receptances(PeriodicCellResult &result) const;
   void output_results(const PeriodicCellResult &result, const std::string &vtu_file) const;
 
@@ -367,9 +370,10 @@ void PeriodicCell::assemble_system()
   mass_matrix.compress(VectorOperation::add);
 }
 
-PeriodicCellResult PeriodicCell::solve()
+/// The Bernoulli-Euler beam's omega^2 at k on its foundation (and the contact's share of k_z over
+/// the zone): the eigen-solver's default shift.
+double PeriodicCell::beam_estimate_omega2() const
 {
-  PeriodicCellResult result;
   const BodyMaterial &s = p.stator;
   const double A = s.width_m * p.stator_height_m;
   const double EI = s.youngs_modulus_pa * s.width_m * std::pow(p.stator_height_m, 3) / 12;
@@ -382,92 +386,76 @@ PeriodicCellResult PeriodicCell::solve()
     // <cos^2 kx> over |x| < alpha lambda / 2, relative to the whole wavelength
     k_contact = k_z * (p.alpha + std::sin(2 * M_PI * p.alpha) / (2 * M_PI));
   }
-  result.beam_estimate_omega2 =
-    (EI * std::pow(k, 4) + p.stator_foundation_n_m2 + k_contact) / (s.density_kg_m3 * A);
-  result.target_omega2 = std::isfinite(p.solver.target_omega2) ? p.solver.target_omega2 : result.beam_estimate_omega2;
-  result.n_dofs = dof_handler.n_dofs();
+  return (EI * std::pow(k, 4) + p.stator_foundation_n_m2 + k_contact) / (s.density_kg_m3 * A);
+}
 
-  internal::isolate_constrained_dofs(constraints, stiffness_matrix, mass_matrix,
-                                     1e4 * std::max(result.target_omega2, result.beam_estimate_omega2));
-  eigenpairs = internal::solve_generalized(stiffness_matrix, mass_matrix, p.solver, result.target_omega2);
-  result.solve_time_s = eigenpairs.solve_time_s;
-
-  // Classify: first-harmonic content of u_z in the stator (uniform through the height: bending),
-  // times the stator's share of the kinetic energy.
-  const QGauss<2> quadrature(p.degree + 2);
-  FEValues<2> fe_values(mapping, fe, quadrature, update_values | update_quadrature_points | update_JxW_values);
+/// Eigenpair m (phi with its constraints distributed) classified: first-harmonic content of u_z in
+/// the stator (uniform through the height: bending), times the stator's share of the kinetic energy.
+/// fe_values: one for all modes of the solve (its cell-similarity cache carries over from mode to
+/// mode, as it always did: a new one per mode moves the shares by 1e-13).
+ModeInfo PeriodicCell::classify_mode(const Vector<double> &phi, const unsigned int m, FEValues<2> &fe_values) const
+{
+  const Quadrature<2> &quadrature = fe_values.get_quadrature();
   const FEValuesExtractors::Vector u(0);
   std::vector<Tensor<1, 2>> u_q(quadrature.size());
-  modes.clear();
-  for (unsigned int m = 0; m < eigenpairs.omega2.size(); ++m)
+  double a_c = 0, a_s = 0, e_s = 0, t_s = 0, t = 0;
+  // Fundamental x-harmonic of both components on every line z = const of quadrature points
+  // (the mesh is structured: each row of cells shares its points' z), by Bessel's inequality
+  // over the lines: share = sum_z (2/L) (|<u, cos kx>_z|^2 + |<u, sin kx>_z|^2) / |u|^2.
+  struct Line
   {
-    Vector<double> phi(dof_handler.n_dofs());
-    for (unsigned int i = 0; i < phi.size(); ++i)
-      phi[i] = eigenpairs.vectors[m][i];
-    constraints.distribute(phi);
-    double a_c = 0, a_s = 0, e_s = 0, t_s = 0, t = 0;
-    // Fundamental x-harmonic of both components on every line z = const of quadrature points
-    // (the mesh is structured: each row of cells shares its points' z), by Bessel's inequality
-    // over the lines: share = sum_z (2/L) (|<u, cos kx>_z|^2 + |<u, sin kx>_z|^2) / |u|^2.
-    struct Line
-    {
-      Tensor<1, 2> c, s; // sum of u cos(kx) JxW and u sin(kx) JxW on the line
-      double       weight = 0; // sum of JxW
-      unsigned int points = 0;
-    };
-    std::map<long long, Line> lines;
-    for (const auto &cell : dof_handler.active_cell_iterators())
-    {
-      fe_values.reinit(cell);
-      fe_values[u].get_function_values(phi, u_q);
-      const BodyMaterial &mat = material(cell->material_id());
-      for (unsigned int q = 0; q < quadrature.size(); ++q)
-      {
-        const double dA = fe_values.JxW(q), x = fe_values.quadrature_point(q)[0];
-        const double kin = mat.density_kg_m3 * mat.width_m * u_q[q].norm_square() * dA;
-        t += kin;
-        if (cell->material_id() != stator_id)
-          continue;
-        t_s += kin;
-        a_c += u_q[q][1] * std::cos(k * x) * dA;
-        a_s += u_q[q][1] * std::sin(k * x) * dA;
-        e_s += u_q[q].norm_square() * dA;
-        Line &line = lines[std::llround(fe_values.quadrature_point(q)[1] / (1e-9 * p.wavelength_m))];
-        line.c += u_q[q] * (std::cos(k * x) * dA);
-        line.s += u_q[q] * (std::sin(k * x) * dA);
-        line.weight += dA;
-        ++line.points;
-      }
-    }
-    double fundamental = 0;
-    for (const auto &[z, line] : lines)
-    {
-      AssertThrow(line.points == lines.begin()->second.points,
-                  ExcMessage("periodic cell: quadrature points not on common lines z = const (unstructured mesh)"));
-      // (2/L) |sum u cos JxW|^2 / alpha_z with alpha_z = weight / L
-      fundamental += 2 * (line.c.norm_square() + line.s.norm_square()) / line.weight;
-    }
-    ModeInfo info;
-    info.omega2        = eigenpairs.omega2[m];
-    info.frequency_hz  = std::sqrt(std::max(info.omega2, 0.0)) / (2 * M_PI);
-    const double purity = (a_c * a_c + a_s * a_s) / (0.5 * p.wavelength_m * p.stator_height_m * e_s);
-    info.bending_score = purity * t_s / t;
-    info.cos_share     = a_c * a_c / (a_c * a_c + a_s * a_s);
-    info.residual      = eigenpairs.residuals[m];
-    info.fundamental_share = fundamental / e_s;
-    result.modes.push_back(info);
-    modes.push_back(std::move(phi));
-  }
-
-  if (!p.operational_pair)
+    Tensor<1, 2> c, s; // sum of u cos(kx) JxW and u sin(kx) JxW on the line
+    double       weight = 0; // sum of JxW
+    unsigned int points = 0;
+  };
+  std::map<long long, Line> lines;
+  for (const auto &cell : dof_handler.active_cell_iterators())
   {
-    result.m_orthogonality = std::numeric_limits<double>::quiet_NaN();
-    return result;
+    fe_values.reinit(cell);
+    fe_values[u].get_function_values(phi, u_q);
+    const BodyMaterial &mat = material(cell->material_id());
+    for (unsigned int q = 0; q < quadrature.size(); ++q)
+    {
+      const double dA = fe_values.JxW(q), x = fe_values.quadrature_point(q)[0];
+      const double kin = mat.density_kg_m3 * mat.width_m * u_q[q].norm_square() * dA;
+      t += kin;
+      if (cell->material_id() != stator_id)
+        continue;
+      t_s += kin;
+      a_c += u_q[q][1] * std::cos(k * x) * dA;
+      a_s += u_q[q][1] * std::sin(k * x) * dA;
+      e_s += u_q[q].norm_square() * dA;
+      Line &line = lines[std::llround(fe_values.quadrature_point(q)[1] / (1e-9 * p.wavelength_m))];
+      line.c += u_q[q] * (std::cos(k * x) * dA);
+      line.s += u_q[q] * (std::sin(k * x) * dA);
+      line.weight += dA;
+      ++line.points;
+    }
   }
+  double fundamental = 0;
+  for (const auto &[z, line] : lines)
+  {
+    AssertThrow(line.points == lines.begin()->second.points,
+                ExcMessage("periodic cell: quadrature points not on common lines z = const (unstructured mesh)"));
+    // (2/L) |sum u cos JxW|^2 / alpha_z with alpha_z = weight / L
+    fundamental += 2 * (line.c.norm_square() + line.s.norm_square()) / line.weight;
+  }
+  ModeInfo info;
+  info.omega2        = eigenpairs.omega2[m];
+  info.frequency_hz  = std::sqrt(std::max(info.omega2, 0.0)) / (2 * M_PI);
+  const double purity = (a_c * a_c + a_s * a_s) / (0.5 * p.wavelength_m * p.stator_height_m * e_s);
+  info.bending_score = purity * t_s / t;
+  info.cos_share     = a_c * a_c / (a_c * a_c + a_s * a_s);
+  info.residual      = eigenpairs.residuals[m];
+  info.fundamental_share = fundamental / e_s;
+  return info;
+}
 
-  // The operational pair: the two best-scoring converged modes; the symmetric one has its crest at
-  // x = 0. (Shift-invert may return pairs far from the target whose residual in the original
-  // problem is poor; they take no part.)
+/// The operational pair: the two best-scoring converged modes; the symmetric one has its crest at
+/// x = 0. (Shift-invert may return pairs far from the target whose residual in the original
+/// problem is poor; they take no part.) Their M-orthogonality is reported.
+void PeriodicCell::choose_operational_pair(PeriodicCellResult &result) const
+{
   std::vector<unsigned int> order;
   for (unsigned int m = 0; m < result.modes.size(); ++m)
     if (result.modes[m].residual < 1e-4)
@@ -490,6 +478,35 @@ PeriodicCellResult PeriodicCell::solve()
   mass_matrix.vmult(Mx, xa);
   const double aa = xa * Mx;
   result.m_orthogonality = std::abs(ab) / std::sqrt(aa * bb);
+}
+
+PeriodicCellResult PeriodicCell::solve()
+{
+  PeriodicCellResult result;
+  result.beam_estimate_omega2 = beam_estimate_omega2();
+  result.target_omega2 = std::isfinite(p.solver.target_omega2) ? p.solver.target_omega2 : result.beam_estimate_omega2;
+  result.n_dofs = dof_handler.n_dofs();
+
+  internal::isolate_constrained_dofs(constraints, stiffness_matrix, mass_matrix,
+                                     1e4 * std::max(result.target_omega2, result.beam_estimate_omega2));
+  eigenpairs = internal::solve_generalized(stiffness_matrix, mass_matrix, p.solver, result.target_omega2);
+  result.solve_time_s = eigenpairs.solve_time_s;
+
+  modes.clear();
+  FEValues<2> fe_values(mapping, fe, QGauss<2>(p.degree + 2), update_values | update_quadrature_points | update_JxW_values);
+  for (unsigned int m = 0; m < eigenpairs.omega2.size(); ++m)
+  {
+    Vector<double> phi(dof_handler.n_dofs());
+    for (unsigned int i = 0; i < phi.size(); ++i)
+      phi[i] = eigenpairs.vectors[m][i];
+    constraints.distribute(phi);
+    result.modes.push_back(classify_mode(phi, m, fe_values));
+    modes.push_back(std::move(phi));
+  }
+  if (p.operational_pair)
+    choose_operational_pair(result);
+  else
+    result.m_orthogonality = std::numeric_limits<double>::quiet_NaN();
   return result;
 }
 

@@ -33,23 +33,44 @@ double winkler_contact_half_length(const Scene &scene, double w)
   return 0.5 * (a + b) / d.k;
 }
 
-/// The failure of a study: a summary that only says so (nothing that looks converged), then throw.
-[[noreturn]] void fail_and_throw(const std::string &out_dir, const Scene &scene, const std::string &what,
-                                 const std::string &failure, int iterations, const std::vector<double> &history,
-                                 std::chrono::steady_clock::time_point t0, const std::size_t output_mark_at_start)
+/// A study's failure path: a failed solve takes back the outputs written since `mark` and leaves a
+/// summary that only says so (nothing that looks converged), then throws.
+struct FailurePath
 {
-  discard_outputs_since(output_mark_at_start); // no CSV or PNG of the failed run beside the failure
-  nlohmann::json fail;
-  fail["wall_time_s"]      = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fail["scene"]            = scene.name;
-  fail["model"]            = "fem";
-  fail["converged"]        = false;
-  fail["failure"]          = what + ": " + failure;
-  fail["iterations"]       = iterations;
-  fail["residual_history"] = history;
-  write_json(out_dir + "/summary.json", fail);
-  throw NotConvergedError("fem planar " + what + ": " + failure);
-}
+  const std::string                    &out_dir;
+  const Scene                          &scene;
+  std::chrono::steady_clock::time_point t0;
+  std::size_t                           mark;
+
+  [[noreturn]] void fail(const std::string &what, const std::string &failure, const int iterations,
+                         const std::vector<double> &history) const
+  {
+    discard_outputs_since(mark); // no CSV or PNG of the failed run beside the failure
+    nlohmann::json summary;
+    summary["wall_time_s"]      = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary["scene"]            = scene.name;
+    summary["model"]            = "fem";
+    summary["converged"]        = false;
+    summary["failure"]          = what + ": " + failure;
+    summary["iterations"]       = iterations;
+    summary["residual_history"] = history;
+    write_json(out_dir + "/summary.json", summary);
+    throw NotConvergedError("fem planar " + what + ": " + failure);
+  }
+  /// a Newton solve: its iterations and residual history go into the failure's summary
+  void require(const std::string &what, const NormalContactResult &r) const
+  {
+    if (!r.converged)
+      fail(what, r.failure, r.iterations, r.residual_history);
+  }
+  /// a sequence of solves (speed-force, resonance): its failure names the point
+  template <typename SequenceResult>
+  void require(const std::string &what, const SequenceResult &r) const
+  {
+    if (!r.converged)
+      fail(what, r.failure, 0, {});
+  }
+};
 
 Table tangential_table(const NormalContactResult &r)
 {
@@ -307,7 +328,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     throw std::runtime_error(scene.source_file + ": the scene has no models.fem section");
   std::filesystem::create_directories(out_dir);
   write_atomically(out_dir + "/scene.json", scene.resolved_json + "\n");
-  const std::size_t mark = output_mark(); // what a failure takes back: everything after the inputs
+  const FailurePath failure{out_dir, scene, t0, output_mark()}; // takes back everything after the inputs
 
   json summary;
   summary["scene"]     = scene.name;
@@ -323,8 +344,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     SolveOptions opts = quiet_or_not;
     opts.vtu_file = out_dir + "/normal_contact.vtu";
     const NormalContactResult r = normal_contact_study(scene, opts);
-    if (!r.converged)
-      fail_and_throw(out_dir, scene, "normal contact", r.failure, r.iterations, r.residual_history, t0, mark);
+    failure.require("normal contact", r);
     summary["normal_contact"] = normal_contact_json(scene, r);
 
     Table t({"x_m", "normal_force_n_m", "layer_compression_m", "stator_top_w_m"});
@@ -335,8 +355,7 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     {
       // App. B (one definition for every model): rigid rotor, elastic layer, the reference frequency
       const NormalContactResult rs = reference_state_study(scene, quiet_or_not);
-      if (!rs.converged)
-        fail_and_throw(out_dir, scene, "reference state", rs.failure, rs.iterations, rs.residual_history, t0, mark);
+      failure.require("reference state", rs);
       summary["reference_state"] = {{"c_star_m", rs.c_m}, {"w_s_at_c_star_m", rs.w_s_at_c_m},
                                     {"note", "v_r_ref_m_s needs the tangential model (not implemented)"}};
     }
@@ -348,24 +367,21 @@ nlohmann::json run_planar_studies(const Scene &scene, const std::string &out_dir
     SolveOptions opts = quiet_or_not;
     opts.vtu_file   = out_dir + "/tangential_contact.vtu";
     const NormalContactResult r = operating_point_study(scene, opts);
-    if (!r.converged)
-      fail_and_throw(out_dir, scene, "tangential contact", r.failure, r.iterations, r.residual_history, t0, mark);
+    failure.require("tangential contact", r);
     summary["tangential_contact"] = tangential_contact_json(r);
     write_csv(out_dir + "/tangential_contact.csv", tangential_table(r));
 
     say(fmt::format("fem planar: speed-force curve, {} points, stall to {} x no-load", scene.fem->speed_force_points,
                     scene.studies.speed_force->beyond_no_load));
     const SpeedForceResult sf = speed_force_study(scene, quiet_or_not);
-    if (!sf.converged)
-      fail_and_throw(out_dir, scene, "speed-force", sf.failure, 0, {}, t0, mark);
+    failure.require("speed-force", sf);
     summary["speed_force"] = speed_force_outputs(scene, sf, out_dir);
   }
   if (scene.studies.resonance)
   {
     say("fem planar: resonance curve at fixed M^");
     const ResonanceResult rr = resonance_study(scene, quiet_or_not);
-    if (!rr.converged)
-      fail_and_throw(out_dir, scene, "resonance", rr.failure, 0, {}, t0, mark);
+    failure.require("resonance", rr);
     summary["resonance"] = resonance_outputs(rr, out_dir);
   }
   if (!not_run.empty())
