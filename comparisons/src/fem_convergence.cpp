@@ -101,9 +101,10 @@ double value(const Run &r, const std::string &k) { return r.v.count(k) ? r.v.at(
 
 /// One change against the finest three levels of the study's highest degree: the layer undamped
 /// (motor.layer.loss_tangent = 0), the same meshes, normal contact only. With damping the
-/// Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) starts at d_z dc/dt > 0 where the layer
-/// enters the zone (c = 0, x = -b): the load on the stator jumps there; undamped it starts at 0.
-/// The rows say whether that jump is what holds b's observed order near 1.
+/// Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) jumps to d_z dc/dt > 0 where the layer
+/// enters (x = c, compression zero) and falls to zero where it leaves (x = -b) at positive
+/// compression; undamped both ends are zeros of c. The rows say whether the damping is what holds
+/// b's observed order near 1.
 json undamped_layer_family(const Scene &scene, const StudySettings::FemConvergence &q, const std::vector<Run> &runs,
                            const ProgressFn &progress
 #ifdef USM_HAVE_FEM_PLANAR

@@ -159,12 +159,14 @@ std::string order_cause_markdown(const json &oc)
   std::string meshes;
   for (const auto &m : oc["meshes"])
     meshes += (meshes.empty() ? "" : ", ") + fmt::format("{} × {}", m["cells_per_wavelength"].get<int>(), m["stator_cells_through_height"].get<int>());
-  std::string md = fmt::format("Why b converges slowly, one change at a time ({}; p{}, {} cells): with damping the layer's "
-                               "force F_N = k_z c + d_z dc/dt (eq. 40) starts at d_z dc/dt > 0 where the layer enters the "
-                               "zone (x = −b), so the load on the stator jumps there; undamped it starts at zero.\n\n"
+  std::string md = fmt::format("Why b converges slowly, one change at a time ({}; p{}, {} cells). The layer moves through "
+                               "the zone from x = c (entry) to x = −b (exit). With damping the force F_N = k_z c + d_z dc/dt "
+                               "(eq. 40) jumps to d_z dc/dt > 0 at the entry, where the compression c is zero, and falls to "
+                               "zero at the exit while c is still positive; undamped both ends are zeros of c.\n\n",
+                               oc["change"].get<std::string>(), oc["degree"].get<int>(), meshes) +
+                   std::string(
                                "| quantity | layer | values on the three meshes | behaviour | observed order | relative error estimate |\n"
-                               "|---|---|---|---|---|---|\n",
-                               oc["change"].get<std::string>(), oc["degree"].get<int>(), meshes);
+                               "|---|---|---|---|---|---|\n");
   for (const auto &[k, q] : oc["quantities"].items())
     for (const char *side : {"with_damping", "without_damping"})
     {
@@ -181,11 +183,14 @@ std::string order_cause_markdown(const json &oc)
                without = b["without_damping"].value("relative_error_estimate", json(NAN)).is_number() ? b["without_damping"]["relative_error_estimate"].get<double>() : NAN;
   if (std::isfinite(with) && std::isfinite(without))
     md += without < 0.5 * with
-            ? fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the jump of "
-                          "F_N at the zone's entry is what holds b back. Grading the mesh in x towards x = −b would address it; "
-                          "not tried (the planar mesh is uniform in x). F_motor was not run without the damping (its "
-                          "probe costs most of the study), so the cause of its order near 1 is not isolated here.\n\n",
-                          without, with)
+            ? fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the damping is "
+                          "what holds b back, while c, the end where F_N jumps, converges at order {} with it. A likely "
+                          "mechanism, not isolated: with damping the exit is a zero of k_z c + d_z dc/dt, so its position "
+                          "follows the slope of the FE surface, which converges an order lower than the displacement. "
+                          "Grading the mesh in x towards x = −b would address it; not tried (the planar mesh is uniform in "
+                          "x). F_motor was not run without the damping (its probe costs most of the study), so the cause of "
+                          "its order near 1 is not isolated here.\n\n",
+                          without, with, cell(oc["quantities"]["c_m"]["with_damping"].value("observed_order", json(nullptr)), "{:.2f}"))
             : fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the change "
                           "does not isolate the cause of b's slow convergence.\n\n",
                           without, with);
