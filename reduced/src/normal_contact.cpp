@@ -258,124 +258,143 @@ Eigen::VectorXd NormalContactModel::residual_row_scales(const int n, const bool 
   return rs;
 }
 
-void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool amplitude_mode,
-                                       const double target, const double moment, const double omega,
-                                       Eigen::VectorXd &r, Eigen::MatrixXd *jac,
-                                       Eigen::VectorXd *d_omega) const
+NormalContactModel::ContactTerms NormalContactModel::contact_terms(const Eigen::VectorXd &u, const bool amplitude_mode,
+                                                                  const double moment, const double omega) const
 {
-  const int    N = basis_.harmonics(), ny = unknowns();
-  const int    n = ny + (amplitude_mode ? 1 : 0);
-  const int    iW = 4 * N, ib = 4 * N + 1, ic = 4 * N + 2, iM = 4 * N + 3;
-  const double k = basis_.wave_number(), lambda = wavelength(), half = 0.5 * lambda;
-  const double M = amplitude_mode ? u(iM) : moment;
-  const bool   rigid = scene_.motor.rotor.rigid;
+  ContactTerms t;
+  t.N = basis_.harmonics(), t.ny = unknowns();
+  t.n = t.ny + (amplitude_mode ? 1 : 0);
+  t.k = basis_.wave_number(), t.lambda = wavelength(), t.half = 0.5 * t.lambda;
+  t.M = amplitude_mode ? u(4 * t.N + 3) : moment;
+  t.rigid = scene_.motor.rotor.rigid;
 
   // kinematics at this Omega (the rotor speed of the normal problem stays as set)
-  const double v_w = omega / k, v_d = d_.v_r - v_w;
-  const double dz  = damping_scale_ * d_.d_z, kz = d_.k_z;
-  const double eta = scene_.motor.stator.loss_factor / d_.omega_ref; // eta_s of eq. (24) [s]
-  const double hs = scene_.motor.stator.height_m, hr = scene_.motor.rotor.height_m;
+  t.v_w = omega / t.k, t.v_d = d_.v_r - t.v_w;
+  t.dz  = damping_scale_ * d_.d_z, t.kz = d_.k_z;
+  t.eta = scene_.motor.stator.loss_factor / d_.omega_ref; // eta_s of eq. (24) [s]
 
-  const NormalSolution s = unpack(u.head(ny), M);
-  const Eigen::VectorXd g = gap_coefficients(s);
+  t.s = unpack(u.head(t.ny), t.M);
+  t.g = gap_coefficients(t.s);
   const Eigen::MatrixXd &Dm = basis_.derivative_matrix();
-  const Eigen::MatrixXd Q  = basis_.gram(-s.b, s.c);
-  const Eigen::MatrixXd QD = Q * Dm;
-  const Eigen::VectorXd P  = kz * (Q * g) + dz * v_d * (QD * g); // <F_N, phi_j>
-  const Eigen::VectorXd Dt = Dm.transpose() * tangential_projection_; // <F_T, phi_j'>
+  t.Q  = basis_.gram(-t.s.b, t.s.c);
+  t.QD = t.Q * Dm;
+  t.P  = t.kz * (t.Q * t.g) + t.dz * t.v_d * (t.QD * t.g); // <F_N, phi_j>
+  t.Dt = Dm.transpose() * tangential_projection_;         // <F_T, phi_j'>
 
-  Eigen::VectorXd phic, dphic, ddphic, phib, dphib, ddphib;
-  basis_.values(s.c, phic, dphic, ddphic);
-  basis_.values(-s.b, phib, dphib, ddphib);
-  const double FNc = kz * g.dot(phic) + dz * v_d * g.dot(dphic);
-  const double FNb = kz * g.dot(phib) + dz * v_d * g.dot(dphib);
+  basis_.values(t.s.c, t.phic, t.dphic, t.ddphic);
+  basis_.values(-t.s.b, t.phib, t.dphib, t.ddphib);
+  t.FNc = t.kz * t.g.dot(t.phic) + t.dz * t.v_d * t.g.dot(t.dphic);
+  t.FNb = t.kz * t.g.dot(t.phib) + t.dz * t.v_d * t.g.dot(t.dphib);
+  return t;
+}
 
-  r.setZero(n);
+void NormalContactModel::residual_rows(const ContactTerms &t, const bool amplitude_mode, const double target,
+                                       Eigen::VectorXd &r) const
+{
+  const int    N = t.N, iW = 4 * N, ib = 4 * N + 1, ic = 4 * N + 2, iM = 4 * N + 3;
+  const double hs = scene_.motor.stator.height_m, hr = scene_.motor.rotor.height_m;
+  const NormalSolution &s = t.s;
+  r.setZero(t.n);
   for (int i = 1; i <= N; ++i)
   {
-    const double q = i * k;
-    const auto [S, H, R] = beam_stiffness(q, v_w, v_d);
+    const double q = i * t.k;
+    const auto [S, H, R] = beam_stiffness(q, t.v_w, t.v_d);
     const int    jc = TrigBasis::cos_index(i), js = TrigBasis::sin_index(i);
     // stator (36), with the F_T term from virtual work of -F_T at z = h_s/2: -(h_s/2) F_T'
-    r(i - 1)     = half * (S * s.A(i - 1) - H * s.B(i - 1)) + P(jc) - M * load_(jc) - 0.5 * hs * Dt(jc);
-    r(N + i - 1) = half * (H * s.A(i - 1) + S * s.B(i - 1)) + P(js) - M * load_(js) - 0.5 * hs * Dt(js);
+    r(i - 1)     = t.half * (S * s.A(i - 1) - H * s.B(i - 1)) + t.P(jc) - t.M * load_(jc) - 0.5 * hs * t.Dt(jc);
+    r(N + i - 1) = t.half * (H * s.A(i - 1) + S * s.B(i - 1)) + t.P(js) - t.M * load_(js) - 0.5 * hs * t.Dt(js);
     // rotor (37), foundation on the fluctuation only
-    if (rigid)
+    if (t.rigid)
     {
       r(2 * N + i - 1) = s.C(i - 1);
       r(3 * N + i - 1) = s.D(i - 1);
     }
     else
     {
-      r(2 * N + i - 1) = half * R * s.C(i - 1) - P(jc) - 0.5 * hr * Dt(jc);
-      r(3 * N + i - 1) = half * R * s.D(i - 1) - P(js) - 0.5 * hr * Dt(js);
+      r(2 * N + i - 1) = t.half * R * s.C(i - 1) - t.P(jc) - 0.5 * hr * t.Dt(jc);
+      r(3 * N + i - 1) = t.half * R * s.D(i - 1) - t.P(js) - 0.5 * hr * t.Dt(js);
     }
   }
-  r(iW) = P(0) - d_.p * lambda;  // <F_N, 1> = <p, 1>
-  r(ib) = g.dot(phic);           // (42): contact begins at C
-  r(ic) = FNb;                   // (43): F_N vanishes at B
+  r(iW) = t.P(0) - d_.p * t.lambda; // <F_N, 1> = <p, 1>
+  r(ib) = t.g.dot(t.phic);          // (42): contact begins at C
+  r(ic) = t.FNb;                    // (43): F_N vanishes at B
   if (amplitude_mode)
     r(iM) = std::hypot(s.A(0), s.B(0)) - target;
+}
 
-  const Eigen::MatrixXd G = gap_map(n); // d gamma / d u: constant
-
-  if (jac)
-  {
-    Eigen::MatrixXd &J = *jac;
-    const Eigen::MatrixXd WG = (kz * Q + dz * v_d * QD) * G; // d<F_N, phi>/du through gamma
-    // d<F_N, phi>/dc = F_N(c) phi(c); d/db = F_N(-b) phi(-b) (Leibniz rule on [-b, c])
-    Eigen::MatrixXd dP = WG;
-    dP.col(ic) += FNc * phic;
-    dP.col(ib) += FNb * phib;
-    J.setZero(n, n);
-    add_harmonic_rows(J, dP, v_w, v_d);
-    if (amplitude_mode)
-      for (int i = 1; i <= N; ++i)
-      {
-        J(i - 1, iM)     = -load_(TrigBasis::cos_index(i));
-        J(N + i - 1, iM) = -load_(TrigBasis::sin_index(i));
-      }
-    J.row(iW) = dP.row(0);
-    J.row(ib) = (phic.transpose() * G);
-    J(ib, ic) += g.dot(dphic);
-    J.row(ic) = (kz * phib + dz * v_d * dphib).transpose() * G;
-    J(ic, ib) += -(kz * g.dot(dphib) + dz * v_d * g.dot(ddphib));
-    if (amplitude_mode)
-    {
-      const double a = std::max(std::hypot(s.A(0), s.B(0)), 1e-300);
-      J(iM, 0) = s.A(0) / a;
-      J(iM, N) = s.B(0) / a;
-    }
-  }
-
-  if (d_omega)
-  {
-    Eigen::VectorXd &dw = *d_omega;
-    dw.setZero(n);
-    const double    dvd = -1.0 / k; // d v_d / d Omega
-    const Eigen::VectorXd dP = dz * dvd * (QD * g);
+void NormalContactModel::jacobian_rows(const ContactTerms &t, const bool amplitude_mode, Eigen::MatrixXd &J) const
+{
+  const int N = t.N, n = t.n, iW = 4 * N, ib = 4 * N + 1, ic = 4 * N + 2, iM = 4 * N + 3;
+  const NormalSolution &s = t.s;
+  const Eigen::MatrixXd G  = gap_map(n);                                  // d gamma / d u: constant
+  const Eigen::MatrixXd WG = (t.kz * t.Q + t.dz * t.v_d * t.QD) * G;      // d<F_N, phi>/du through gamma
+  // d<F_N, phi>/dc = F_N(c) phi(c); d/db = F_N(-b) phi(-b) (Leibniz rule on [-b, c])
+  Eigen::MatrixXd dP = WG;
+  dP.col(ic) += t.FNc * t.phic;
+  dP.col(ib) += t.FNb * t.phib;
+  J.setZero(n, n);
+  add_harmonic_rows(J, dP, t.v_w, t.v_d);
+  if (amplitude_mode)
     for (int i = 1; i <= N; ++i)
     {
-      const double q = i * k;
-      const double dS = -d_.rhoA_s * 2.0 * v_w / k * q * q;
-      const double dH = eta * d_.EI_s * std::pow(q, 5) / k;
-      const double dR = -d_.rhoA_r * 2.0 * v_d * dvd * q * q;
-      const int jc = TrigBasis::cos_index(i), js = TrigBasis::sin_index(i);
-      dw(i - 1)     = half * (dS * s.A(i - 1) - dH * s.B(i - 1)) + dP(jc);
-      dw(N + i - 1) = half * (dH * s.A(i - 1) + dS * s.B(i - 1)) + dP(js);
-      if (!rigid)
-      {
-        dw(2 * N + i - 1) = half * dR * s.C(i - 1) - dP(jc);
-        dw(3 * N + i - 1) = half * dR * s.D(i - 1) - dP(js);
-      }
+      J(i - 1, iM)     = -load_(TrigBasis::cos_index(i));
+      J(N + i - 1, iM) = -load_(TrigBasis::sin_index(i));
     }
-    dw(iW) = dP(0);
-    dw(ic) = dz * dvd * g.dot(dphib);
+  J.row(iW) = dP.row(0);
+  J.row(ib) = (t.phic.transpose() * G);
+  J(ib, ic) += t.g.dot(t.dphic);
+  J.row(ic) = (t.kz * t.phib + t.dz * t.v_d * t.dphib).transpose() * G;
+  J(ic, ib) += -(t.kz * t.g.dot(t.dphib) + t.dz * t.v_d * t.g.dot(t.ddphib));
+  if (amplitude_mode)
+  {
+    const double a = std::max(std::hypot(s.A(0), s.B(0)), 1e-300);
+    J(iM, 0) = s.A(0) / a;
+    J(iM, N) = s.B(0) / a;
   }
+}
+
+void NormalContactModel::omega_derivative(const ContactTerms &t, Eigen::VectorXd &dw) const
+{
+  const int N = t.N, iW = 4 * N, ic = 4 * N + 2;
+  const NormalSolution &s = t.s;
+  dw.setZero(t.n);
+  const double    dvd = -1.0 / t.k; // d v_d / d Omega
+  const Eigen::VectorXd dP = t.dz * dvd * (t.QD * t.g);
+  for (int i = 1; i <= N; ++i)
+  {
+    const double q = i * t.k;
+    const double dS = -d_.rhoA_s * 2.0 * t.v_w / t.k * q * q;
+    const double dH = t.eta * d_.EI_s * std::pow(q, 5) / t.k;
+    const double dR = -d_.rhoA_r * 2.0 * t.v_d * dvd * q * q;
+    const int jc = TrigBasis::cos_index(i), js = TrigBasis::sin_index(i);
+    dw(i - 1)     = t.half * (dS * s.A(i - 1) - dH * s.B(i - 1)) + dP(jc);
+    dw(N + i - 1) = t.half * (dH * s.A(i - 1) + dS * s.B(i - 1)) + dP(js);
+    if (!t.rigid)
+    {
+      dw(2 * N + i - 1) = t.half * dR * s.C(i - 1) - dP(jc);
+      dw(3 * N + i - 1) = t.half * dR * s.D(i - 1) - dP(js);
+    }
+  }
+  dw(iW) = dP(0);
+  dw(ic) = t.dz * dvd * t.g.dot(t.dphib);
+}
+
+void NormalContactModel::full_residual(const Eigen::VectorXd &u, const bool amplitude_mode,
+                                       const double target, const double moment, const double omega,
+                                       Eigen::VectorXd &r, Eigen::MatrixXd *jac,
+                                       Eigen::VectorXd *d_omega) const
+{
+  const ContactTerms t = contact_terms(u, amplitude_mode, moment, omega);
+  residual_rows(t, amplitude_mode, target, r);
+  if (jac)
+    jacobian_rows(t, amplitude_mode, *jac);
+  if (d_omega)
+    omega_derivative(t, *d_omega);
 
   // scaling: rows to O(1), columns to the unknowns' natural size
-  const double a0 = amplitude_scale(), F0 = kz * a0 * lambda;
-  const Eigen::VectorXd rs = residual_row_scales(n, amplitude_mode, v_w, v_d);
+  const int       n = t.n, ny = t.ny, iM = 4 * t.N + 3;
+  const double    a0 = amplitude_scale(), F0 = t.kz * a0 * t.lambda;
+  const Eigen::VectorXd rs = residual_row_scales(n, amplitude_mode, t.v_w, t.v_d);
   Eigen::VectorXd cs(n);
   cs.head(ny) = column_scales();
   if (amplitude_mode)

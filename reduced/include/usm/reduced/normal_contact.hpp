@@ -118,6 +118,24 @@ private:
   void           full_residual(const Eigen::VectorXd &u, bool amplitude_mode, double target,
                                double moment, double omega, Eigen::VectorXd &r, Eigen::MatrixXd *jac,
                                Eigen::VectorXd *d_omega) const;
+  /// What the residual, its Jacobian and its Omega-derivative share at (u, Omega): the unknowns,
+  /// the kinematics, the gap's coefficients, the Gram matrices of the zone [-b, c] and F_N's
+  /// projections and end values.
+  struct ContactTerms
+  {
+    int             N = 0, ny = 0, n = 0;
+    double          k = 0, lambda = 0, half = 0, M = 0, v_w = 0, v_d = 0, dz = 0, kz = 0, eta = 0;
+    bool            rigid = true;
+    NormalSolution  s;
+    Eigen::VectorXd g, P, Dt, phic, dphic, ddphic, phib, dphib, ddphib;
+    Eigen::MatrixXd Q, QD;
+    double          FNc = 0, FNb = 0;
+  };
+  ContactTerms contact_terms(const Eigen::VectorXd &u, bool amplitude_mode, double moment, double omega) const;
+  /// the equations (36), (37), the preload, (42), (43) and the amplitude target, unscaled
+  void residual_rows(const ContactTerms &t, bool amplitude_mode, double target, Eigen::VectorXd &r) const;
+  void jacobian_rows(const ContactTerms &t, bool amplitude_mode, Eigen::MatrixXd &J) const;
+  void omega_derivative(const ContactTerms &t, Eigen::VectorXd &dw) const;
   NormalSolution initial_guess(double amplitude) const;
   /// Throws NotConverged naming every violated condition (usm::AdmissibilityCheck) of a solution.
   void check_admissible(const NormalSolution &s, bool amplitude_mode, double target) const;
