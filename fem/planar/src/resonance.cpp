@@ -99,6 +99,7 @@ void PlanarModel::trace_frequency(const int direction, const StatorHarmonic &sca
   double         ds = step, f = f0;
   Vector<double> U = solution;
   const double   amp0 = last.amplitude();
+  const double   peak0 = branch_point()[3]; // the start's peak deflection (every harmonic)
   end = "maximum number of steps";
   for (int k = 0; k < max_steps; ++k)
   {
@@ -161,6 +162,14 @@ void PlanarModel::trace_frequency(const int direction, const StatorHarmonic &sca
     if (pt[1] > rs.amplitude_end * amp0)
     {
       end = "amplitude diverges (contact damping vanishes as alpha -> 0; undamped stator)";
+      break;
+    }
+    // M^ holds the first harmonic; a higher harmonic of the contact force near a branch of the
+    // strip (n Omega on it at n k) can grow while the first stays: the trace then creeps at almost
+    // fixed f and first-harmonic amplitude (reference scene: to a 119 um peak at 43.35 kHz)
+    if (pt[3] > rs.amplitude_end * peak0)
+    {
+      end = "peak deflection diverges while the first harmonic does not (a higher harmonic at resonance; undamped stator)";
       break;
     }
     ds = std::min(rs.max_step * step, rs.step_growth * ds);
