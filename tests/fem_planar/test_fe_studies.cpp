@@ -147,3 +147,28 @@ BOOST_AUTO_TEST_CASE(solver_settings_are_recorded_and_used)
   BOOST_TEST(rr.high_end == rr.low_end);
   BOOST_TEST(rr.points.size() == 3u); // one step down, the operating point, one step up
 }
+
+BOOST_AUTO_TEST_CASE(resonance_trace_ends_where_a_higher_harmonic_diverges)
+{
+  // M^ holds the first harmonic: upwards from the operating point a higher harmonic of the contact
+  // force grows at almost fixed f (3 Omega near the strip's branch at 3k) while the first stays.
+  // The trace ends at the first step whose peak deflection exceeds amplitude_end x the start's.
+  const auto rr = usm::fem::resonance_study(scene_from(small_json()), quiet());
+  BOOST_REQUIRE(rr.converged);
+  BOOST_REQUIRE(rr.traces.size() == 4u);
+  const auto &up = rr.traces[1];
+  BOOST_TEST(up.end == "peak deflection diverges while the first harmonic does not (a higher harmonic at resonance; "
+                       "undamped stator)");
+  BOOST_REQUIRE(up.points.size() >= 2u);
+  const auto &start = rr.points[rr.traces[0].points.size()]; // the operating point on the whole branch
+  const double limit = usm::fem::ResonanceSettings{}.amplitude_end;
+  const auto  &last = up.points.back(), &before = up.points[up.points.size() - 2];
+  BOOST_TEST(last[3] > limit * start[3]);
+  BOOST_TEST(before[3] <= limit * start[3]);
+  BOOST_TEST(last[1] < limit * start[1]);
+  BOOST_TEST_MESSAGE("upward trace: " << up.points.size() << " steps to f = " << last[0] << " Hz, first harmonic "
+                                      << last[1] << " m (start " << start[1] << "), peak " << last[3] << " m (start "
+                                      << start[3] << ")");
+  // the folds come from the downward part and the sweeps: still found
+  BOOST_TEST(rr.folds.size() >= 2u);
+}
