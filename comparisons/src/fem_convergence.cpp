@@ -99,70 +99,6 @@ Run run_level(const Scene &s, const int p, const int level, const double probe_s
 
 double value(const Run &r, const std::string &k) { return r.v.count(k) ? r.v.at(k) : NAN; }
 
-/// One change against the finest three levels of the study's highest degree: the layer undamped
-/// (motor.layer.loss_tangent = 0), the same meshes, normal contact only. With damping the
-/// Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) jumps to d_z dc/dt > 0 where the layer
-/// enters (x = c, compression zero) and falls to zero where it leaves (x = -b) at positive
-/// compression; undamped both ends are zeros of c. The rows say whether the damping is what holds
-/// b's observed order near 1.
-json undamped_layer_family(const Scene &scene, const StudySettings::FemConvergence &q, const std::vector<Run> &runs,
-                           const ProgressFn &progress
-#ifdef USM_HAVE_FEM_PLANAR
-                           ,
-                           const fem::SolveOptions &options
-#endif
-)
-{
-  const int p = q.degrees.empty() ? 0 : q.degrees.back();
-  std::vector<const Run *> damped;
-  for (const auto &r : runs)
-    if (r.degree == p && r.converged)
-      damped.push_back(&r);
-  if (damped.size() < 3 || !(scene.motor.layer.loss_tangent > 0))
-    return nullptr; // no family of three to change, or the scene's layer is undamped already
-  damped.erase(damped.begin(), damped.end() - 3);
-  const auto t0 = Clock::now();
-  std::vector<Run> undamped;
-#ifdef USM_HAVE_FEM_PLANAR
-  for (const Run *d : damped)
-  {
-    Scene s                    = convergence_level_scene(scene, q, p, d->level);
-    s.motor.layer.loss_tangent = 0;
-    undamped.push_back(run_level(s, p, d->level, NAN, options, false));
-    if (progress)
-      progress(fmt::format("  FE p = {}, {} x {} cells, layer undamped: b = {:.6f} mm", p, undamped.back().cells,
-                           undamped.back().stator_cells, 1e3 * value(undamped.back(), "b_m")));
-  }
-#else
-  (void)progress;
-#endif
-  const ConvergenceEstimateSettings settings = fe_estimate_settings(FeQuantity::contact, p);
-  auto family = [&](auto member, const char *key) {
-    std::vector<double> v;
-    for (std::size_t i = 0; i < damped.size(); ++i)
-      v.push_back(value(member(i), key));
-    if (std::any_of(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }))
-      return json{{"values", v}};
-    const ConvergenceEstimate e = estimate_discretisation_error(v, 2.0, settings);
-    return json{{"values", v},
-                {"behaviour", e.behaviour},
-                {"observed_order", num(e.observed_order)},
-                {"relative_error_estimate", num(e.error.empty() ? NAN : e.error.back() / std::abs(v.back()))}};
-  };
-  json quantities_json = json::object(), cells = json::array();
-  for (const Run *d : damped)
-    cells.push_back({{"cells_per_wavelength", d->cells}, {"stator_cells_through_height", d->stator_cells}});
-  for (const char *key : {"alpha", "b_m", "c_m"})
-    quantities_json[key] = {{"with_damping", family([&](std::size_t i) -> const Run & { return *damped[i]; }, key)},
-                            {"without_damping", family([&](std::size_t i) -> const Run & { return undamped[i]; }, key)}};
-  return {{"change", fmt::format("the layer undamped: motor.layer.loss_tangent {:g} -> 0, the same meshes, normal contact only",
-                                 scene.motor.layer.loss_tangent)},
-          {"degree", p},
-          {"meshes", cells},
-          {"quantities", quantities_json},
-          {"wall_time_s", seconds_since(t0)}};
-}
-
 /// Per degree and quantity: Richardson / GCI from the finest three levels of that degree.
 struct Estimates
 {
@@ -201,6 +137,72 @@ Estimates estimate_by_degree(const std::vector<Run> &runs, const std::vector<int
     out.by_degree[fmt::format("p{}", p)] = d;
   }
   return out;
+}
+
+/// One change against the finest three levels of the study's highest degree: the layer undamped
+/// (motor.layer.loss_tangent = 0), the same meshes, normal contact only. With damping the
+/// Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) jumps to d_z dc/dt > 0 where the layer
+/// enters (x = c, compression zero) and falls to zero where it leaves (x = -b) at positive
+/// compression; undamped both ends are zeros of c. The rows say whether the damping is what holds
+/// b's observed order near 1. `estimates`: the study's own (its damped family, the same three runs).
+json undamped_layer_family(const Scene &scene, const StudySettings::FemConvergence &q, const std::vector<Run> &runs,
+                           const Estimates &estimates, const ProgressFn &progress
+#ifdef USM_HAVE_FEM_PLANAR
+                           ,
+                           const fem::SolveOptions &options
+#endif
+)
+{
+  const int p = q.degrees.empty() ? 0 : q.degrees.back();
+  std::vector<const Run *> damped;
+  for (const auto &r : runs)
+    if (r.degree == p && r.converged)
+      damped.push_back(&r);
+  if (damped.size() < 3 || !(scene.motor.layer.loss_tangent > 0))
+    return nullptr; // no family of three to change, or the scene's layer is undamped already
+  damped.erase(damped.begin(), damped.end() - 3);
+  const auto t0 = Clock::now();
+  std::vector<Run> undamped;
+#ifdef USM_HAVE_FEM_PLANAR
+  for (const Run *d : damped)
+  {
+    Scene s                    = convergence_level_scene(scene, q, p, d->level);
+    s.motor.layer.loss_tangent = 0;
+    undamped.push_back(run_level(s, p, d->level, NAN, options, false));
+    if (progress)
+      progress(fmt::format("  FE p = {}, {} x {} cells, layer undamped: b = {:.6f} mm", p, undamped.back().cells,
+                           undamped.back().stator_cells, 1e3 * value(undamped.back(), "b_m")));
+  }
+#else
+  (void)progress;
+#endif
+  // the undamped family estimated as the study estimates each degree (its finest three: all three)
+  const Estimates undamped_estimates = estimate_by_degree(undamped, {p});
+  auto family = [&](const Estimates &e, auto &&run, const char *key) {
+    json v = json::array();
+    for (std::size_t i = 0; i < damped.size(); ++i)
+      v.push_back(num(value(run(i), key)));
+    if (!e.est.count({p, key}))
+      return json{{"values", v}};
+    const ConvergenceEstimate &ce = e.est.at({p, key});
+    return json{{"values", v},
+                {"behaviour", ce.behaviour},
+                {"observed_order", num(ce.observed_order)},
+                {"relative_error_estimate", num(ce.error.empty() ? NAN : ce.error.back() / std::abs(value(run(damped.size() - 1), key)))}};
+  };
+  json quantities_json = json::object(), cells = json::array();
+  for (const Run *d : damped)
+    cells.push_back({{"cells_per_wavelength", d->cells}, {"stator_cells_through_height", d->stator_cells}});
+  for (const char *key : {"alpha", "b_m", "c_m"})
+    quantities_json[key] = {
+      {"with_damping", family(estimates, [&](std::size_t i) -> const Run & { return *damped[i]; }, key)},
+      {"without_damping", family(undamped_estimates, [&](std::size_t i) -> const Run & { return undamped[i]; }, key)}};
+  return {{"change", fmt::format("the layer undamped: motor.layer.loss_tangent {:g} -> 0, the same meshes, normal contact only",
+                                 scene.motor.layer.loss_tangent)},
+          {"degree", p},
+          {"meshes", cells},
+          {"quantities", quantities_json},
+          {"wall_time_s", seconds_since(t0)}};
 }
 
 /// The study's table as CSV and its two plots: work-precision from true errors, and c's true error
@@ -363,7 +365,7 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
               {"estimates_checked", checked},
               {"estimates_holding", bracketed},
               {"cheapest_all_below_1e-3", cheapest},
-              {"order_cause", undamped_layer_family(scene, q, runs, progress
+              {"order_cause", undamped_layer_family(scene, q, runs, estimates, progress
 #ifdef USM_HAVE_FEM_PLANAR
                                                     ,
                                                     options

@@ -179,8 +179,11 @@ std::string order_cause_markdown(const json &oc)
                         cell(e.value("relative_error_estimate", json(nullptr)), "{:.1e}"));
     }
   const json &b = oc["quantities"]["b_m"];
-  const double with = b["with_damping"].value("relative_error_estimate", json(NAN)).is_number() ? b["with_damping"]["relative_error_estimate"].get<double>() : NAN,
-               without = b["without_damping"].value("relative_error_estimate", json(NAN)).is_number() ? b["without_damping"]["relative_error_estimate"].get<double>() : NAN;
+  auto estimate = [&](const char *side) {
+    const json e = b[side].value("relative_error_estimate", json(nullptr)); // absent or null: not estimated
+    return e.is_number() ? e.get<double>() : NAN;
+  };
+  const double with = estimate("with_damping"), without = estimate("without_damping");
   if (std::isfinite(with) && std::isfinite(without))
     md += without < 0.5 * with
             ? fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the damping is "
