@@ -530,6 +530,8 @@ std::optional<FemModelSettings> read_fem(Reader &r)
   q.stator_cells_through_height = r.integer(p + "stator_cells_through_height", 1, 4096, 4);
   q.layer_cells_through_height  = r.integer(p + "layer_cells_through_height", 1, 4096, 1);
   q.rotor_cells_through_height  = r.integer(p + "rotor_cells_through_height", 1, 4096, 2);
+  q.contact_half_cell_fraction  = r.number(p + "contact_half_cell_fraction", 0, 1, 0.5, true);
+  q.stator_top_cell_ratio       = r.number(p + "stator_top_cell_ratio", 1e-3, 1e3, 1.0);
   q.normal_penalty_factor       = r.number(p + "normal_penalty_factor", 0, 1e12, 1e3, true);
   q.tangential_penalty_factor   = r.number(p + "tangential_penalty_factor", 0, 1e12, 1e3, true);
   q.tolerance                   = r.number(p + "tolerance", 0, 1e-2, 1e-10, true);

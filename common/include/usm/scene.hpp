@@ -117,11 +117,18 @@ struct FemModelSettings
 {
   int         degree;
   int         cells_per_wavelength;
+  /// Fraction of the cells_per_wavelength cells placed in the half wavelength |x| < L/4 around the
+  /// contact zone (planar FE; uniform within |x| < L/4 and within the outer half, so x = +-L/4 stay
+  /// vertices); rounded to an even count. 0.5: uniform (default)
+  double      contact_half_cell_fraction = 0.5;
   std::string plane_condition; ///< "strain" | "stress"
   std::string layer_model;     ///< "continuum" | "foundation"
   int         stator_cells_through_height;
   int         layer_cells_through_height;
   int         rotor_cells_through_height;
+  /// Planar FE stator: height of its top (contact) cell over its bottom cell, a geometric progression
+  /// between them; a ratio of the whole height, the same for every cell count. 1: uniform (default)
+  double      stator_top_cell_ratio = 1.0;
   double      normal_penalty_factor;     ///< epsilon_N in units of E_c / h_c
   double      tangential_penalty_factor; ///< epsilon_T in units of G_c / h_c
   double      tolerance;

@@ -2,27 +2,84 @@
 // face to face, and the trace polynomials of the solution on the contact lines.
 #include "planar_model.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+
+#include <fmt/format.h>
 
 namespace usm::fem::planar
 {
+std::vector<double> PlanarModel::vertex_xs(const Scene &scene)
+{
+  // uniform: N cells of L/N; graded: n_in cells uniform in |x| < L/4 (around the contact zone at the
+  // crest x = 0) and (N - n_in)/2 uniform in each outer quarter, so x = 0, +-L/4 and +-L/2 stay vertices
+  const int    N = scene.fem->cells_per_wavelength;
+  const double L = scene.motor.wavelength_m, f = scene.fem->contact_half_cell_fraction;
+  const long   n_in = 2 * std::lround(0.5 * f * N); // even: x = 0 a vertex, as on the uniform mesh
+  std::vector<double> xs;
+  if (2 * n_in == N) // uniform (the default): the vertices as they always were
+  {
+    for (int i = 0; i <= N; ++i)
+      xs.push_back(-0.5 * L + L * i / N);
+    return xs;
+  }
+  require(N % 2 == 0 && n_in >= 2 && N - n_in >= 4,
+          fmt::format("usm-fem: models.fem.contact_half_cell_fraction = {} puts {} of models.fem.cells_per_wavelength "
+                      "= {} cells in |x| < L/4; a graded mesh needs an even cell count with at least 2 cells inside "
+                      "and 2 in each outer quarter",
+                      f, n_in, N));
+  const long n_out = (N - n_in) / 2;
+  for (long i = 0; i < n_out; ++i)
+    xs.push_back(-0.5 * L + 0.25 * L * double(i) / double(n_out));
+  for (long i = 0; i < n_in; ++i)
+    xs.push_back(-0.25 * L + 0.5 * L * double(i) / double(n_in));
+  for (long i = 0; i < n_out; ++i)
+    xs.push_back(0.25 * L + 0.25 * L * double(i) / double(n_out));
+  xs.push_back(0.5 * L);
+  return xs;
+}
+
+std::vector<double> PlanarModel::stator_vertex_zs(const Scene &scene)
+{
+  // uniform, or a geometric progression from the bottom cell to the top (contact) cell whose ratio
+  // top / bottom is held for every cell count (as the periodic cell's stator_cell_ratio, fem/modal)
+  const int    Ms = scene.fem->stator_cells_through_height;
+  const double hs = scene.motor.stator.height_m, r = scene.fem->stator_top_cell_ratio;
+  const double z0 = -0.5 * hs, z1 = 0.5 * hs;
+  std::vector<double> zs;
+  if (r == 1.0 || Ms == 1)
+  {
+    for (int j = 0; j <= Ms; ++j)
+      zs.push_back(z0 + (z1 - z0) * j / Ms);
+    return zs;
+  }
+  const double q = std::pow(r, 1.0 / (Ms - 1.0)), qM = std::pow(q, Ms); // per-cell progression
+  for (int j = 0; j < Ms; ++j)
+    zs.push_back(z0 + (z1 - z0) * (std::pow(q, j) - 1.0) / (qM - 1.0));
+  zs.push_back(z1);
+  return zs;
+}
+
 void PlanarModel::make_grid()
 {
   const auto  &m  = scene.motor;
-  const int    N  = scene.fem->cells_per_wavelength;
-  const int    Ms = scene.fem->stator_cells_through_height;
   const int    Mc = continuum() ? scene.fem->layer_cells_through_height : 0;
   const double L = m.wavelength_m, hs = m.stator.height_m, hc = m.layer.height_m;
+  x_vertices        = vertex_xs(scene);
+  z_stator_vertices = stator_vertex_zs(scene);
+  const int N = int(x_vertices.size()) - 1;
 
   std::vector<Point<2>>    vertices;
   std::vector<CellData<2>> cells;
   // a block of rows x N cells; on_previous: its bottom row of vertices is the previous block's top
   // (the layer bonded to the flexible rotor), otherwise it has vertices of its own
-  auto add_block = [&](double z0, double z1, int rows, types::material_id mat, bool on_previous) {
+  auto add_block = [&](const std::vector<double> &zs, types::material_id mat, bool on_previous) {
+    const int          rows = int(zs.size()) - 1;
     const unsigned int base = on_previous ? vertices.size() - (N + 1) : vertices.size();
     for (int j = on_previous ? 1 : 0; j <= rows; ++j)
       for (int i = 0; i <= N; ++i)
-        vertices.emplace_back(-0.5 * L + L * i / N, z0 + (z1 - z0) * j / rows);
+        vertices.emplace_back(x_vertices[i], zs[j]);
     for (int j = 0; j < rows; ++j)
       for (int i = 0; i < N; ++i)
       {
@@ -35,12 +92,18 @@ void PlanarModel::make_grid()
         cells.push_back(c);
       }
   };
-  add_block(-0.5 * hs, 0.5 * hs, Ms, stator_id, false);
+  auto uniform = [](double z0, double z1, int rows) {
+    std::vector<double> zs;
+    for (int j = 0; j <= rows; ++j)
+      zs.push_back(z0 + (z1 - z0) * j / rows);
+    return zs;
+  };
+  add_block(z_stator_vertices, stator_id, false);
   if (Mc > 0) // own vertices: no continuity across the contact interface
-    add_block(0.5 * hs, 0.5 * hs + hc, Mc, layer_id, false);
+    add_block(uniform(0.5 * hs, 0.5 * hs + hc, Mc), layer_id, false);
   if (flexible()) // the point layer's height is not meshed: the rotor's bottom sits at h_s/2 + h_c
-    add_block(0.5 * hs + hc, 0.5 * hs + hc + m.rotor.height_m, scene.fem->rotor_cells_through_height, rotor_id,
-              Mc > 0);
+    add_block(uniform(0.5 * hs + hc, 0.5 * hs + hc + m.rotor.height_m, scene.fem->rotor_cells_through_height),
+              rotor_id, Mc > 0);
   triangulation.create_triangulation(vertices, cells, SubCellData());
 
   const double tol = 1e-9 * L;
@@ -65,19 +128,34 @@ void PlanarModel::make_grid()
 
 void PlanarModel::find_contact_pairs()
 {
-  // contact pairs (stator top cell, layer bottom cell with the same x-range) and mid-plane cells
+  // contact pairs (stator top cell, layer bottom cell with the same x-range) and mid-plane cells;
+  // a cell's column and row are looked up in the vertex x's and z's make_grid used (any grading)
   const int    Ms = scene.fem->stator_cells_through_height;
-  const double dz = scene.motor.stator.height_m / Ms;
-  const int    mid_row = Ms % 2 == 0 ? Ms / 2 - 1 : (Ms - 1) / 2;
-  eta_mid              = Ms % 2 == 0 ? 1.0 : 0.5;
+  const auto  &zs = z_stator_vertices;
+  const double hs = scene.motor.stator.height_m;
+  int          mid_row;
+  if (scene.fem->stator_top_cell_ratio == 1.0 || Ms == 1) // uniform: z = 0 a vertex (Ms even) or a row's middle
+  {
+    mid_row = Ms % 2 == 0 ? Ms / 2 - 1 : (Ms - 1) / 2;
+    eta_mid = Ms % 2 == 0 ? 1.0 : 0.5;
+  }
+  else // the row holding z = 0 (its top if z = 0 is a vertex), at eta where z = 0 in it
+  {
+    mid_row = int(std::upper_bound(zs.begin(), zs.end(), 0.0) - zs.begin()) - 1;
+    if (mid_row > 0 && std::abs(zs[mid_row]) < 1e-12 * hs)
+      --mid_row;
+    eta_mid = (0.0 - zs[mid_row]) / (zs[mid_row + 1] - zs[mid_row]);
+  }
+  auto column = [&](double x) {
+    return long(std::upper_bound(x_vertices.begin(), x_vertices.end(), x) - x_vertices.begin()) - 1;
+  };
   std::map<long, DoFHandler<2>::active_cell_iterator> top, bottom, rotor_bottom;
-  const double dx = scene.motor.wavelength_m / scene.fem->cells_per_wavelength;
   for (const auto &cell : dof_handler.active_cell_iterators())
   {
-    const long ix = std::lround((cell->center()[0] + 0.5 * scene.motor.wavelength_m) / dx - 0.5);
+    const long ix = column(cell->center()[0]);
     if (cell->material_id() == stator_id)
     {
-      const int iz = int(std::floor((cell->center()[1] + 0.5 * scene.motor.stator.height_m) / dz));
+      const int iz = int(std::upper_bound(zs.begin(), zs.end(), cell->center()[1]) - zs.begin()) - 1;
       if (iz == mid_row)
         mid_cells.push_back(cell);
       if (cell->face(3)->at_boundary())
@@ -89,9 +167,15 @@ void PlanarModel::find_contact_pairs()
         (cell->face(2)->at_boundary() || cell->neighbor(2)->material_id() == layer_id))
       rotor_bottom[ix] = cell;
   }
+  const double tol = 1e-9 * scene.motor.wavelength_m;
+  auto same_x_range = [&](const DoFHandler<2>::active_cell_iterator &a, const DoFHandler<2>::active_cell_iterator &b) {
+    return std::abs(a->vertex(0)[0] - b->vertex(0)[0]) < tol && std::abs(a->vertex(1)[0] - b->vertex(1)[0]) < tol;
+  };
   for (const auto &[ix, cell] : top)
   {
     contact_pairs.emplace_back(cell, upper_mesh() ? bottom.at(ix) : dof_handler.end());
+    require(!upper_mesh() || same_x_range(cell, contact_pairs.back().second),
+            "usm-fem planar: a contact pair is not face to face");
     if (flexible())
       rotor_bottom_cells.push_back(rotor_bottom.at(ix));
   }
@@ -101,6 +185,15 @@ void PlanarModel::find_contact_pairs()
   tr_mid    = make_trace(eta_mid);
   trx_top    = make_trace(1.0, 0);
   trx_bottom = make_trace(0.0, 0);
+}
+
+std::vector<std::array<double, 4>> PlanarModel::contact_pair_x_ranges() const
+{
+  std::vector<std::array<double, 4>> r;
+  for (const auto &[s, u] : contact_pairs)
+    r.push_back({{s->face(3)->vertex(0)[0], s->face(3)->vertex(1)[0], upper_mesh() ? u->face(2)->vertex(0)[0] : NAN,
+                  upper_mesh() ? u->face(2)->vertex(1)[0] : NAN}});
+  return r;
 }
 
 PlanarModel::Trace PlanarModel::make_trace(const double eta, const unsigned int component) const

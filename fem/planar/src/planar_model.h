@@ -87,6 +87,7 @@ private:
   // mesh (mesh.cpp)
   void make_grid();
   void find_contact_pairs(); ///< contact_pairs, mid_cells, rotor_bottom_cells (after the DoFs)
+  std::vector<double>        x_vertices, z_stator_vertices; ///< as make_grid used them
   // dofs and constraints (dofs.cpp)
   void setup_system();
   void number_dofs();
@@ -268,6 +269,15 @@ public:
     std::string             worst_kind; ///< stator, layer, rotor, g (node equation), w_r0, lambda_x, M, lambda_xr
   };
   JacobianCheck check_jacobian(Vector<double> direction, double step);
+  /// Per contact pair (in x order): the stator top face's x-range and the upper body's bottom face's
+  /// (NaN, NaN for the rigid rotor without a layer mesh): {x0_s, x1_s, x0_u, x1_u}
+  std::vector<std::array<double, 4>> contact_pair_x_ranges() const;
+  std::size_t                        mid_plane_cells() const { return mid_cells.size(); }
+  double                             mid_plane_eta() const { return eta_mid; }
+  /// The mesh's vertex x's (N + 1, sorted, -L/2 .. L/2) and the stator's vertex z's (sorted, -h_s/2 ..
+  /// h_s/2), uniform or graded (models.fem.contact_half_cell_fraction, stator_top_cell_ratio)
+  static std::vector<double> vertex_xs(const Scene &scene);
+  static std::vector<double> stator_vertex_zs(const Scene &scene);
   std::string   unknown_kind(types::global_dof_index i) const;
   /// Dissipation per cycle of the bonded KV layer carrying a prescribed traveling field.
   LayerDissipation layer_dissipation();
