@@ -1,0 +1,88 @@
+// Measurement driver of docs/x_grading.md (not a test, not a product program): on a scene with
+// dotted overrides key=value (numbers), the FE normal contact, the stick/slip operating point at
+// --probe V (m/s) and, with --no-load, the no-load speed (speed_force_study with 2 points up to the
+// no-load speed); one JSON line on stdout with the values and the wall times.
+//   x_grading_probe SCENE [--probe V] [--no-load] key=value...
+#include <usm/fem/modal.hpp>
+#include <usm/fem/planar.hpp>
+#include <usm/scene.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+int main(int argc, char **argv)
+{
+  usm::fem::ParallelEnvironment env(argc, argv);
+  using nlohmann::json;
+  using Clock = std::chrono::steady_clock;
+  auto since  = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  std::ifstream in(argv[1]);
+  json          j;
+  in >> j;
+  double probe   = NAN;
+  bool   no_load = false;
+  for (int a = 2; a < argc; ++a)
+  {
+    const std::string s = argv[a];
+    if (s == "--probe")
+      probe = std::stod(argv[++a]);
+    else if (s == "--no-load")
+      no_load = true;
+    else
+    {
+      const auto eq = s.find('=');
+      json      *node = &j;
+      std::stringstream path(s.substr(0, eq));
+      for (std::string k; std::getline(path, k, '.');)
+        node = &(*node)[k];
+      *node = json::parse(s.substr(eq + 1));
+    }
+  }
+  j["models"].erase("reduced");
+  const usm::Scene       scene = usm::parse_scene(j.dump(), argv[1]);
+  usm::fem::SolveOptions o;
+  o.verbose = false;
+  json out  = {{"degree", scene.fem->degree},
+               {"cells", scene.fem->cells_per_wavelength},
+               {"stator_cells", scene.fem->stator_cells_through_height},
+               {"fraction", scene.fem->contact_half_cell_fraction},
+               {"top_ratio", scene.fem->stator_top_cell_ratio}};
+  auto t0 = Clock::now();
+  const auto n = usm::fem::normal_contact_study(scene, o);
+  out["t_normal_s"] = since(t0);
+  out["converged"]  = n.converged;
+  out["n_dofs"]     = n.n_dofs;
+  if (!n.converged)
+  {
+    out["failure"] = n.failure;
+    std::cout << out.dump() << std::endl;
+    return 2;
+  }
+  out["alpha"] = n.alpha, out["b_m"] = n.b_m, out["c_m"] = n.c_m, out["moment_amplitude_n"] = n.moment_amplitude_n;
+  if (std::isfinite(probe))
+  {
+    usm::Scene st                      = scene;
+    st.operating_point.rotor_speed_m_s = probe;
+    t0                                 = Clock::now();
+    const auto t                       = usm::fem::operating_point_study(st, o);
+    out["t_operating_point_s"]         = since(t0); // normal contact and stick/slip, one model
+    out["operating_point_converged"]   = t.converged;
+    if (t.converged)
+      out["motor_force_n"] = t.tangential.motor_force_n;
+  }
+  if (no_load)
+  {
+    t0            = Clock::now();
+    const auto sf = usm::fem::speed_force_study(scene, o, 2, 1.0);
+    out["t_no_load_s"] = since(t0);
+    if (sf.converged && sf.drives_at_stall)
+      out["no_load_speed_m_s"] = sf.no_load_speed_m_s;
+  }
+  std::cout << out.dump() << std::endl;
+  return 0;
+}
