@@ -1,4 +1,4 @@
-add_library(usm_common STATIC src/scene.cpp src/derived.cpp src/results.cpp src/cli.cpp src/exit_status.cpp src/process.cpp src/admissibility.cpp src/convergence.cpp src/roots.cpp)
+add_library(usm_common STATIC src/scene.cpp src/json_reader.cpp src/derived.cpp src/results.cpp src/cli.cpp src/exit_status.cpp src/process.cpp src/admissibility.cpp src/convergence.cpp src/roots.cpp)
 target_include_directories(usm_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(usm_common PUBLIC nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11)
 target_compile_options(usm_common PRIVATE ${USM_WARNINGS})

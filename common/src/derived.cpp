@@ -64,4 +64,25 @@ Scene reference_state_scene(const Scene &scene)
   }
   return sc;
 }
+LameConstants lame_constants(const double E, const double nu, const bool plane_stress)
+{
+  const double mu     = E / (2 * (1 + nu));
+  double       lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
+  if (plane_stress)
+    lambda = 2 * lambda * mu / (lambda + 2 * mu);
+  return {lambda, mu};
+}
+
+double winkler_half_angle(const double kappa)
+{
+  if (kappa >= M_PI)
+    return M_PI;
+  double lo = 0.0, hi = M_PI;
+  for (int i = 0; i < 200; ++i) // 200 halvings: the bracket ends at adjacent doubles
+  {
+    const double t = 0.5 * (lo + hi);
+    (std::sin(t) - t * std::cos(t) < kappa ? lo : hi) = t;
+  }
+  return 0.5 * (lo + hi);
+}
 } // namespace usm

@@ -142,3 +142,43 @@ BOOST_AUTO_TEST_CASE(atomic_writes_leave_no_debris)
   BOOST_TEST(!fs::exists(dir / "b.csv"));
   fs::remove_all(dir);
 }
+
+BOOST_AUTO_TEST_CASE(winkler_half_angle_balances_the_preload)
+{
+  // A cos(kx) pressed into a Winkler layer k_z by the preload p per unit length: the zone |kx| <
+  // theta carries p lambda. Checked by Simpson's rule on the pressure, not by the closed form.
+  const double lambda = 0.0234, k = 2 * M_PI / lambda, k_z = 2.8e10, p = 900 / (11 * lambda);
+  for (const double A : {0.3e-6, 1e-6, 2e-6, 8e-6})
+  {
+    const double kappa = p * lambda * k / (2 * k_z * A);
+    const double theta = usm::winkler_half_angle(kappa), c = theta / k;
+    BOOST_TEST_REQUIRE(theta > 0.0);
+    BOOST_TEST_REQUIRE(theta < M_PI);
+    const int n = 2000;
+    double    load = 0;
+    for (int i = 0; i <= n; ++i)
+    {
+      const double x = -c + 2 * c * i / n, w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+      load += w * k_z * A * (std::cos(k * x) - std::cos(theta));
+    }
+    load *= 2 * c / n / 3;
+    BOOST_TEST(load == p * lambda, boost::test_tools::tolerance(1e-10));
+  }
+  // small kappa: sin t - t cos t = t^3/3 + O(t^5); kappa >= pi: full contact
+  BOOST_TEST(usm::winkler_half_angle(1e-9) == std::cbrt(3e-9), boost::test_tools::tolerance(1e-6));
+  BOOST_TEST(usm::winkler_half_angle(M_PI) == M_PI);
+  BOOST_TEST(usm::winkler_half_angle(10.0) == M_PI);
+}
+
+BOOST_AUTO_TEST_CASE(lame_constants_of_the_plane_conditions)
+{
+  // plane strain: the 3D constants; plane stress: lambda* + 2 mu = E / (1 - nu^2) (the plate
+  // modulus) and lambda* = E nu / (1 - nu^2)
+  const double E = 0.33e11, nu = 0.3;
+  const auto   strain = usm::lame_constants(E, nu, false), stress = usm::lame_constants(E, nu, true);
+  BOOST_TEST(strain.mu == E / 2.6, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(strain.lambda == E * nu / (1.3 * 0.4), boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(stress.mu == strain.mu);
+  BOOST_TEST(stress.lambda + 2 * stress.mu == E / (1 - nu * nu), boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(stress.lambda == E * nu / (1 - nu * nu), boost::test_tools::tolerance(1e-14));
+}

@@ -44,4 +44,19 @@ Derived derive(const Scene &scene, double frequency_hz, double rotor_speed_m_s);
 /// reference frequency, v_r = 0, the first-harmonic stator amplitude 2 um unless the scene gives one;
 /// the reduced model's optional couplings off.
 Scene reference_state_scene(const Scene &scene);
+
+/// Lame constants of an isotropic body (Young's modulus E, Poisson ratio nu) in a plane problem:
+/// plane strain as they are; plane stress (no stress out of the plane) with the reduced
+/// lambda* = 2 lambda mu / (lambda + 2 mu) = E nu / (1 - nu^2). One place for every FE model.
+struct LameConstants
+{
+  double lambda, mu;
+};
+LameConstants lame_constants(double youngs_modulus, double poisson_ratio, bool plane_stress);
+
+/// The Winkler limit of the contact zone, the start of both models' contact solves: a sinusoid
+/// A cos(kx) pressed by the preload p on a point layer k_z against a rigid rotor touches over
+/// |kx| < theta with sin(theta) - theta cos(theta) = kappa = p lambda k / (2 k_z A). Returns theta
+/// (pi, full contact, for kappa >= pi), by bisection to adjacent doubles.
+double winkler_half_angle(double kappa);
 } // namespace usm

@@ -2,6 +2,7 @@
 // the plane stator strip, optionally bonded to (or sprung against) the contact layer and rotor.
 #include "eigensolver.h"
 
+#include <usm/derived.hpp>
 #include <usm/fem/mesh_cache.hpp>
 #include <usm/results.hpp>
 
@@ -66,19 +67,9 @@ Quadrature<1> face_interval_quadrature(const Triangulation<2>::cell_iterator &ce
   return Quadrature<1>(points, weights);
 }
 
-struct Lame
+LameConstants lame(const BodyMaterial &m, const bool plane_stress)
 {
-  double lambda, mu;
-};
-
-Lame lame(const BodyMaterial &m, const bool plane_stress)
-{
-  const double E = m.youngs_modulus_pa, nu = m.poisson_ratio;
-  const double mu = E / (2 * (1 + nu));
-  double lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
-  if (plane_stress) // sigma_yy = 0 out of plane: lambda* = 2 lambda mu / (lambda + 2 mu)
-    lambda = 2 * lambda * mu / (lambda + 2 * mu);
-  return {lambda, mu};
+  return lame_constants(m.youngs_modulus_pa, m.poisson_ratio, plane_stress);
 }
 
 class PeriodicCell
@@ -335,7 +326,7 @@ void PeriodicCell::assemble_system()
   for (const auto &cell : dof_handler.active_cell_iterators())
   {
     const BodyMaterial &m = material(cell->material_id());
-    const Lame l = lame(m, p.plane_stress);
+    const LameConstants l = lame(m, p.plane_stress);
     fe_values.reinit(cell);
     cell_K = 0;
     cell_M = 0;

@@ -43,10 +43,8 @@ struct Data
   double lambda, mu;
   Data(bool plane_stress)
   {
-    mu     = E / (2 * (1 + nu));
-    lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
-    if (plane_stress)
-      lambda = 2 * lambda * mu / (lambda + 2 * mu);
+    const LameConstants l = lame_constants(E, nu, plane_stress);
+    lambda = l.lambda, mu = l.mu;
   }
   double g(double z) const { return 1 + z / H + z * z / (H * H); }
   double dg(double z) const { return 1 / H + 2 * z / (H * H); }

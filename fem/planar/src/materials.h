@@ -3,6 +3,8 @@
 // manufactured-solution check.
 #pragma once
 
+#include <usm/derived.hpp>
+
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/types.h>
 
@@ -31,15 +33,12 @@ struct Elastic
   }
 };
 
-/// Lame constants of E, nu (plane strain; plane stress: lambda* = 2 lambda mu / (lambda + 2 mu)),
-/// out-of-plane width b, convected inertia rho v^2.
+/// A body's operator data: Lame constants of E, nu (usm::lame_constants: the plane condition
+/// applied), out-of-plane width b, convected inertia rho v^2.
 inline Elastic elastic(double E, double nu, double width, double rho, double v, bool plane_stress)
 {
-  const double mu  = E / (2 * (1 + nu));
-  double       lam = E * nu / ((1 + nu) * (1 - 2 * nu));
-  if (plane_stress)
-    lam = 2 * lam * mu / (lam + 2 * mu);
-  return {lam, mu, width, rho * v * v};
+  const LameConstants l = lame_constants(E, nu, plane_stress);
+  return {l.lambda, l.mu, width, rho * v * v};
 }
 
 /// Adds the bulk operator of one cell, b C : eps(phi_j) : eps(phi_i) - b rho v^2 (dx phi_j, dx phi_i)

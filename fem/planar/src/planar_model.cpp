@@ -172,17 +172,7 @@ void PlanarModel::initial_contact_state()
   const double w   = std::max(stator_harmonic().amplitude(), 1e-12);
   const double k_e = continuum() ? d.k_z / (1 + 1 / scene.fem->normal_penalty_factor) : d.k_z;
   const double rhs = preload_total * d.k / (2 * k_e * w);
-  double th = M_PI;
-  if (rhs < M_PI)
-  {
-    double a = 0, b = M_PI;
-    for (int i = 0; i < 200; ++i)
-    {
-      const double mth = 0.5 * (a + b);
-      (std::sin(mth) - mth * std::cos(mth) < rhs ? a : b) = mth;
-    }
-    th = 0.5 * (a + b);
-  }
+  const double th = winkler_half_angle(rhs);
   const double shift = m.stator.foundation_n_m2 > 0 ? -d.p / m.stator.foundation_n_m2 : 0.0;
   const unsigned int nd = fe.n_dofs_per_cell();
   std::vector<types::global_dof_index> idx(nd);

@@ -175,6 +175,43 @@ void PlanarModel::trace_frequency(const int direction, const StatorHarmonic &sca
     ds = std::min(rs.max_step * step, rs.step_growth * ds);
   }
 }
+
+/// The turning points of the traces (local extrema of f, refined by a parabola in arclength) and
+/// the sweeps' jump frequencies: the first fold the sweep up from f_min meets going up, and the
+/// sweep down's going down. Trace 0 stands for the whole branch through the operating point.
+void find_turning_points(ResonanceResult &out)
+{
+  for (std::size_t ti = 0; ti < out.traces.size(); ++ti)
+  {
+    const auto &P = ti == 0 ? out.points : out.traces[ti].points; // trace 0: the whole branch
+    if (ti == 1)
+      continue;
+    for (std::size_t i = 1; i + 1 < P.size(); ++i)
+    {
+      const double a = P[i][0] - P[i - 1][0], b = P[i + 1][0] - P[i][0];
+      if (a * b >= 0)
+        continue;
+      auto dist = [&](std::size_t u, std::size_t v) {
+        return std::hypot((P[v][0] - P[u][0]) / P[i][0], (P[v][1] - P[u][1]) / P[i][1]);
+      };
+      const double s0 = -dist(i - 1, i), s2 = dist(i, i + 1);
+      const double f0 = P[i - 1][0], f1 = P[i][0], f2 = P[i + 1][0];
+      const double A0 = P[i - 1][1], A1v = P[i][1], A2 = P[i + 1][1];
+      // f(s) = f1 + c1 s + c2 s^2 through (s0, f0), (0, f1), (s2, f2)
+      const double c2 = ((f2 - f1) / s2 - (f0 - f1) / s0) / (s2 - s0);
+      const double c1 = (f2 - f1) / s2 - c2 * s2;
+      const double s_star = c2 != 0 ? -c1 / (2 * c2) : 0.0;
+      const double f_star = f1 + c1 * s_star + c2 * s_star * s_star;
+      const double d2     = ((A2 - A1v) / s2 - (A0 - A1v) / s0) / (s2 - s0);
+      const double d1     = (A2 - A1v) / s2 - d2 * s2;
+      out.folds.push_back({{f_star, A1v + d1 * s_star + d2 * s_star * s_star}});
+      if (ti == 2 && a > 0 && std::isnan(out.sweep_up_jump_hz))
+        out.sweep_up_jump_hz = f_star;
+      if (ti == 3 && a < 0 && std::isnan(out.sweep_down_jump_hz))
+        out.sweep_down_jump_hz = f_star;
+    }
+  }
+}
 } // namespace planar
 
 ResonanceResult solve_resonance(const Scene &scene, const double f_min, const double f_max, const int max_steps,
@@ -276,37 +313,7 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
     out.points.insert(out.points.end(), jobs[1].trace.points.begin(), jobs[1].trace.points.end());
     for (auto &j : jobs)
       out.traces.push_back(std::move(j.trace));
-    // turning points: local extrema of f along each trace, refined by a parabola in arclength
-    for (std::size_t ti = 0; ti < out.traces.size(); ++ti)
-    {
-      const auto &P = ti == 0 ? out.points : out.traces[ti].points; // trace 0: the whole branch
-      if (ti == 1)
-        continue;
-      for (std::size_t i = 1; i + 1 < P.size(); ++i)
-      {
-        const double a = P[i][0] - P[i - 1][0], b = P[i + 1][0] - P[i][0];
-        if (a * b >= 0)
-          continue;
-        auto dist = [&](std::size_t u, std::size_t v) {
-          return std::hypot((P[v][0] - P[u][0]) / P[i][0], (P[v][1] - P[u][1]) / P[i][1]);
-        };
-        const double s0 = -dist(i - 1, i), s2 = dist(i, i + 1);
-        const double f0 = P[i - 1][0], f1 = P[i][0], f2 = P[i + 1][0];
-        const double A0 = P[i - 1][1], A1v = P[i][1], A2 = P[i + 1][1];
-        // f(s) = f1 + c1 s + c2 s^2 through (s0, f0), (0, f1), (s2, f2)
-        const double c2 = ((f2 - f1) / s2 - (f0 - f1) / s0) / (s2 - s0);
-        const double c1 = (f2 - f1) / s2 - c2 * s2;
-        const double s_star = c2 != 0 ? -c1 / (2 * c2) : 0.0;
-        const double f_star = f1 + c1 * s_star + c2 * s_star * s_star;
-        const double d2     = ((A2 - A1v) / s2 - (A0 - A1v) / s0) / (s2 - s0);
-        const double d1     = (A2 - A1v) / s2 - d2 * s2;
-        out.folds.push_back({{f_star, A1v + d1 * s_star + d2 * s_star * s_star}});
-        if (ti == 2 && a > 0 && std::isnan(out.sweep_up_jump_hz))
-          out.sweep_up_jump_hz = f_star;
-        if (ti == 3 && a < 0 && std::isnan(out.sweep_down_jump_hz))
-          out.sweep_down_jump_hz = f_star;
-      }
-    }
+    planar::find_turning_points(out);
     out.converged = true;
   }
   catch (const dealii::ExceptionBase &e)

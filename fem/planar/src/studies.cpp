@@ -24,13 +24,7 @@ double winkler_contact_half_length(const Scene &scene, double w)
   const double  rhs = scene.motor.axial_force_n / scene.motor.n_waves * d.k / (2 * d.k_z * w);
   if (rhs >= M_PI)
     return 0.5 * scene.motor.wavelength_m; // full contact
-  double a = 0, b = M_PI;
-  for (int i = 0; i < 200; ++i)
-  {
-    const double m = 0.5 * (a + b);
-    (std::sin(m) - m * std::cos(m) < rhs ? a : b) = m;
-  }
-  return 0.5 * (a + b) / d.k;
+  return winkler_half_angle(rhs) / d.k;
 }
 
 /// A study's failure path: a failed solve takes back the outputs written since `mark` and leaves a

@@ -1,0 +1,301 @@
+// The decomposition's rows: the reduced and FE rows as the programs' own studies compute them,
+// each row's error bars from its own family (truncation or mesh), and the deltas between rows.
+#include "decomposition_rows.h"
+#include <usm/compare/error_estimates.hpp>
+#include "harness_support.h"
+#include <usm/exit_status.hpp>
+#include <usm/reduced/studies.hpp>
+
+#ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/planar.hpp>
+#endif
+#ifdef USM_HAVE_FEM_MODAL
+#include <usm/fem/modal.hpp>
+#endif
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <new>
+
+namespace usm::compare
+{
+using nlohmann::json;
+using support::Clock;
+using support::seconds_since;
+
+namespace decomposition_rows
+{
+const std::vector<std::string> &quantities()
+{
+  static const std::vector<std::string> q{"alpha",         "b_m",          "c_m", "moment_amplitude_n",
+                                          "stall_force_n", "no_load_speed_m_s", "stator_surface_speed_peak_m_s"};
+  return q;
+}
+
+json blank_row()
+{
+  json r{{"converged", false}, {"failure", ""}};
+  for (const auto &q : quantities())
+    r[q] = nullptr;
+  return r;
+}
+
+bool ends_the_decomposition(const std::exception &e)
+{
+  return dynamic_cast<const std::bad_alloc *>(&e) || dynamic_cast<const IOError *>(&e);
+}
+} // namespace decomposition_rows
+
+namespace
+{
+using support::num;
+using namespace decomposition_rows;
+
+/// As the reduced model's normal_contact and speed_force studies compute them (run_reduced_studies).
+json reduced_row(const Scene &s)
+{
+  json       r  = blank_row();
+  const auto t0 = Clock::now();
+  const auto c0 = std::clock();
+  const int  n  = s.reduced->harmonics;
+  r["harmonics"] = n;
+  std::string part = "normal contact";
+  try
+  {
+    const reduced::NormalContactModel m(s, n);
+    const reduced::NormalSolution     sol = m.solve();
+    r["alpha"]              = sol.alpha(m.wavelength());
+    r["b_m"]                = sol.b;
+    r["c_m"]                = sol.c;
+    r["moment_amplitude_n"] = sol.moment_amplitude;
+    if (!sol.full_contact)
+    {
+      // the beam's surface speed (h_s/2) v_w w_s'' (eq. 12) with all its harmonics; its largest
+      // value over the wavelength, as the FE takes the largest -v_w du_x/dx on the stator top
+      const reduced::TangentialContactModel t(m, sol, 0.0);
+      double peak = -INFINITY;
+      const int samples = 64 * n + 64;
+      for (int i = 0; i < samples; ++i)
+        peak = std::max(peak, t.stator_surface_velocity(m.wavelength() * (double(i) / samples - 0.5)));
+      r["stator_surface_speed_peak_m_s"] = peak;
+    }
+    part = "speed-force";
+    // stall force and no-load root do not depend on the number of curve points (speed_force_curve)
+    const reduced::SpeedForceCurve c = reduced::speed_force_curve(s, n, 2, 1.0);
+    r["stall_force_n"]     = c.stall_force_n;
+    r["no_load_speed_m_s"] = num(c.drives_at_stall ? c.no_load_speed_m_s : NAN);
+    r["drives_at_stall"]   = c.drives_at_stall;
+    r["converged"]         = true;
+  }
+  catch (const std::exception &e)
+  {
+    if (ends_the_decomposition(e))
+      throw;
+    r["failure"] = part + ": " + e.what();
+  }
+  r["wall_time_s"] = seconds_since(t0);
+  r["cpu_time_s"]  = cpu_seconds_since(c0);
+  return r;
+}
+
+#ifdef USM_HAVE_FEM_PLANAR
+/// As the harness's FE normal_contact and speed_force studies compute them (SceneRun::run_fem):
+/// normal contact at the scene's rotor speed, then stall and no-load speed by continuation in v_r.
+json fem_row(const Scene &s)
+{
+  json       r  = blank_row();
+  const auto t0 = Clock::now();
+  const auto c0 = std::clock();
+  r["cells_per_wavelength"] = s.fem->cells_per_wavelength;
+  r["degree"]               = s.fem->degree;
+  std::string part = "normal contact";
+  try
+  {
+    fem::SolveOptions o;
+    o.verbose = false;
+    const fem::NormalContactResult n = fem::normal_contact_study(s, o);
+    r["n_dofs"] = n.n_dofs;
+    if (!n.converged)
+      r["failure"] = part + ": " + n.failure;
+    else
+    {
+      r["alpha"]              = n.alpha;
+      r["b_m"]                = n.b_m;
+      r["c_m"]                = n.c_m;
+      r["moment_amplitude_n"] = n.moment_amplitude_n;
+      part                    = "speed-force";
+      // stall and no-load speed do not depend on the number of curve points (solve_speed_force);
+      // two points as the harness's rotor_switched block
+      const fem::SpeedForceResult sf = fem::speed_force_study(s, o, 2, 1.0);
+      r["solves"] = 1 + sf.solves;
+      if (!sf.converged)
+        r["failure"] = part + ": " + sf.failure;
+      else
+      {
+        const auto &stall = sf.points.front(); // v_r = 0
+        r["stall_force_n"]                 = sf.stall_force_n;
+        r["no_load_speed_m_s"]             = num(sf.drives_at_stall ? sf.no_load_speed_m_s : NAN);
+        r["drives_at_stall"]               = sf.drives_at_stall;
+        r["stator_surface_speed_peak_m_s"] = stall.tangential.stator_surface_speed_peak_m_s;
+        r["beam_surface_speed_peak_m_s"]   = stall.tangential.beam_surface_speed_peak_m_s;
+        // with F_T fed back the zone at stall moves off the normal-contact zone above
+        r["alpha_at_stall"] = stall.alpha;
+        r["converged"]      = true;
+      }
+    }
+  }
+  catch (const std::exception &e)
+  {
+    if (ends_the_decomposition(e))
+      throw;
+    r["failure"] = part + ": " + e.what();
+  }
+  r["wall_time_s"] = seconds_since(t0);
+  r["cpu_time_s"]  = cpu_seconds_since(c0);
+  return r;
+}
+#endif
+
+
+/// The family a row's error bar comes from (coarsest first) and which member the row itself is.
+struct RowFamily
+{
+  std::vector<Scene> members;
+  std::size_t        reported = 0;
+  std::string        description, unavailable;
+};
+
+RowFamily row_family(const DecompositionStep &st, const std::string &kind)
+{
+  RowFamily f;
+  const Scene &s = st.scene;
+  if (st.model == "reduced")
+  {
+    // Fourier truncation, as reduced_error_estimates: N, 2N, 4N, the row being N
+    const int n = s.reduced->harmonics;
+    for (int level = 0; level < 3; ++level)
+    {
+      f.members.push_back(s);
+      f.members.back().reduced->harmonics = n << level;
+    }
+    f.description = fmt::format("N = {}, {}, {}", n, 2 * n, 4 * n);
+    return f;
+  }
+  // The coarsened family is trusted only where its coarsest member is no coarser than the FE
+  // convergence study's coarsest level (16 cells per wavelength, 4 through the stator), where
+  // the estimates were checked against much finer meshes. Below that it was seen to fail: on 32 x
+  // 16 its c bar (observed order 8.4 from a pre-asymptotic 8 x 4 member) was half the difference
+  // to 64 x 32. Such a row takes the bracketing family instead.
+  const bool coarse_enough = s.fem->cells_per_wavelength >= 4 * 16 && s.fem->stator_cells_through_height >= 4 * 4;
+  try
+  {
+    if (kind == "bracketing" || !coarse_enough)
+      f.members = {coarsened_fem_mesh(s, 1), s, refined_fem_mesh(s, 1)}, f.reported = 1;
+    else
+      f.members = {coarsened_fem_mesh(s, 2), coarsened_fem_mesh(s, 1), s}, f.reported = 2;
+  }
+  catch (const SceneError &e)
+  {
+    f.unavailable = e.what();
+    f.members.clear();
+    return f;
+  }
+  for (std::size_t i = 0; i < f.members.size(); ++i)
+    f.description += fmt::format("{}{}x{}{}", i ? ", " : "", f.members[i].fem->cells_per_wavelength,
+                                 f.members[i].fem->stator_cells_through_height, i == f.reported ? " (the row)" : "");
+  f.description = fmt::format("p{} ", s.fem->degree) + f.description +
+                  (kind != "bracketing" && !coarse_enough ? " (bracketing: coarsened by 4 would leave fewer than 16 x 4 cells)" : "");
+  return f;
+}
+/// Solves the other members of the row's family and writes "<q>_error_estimate" (absolute, as
+/// studies.error_estimates) beside every value of the row, with the family in `error_estimates`.
+void add_error_bars(json &row, const DecompositionStep &st, const std::string &kind)
+{
+  if (kind == "none" || !row.value("converged", false))
+    return;
+  const auto t0 = Clock::now();
+  const auto c0 = std::clock();
+  const RowFamily f = row_family(st, kind);
+  if (!f.unavailable.empty())
+  {
+    row["error_estimates_failure"] = f.unavailable;
+    return;
+  }
+  std::vector<json> members;
+  for (std::size_t i = 0; i < f.members.size(); ++i)
+  {
+    if (i == f.reported)
+      members.push_back(row);
+    else if (st.model == "reduced")
+      members.push_back(reduced_row(f.members[i]));
+#ifdef USM_HAVE_FEM_PLANAR
+    else
+      members.push_back(fem_row(f.members[i]));
+#endif
+  }
+  json estimates = json::object();
+  for (const auto &q : quantities())
+  {
+    if (!row[q].is_number())
+      continue;
+    std::vector<double> values;
+    for (const auto &m : members)
+      values.push_back(m.value(q, json()).is_number() ? m[q].get<double>() : NAN);
+    estimates[q]                = estimate_json(values, f.description, f.reported);
+    row[q + "_error_estimate"]  = estimates[q]["error_estimate"];
+  }
+  row["error_estimates"]            = estimates;
+  row["error_estimates_wall_time_s"] = seconds_since(t0);
+  row["error_estimates_cpu_time_s"]  = cpu_seconds_since(c0);
+}
+} // namespace
+
+void add_row_deltas(json &row, const json &previous, const std::vector<std::string> &names)
+{
+  json d = json::object(), dr = json::object(), de = json::object(), resolved = json::object();
+  for (const auto &q : names)
+  {
+    const json &a = row[q], &b = previous[q];
+    d[q] = dr[q] = de[q] = resolved[q] = nullptr;
+    if (!a.is_number() || !b.is_number())
+      continue;
+    const double x = a.get<double>(), y = b.get<double>();
+    d[q]  = x - y;
+    // (x - y) / y: for a negative no-load speed, + means faster (the magnitude grows)
+    dr[q] = num(y != 0 ? (x - y) / y : NAN);
+    const json &ea = row.value(q + "_error_estimate", json()), &eb = previous.value(q + "_error_estimate", json());
+    if (ea.is_number() && eb.is_number())
+    {
+      const double bar = ea.get<double>() + eb.get<double>();
+      de[q]            = bar;
+      resolved[q]      = std::abs(x - y) > bar;
+    }
+  }
+  row["delta"]                = d;
+  row["delta_relative"]       = dr;
+  row["delta_error_estimate"] = de;
+  row["delta_resolved"]       = resolved;
+}
+
+json solve_decomposition_row(const DecompositionStep &st, const std::string &error_bars)
+{
+  json r;
+  if (st.model == "reduced")
+    r = reduced_row(st.scene);
+#ifdef USM_HAVE_FEM_PLANAR
+  else
+    r = fem_row(st.scene);
+#else
+  else
+  {
+    r = blank_row();
+    r["failure"] = "this build has no FE planar model";
+  }
+#endif
+  if (r.value("converged", false) && error_bars != "none")
+    add_error_bars(r, st, error_bars);
+  return r;
+}
+} // namespace usm::compare

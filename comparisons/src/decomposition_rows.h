@@ -1,0 +1,29 @@
+// The decomposition's rows (comparisons/src, private): what a row holds, how one is solved and
+// its error bars; decomposition.cpp builds the chain of rows and runs it.
+#pragma once
+
+#include <usm/compare/decomposition.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <ctime>
+#include <exception>
+#include <string>
+#include <vector>
+
+namespace usm::compare::decomposition_rows
+{
+/// Processor time of this process since c0: the cost of a row apart from what other programs on
+/// the machine take from its wall time.
+inline double cpu_seconds_since(std::clock_t c0) { return double(std::clock() - c0) / CLOCKS_PER_SEC; }
+
+/// The quantities of a row, in the order of the table; a row's delta has the same keys.
+const std::vector<std::string> &quantities();
+
+/// A row that could not be computed, or the start of one: every value absent (null), never 0.
+nlohmann::json blank_row();
+
+/// A failure inside a row is that row's (shown as not computed with the reason), except memory
+/// and I/O, which end the run as everywhere else.
+bool ends_the_decomposition(const std::exception &e);
+} // namespace usm::compare::decomposition_rows
