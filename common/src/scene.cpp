@@ -106,7 +106,8 @@ StudySettings read_studies(Reader &r)
       r.integer(st + "fem_convergence.levels", 3, 8, 4),
       r.integers(st + "fem_convergence.degrees", 1, 4, {1, 2, 3}),
       r.integer(st + "fem_convergence.max_dofs", 1000, 1 << 26, 120000),
-      r.numbers(st + "fem_convergence.penalty_factors", 1e-3, 1e12, {10, 100, 1e3, 1e4, 1e5, 1e6})};
+      r.numbers(st + "fem_convergence.penalty_factors", 1e-3, 1e12, {10, 100, 1e3, 1e4, 1e5, 1e6}),
+      r.number(st + "fem_convergence.graded_contact_half_cell_fraction", 0, 1, 0.75, true)};
   return s;
 }
 

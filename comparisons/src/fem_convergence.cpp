@@ -2,6 +2,7 @@
 #include <usm/compare/fem_convergence.hpp>
 #include "harness_support.h"
 #include <usm/convergence.hpp>
+#include <usm/exit_status.hpp>
 #include <usm/results.hpp>
 
 #ifdef USM_HAVE_FEM_PLANAR
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <functional>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -139,70 +141,83 @@ Estimates estimate_by_degree(const std::vector<Run> &runs, const std::vector<int
   return out;
 }
 
-/// One change against the finest three levels of the study's highest degree: the layer undamped
-/// (motor.layer.loss_tangent = 0), the same meshes, normal contact only. With damping the
-/// Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) jumps to d_z dc/dt > 0 where the layer
-/// enters (x = c, compression zero) and falls to zero where it leaves (x = -b) at positive
-/// compression; undamped both ends are zeros of c. The rows say whether the damping is what holds
-/// b's observed order near 1. `estimates`: the study's own (its damped family, the same three runs).
-json undamped_layer_family(const Scene &scene, const StudySettings::FemConvergence &q, const std::vector<Run> &runs,
-                           const Estimates &estimates, const ProgressFn &progress
+/// One change against a family of the study: its finest three runs of degree p, solved again with
+/// `change` applied to each member's scene (normal contact, and F_motor at probe_speed unless NaN),
+/// estimated as the study estimates each degree. Per quantity, both families: the values, the
+/// behaviour, the observed order and every member's relative error estimate (the finest last).
+/// `estimates`: the study's own (the unchanged family is the same three runs). Null where the
+/// degree has fewer than three converged runs.
+json one_change_family(const Scene &scene, const StudySettings::FemConvergence &q, const std::vector<Run> &runs,
+                       const Estimates &estimates, const int p, const std::function<void(Scene &)> &change,
+                       const std::vector<const char *> &keys, const double probe_speed, const char *unchanged_label,
+                       const char *changed_label, const ProgressFn &progress
 #ifdef USM_HAVE_FEM_PLANAR
-                           ,
-                           const fem::SolveOptions &options
+                       ,
+                       const fem::SolveOptions &options
 #endif
 )
 {
-  const int p = q.degrees.empty() ? 0 : q.degrees.back();
-  std::vector<const Run *> damped;
+  std::vector<const Run *> unchanged;
   for (const auto &r : runs)
     if (r.degree == p && r.converged)
-      damped.push_back(&r);
-  if (damped.size() < 3 || !(scene.motor.layer.loss_tangent > 0))
-    return nullptr; // no family of three to change, or the scene's layer is undamped already
-  damped.erase(damped.begin(), damped.end() - 3);
+      unchanged.push_back(&r);
+  if (unchanged.size() < 3)
+    return nullptr;
+  unchanged.erase(unchanged.begin(), unchanged.end() - 3);
   const auto t0 = Clock::now();
-  std::vector<Run> undamped;
+  std::vector<Run> changed;
 #ifdef USM_HAVE_FEM_PLANAR
-  for (const Run *d : damped)
+  for (const Run *d : unchanged)
   {
-    Scene s                    = convergence_level_scene(scene, q, p, d->level);
-    s.motor.layer.loss_tangent = 0;
-    undamped.push_back(run_level(s, p, d->level, NAN, options, false));
+    Scene s = convergence_level_scene(scene, q, p, d->level);
+    change(s);
+    try
+    {
+      changed.push_back(run_level(s, p, d->level, probe_speed, options, false));
+    }
+    catch (const std::exception &e) // a member the change makes impossible (a mesh too coarse to grade)
+    {
+      if (ends_the_run(e))
+        throw;
+      Run failed;
+      failed.degree = p, failed.level = d->level, failed.cells = s.fem->cells_per_wavelength;
+      failed.stator_cells = s.fem->stator_cells_through_height, failed.failure = e.what();
+      changed.push_back(failed);
+    }
     if (progress)
-      progress(fmt::format("  FE p = {}, {} x {} cells, layer undamped: b = {:.6f} mm", p, undamped.back().cells,
-                           undamped.back().stator_cells, 1e3 * value(undamped.back(), "b_m")));
+      progress(fmt::format("  FE p = {}, {} x {} cells, {}: b = {:.6f} mm, F_motor = {:.6f} N", p, changed.back().cells,
+                           changed.back().stator_cells, changed_label, 1e3 * value(changed.back(), "b_m"),
+                           value(changed.back(), "motor_force_n")));
   }
 #else
-  (void)progress;
+  (void)q, (void)change, (void)probe_speed, (void)progress;
 #endif
-  // the undamped family estimated as the study estimates each degree (its finest three: all three)
-  const Estimates undamped_estimates = estimate_by_degree(undamped, {p});
+  // the changed family estimated as the study estimates each degree (its finest three: all three)
+  const Estimates changed_estimates = estimate_by_degree(changed, {p});
   auto family = [&](const Estimates &e, auto &&run, const char *key) {
     json v = json::array();
-    for (std::size_t i = 0; i < damped.size(); ++i)
+    for (std::size_t i = 0; i < unchanged.size(); ++i)
       v.push_back(num(value(run(i), key)));
     if (!e.est.count({p, key}))
       return json{{"values", v}};
     const ConvergenceEstimate &ce = e.est.at({p, key});
+    json each = json::array();
+    for (std::size_t i = 0; i < unchanged.size(); ++i)
+      each.push_back(num(i < ce.error.size() ? ce.error[i] / std::abs(value(run(unchanged.size() - 1), key)) : NAN));
     return json{{"values", v},
                 {"behaviour", ce.behaviour},
                 {"observed_order", num(ce.observed_order)},
-                {"relative_error_estimate", num(ce.error.empty() ? NAN : ce.error.back() / std::abs(value(run(damped.size() - 1), key)))}};
+                {"relative_error_estimate", each.back()},
+                {"relative_error_estimates", each}};
   };
   json quantities_json = json::object(), cells = json::array();
-  for (const Run *d : damped)
+  for (const Run *d : unchanged)
     cells.push_back({{"cells_per_wavelength", d->cells}, {"stator_cells_through_height", d->stator_cells}});
-  for (const char *key : {"alpha", "b_m", "c_m"})
+  for (const char *key : keys)
     quantities_json[key] = {
-      {"with_damping", family(estimates, [&](std::size_t i) -> const Run & { return *damped[i]; }, key)},
-      {"without_damping", family(undamped_estimates, [&](std::size_t i) -> const Run & { return undamped[i]; }, key)}};
-  return {{"change", fmt::format("the layer undamped: motor.layer.loss_tangent {:g} -> 0, the same meshes, normal contact only",
-                                 scene.motor.layer.loss_tangent)},
-          {"degree", p},
-          {"meshes", cells},
-          {"quantities", quantities_json},
-          {"wall_time_s", seconds_since(t0)}};
+      {unchanged_label, family(estimates, [&](std::size_t i) -> const Run & { return *unchanged[i]; }, key)},
+      {changed_label, family(changed_estimates, [&](std::size_t i) -> const Run & { return changed[i]; }, key)}};
+  return {{"degree", p}, {"meshes", cells}, {"quantities", quantities_json}, {"wall_time_s", seconds_since(t0)}};
 }
 
 /// The study's table as CSV and its two plots: work-precision from true errors, and c's true error
@@ -354,6 +369,54 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
     t.add({double(r.degree), double(r.cells), double(r.stator_cells), r.dofs, r.time, r.time_tangential, e("alpha"), e("c_m"),
            e("motor_force_n"), s("alpha"), s("c_m"), s("motor_force_n")});
   }
+  // One change at a time, against the study's own families. Order cause: the finest three of the
+  // highest degree with the layer undamped (motor.layer.loss_tangent = 0). With damping the
+  // Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) jumps to d_z dc/dt > 0 where the layer
+  // enters (x = c, compression zero) and falls to zero where it leaves (x = -b) at positive
+  // compression; undamped both ends are zeros of c. Grading: the finest three of the scene's own
+  // degree with models.fem.contact_half_cell_fraction = q.graded_contact_half_cell_fraction.
+  const int p_top = q.degrees.empty() ? 0 : q.degrees.back();
+  json      order_cause = nullptr, grading = nullptr;
+  if (scene.motor.layer.loss_tangent > 0) // else nothing to change
+  {
+    order_cause = one_change_family(scene, q, runs, estimates, p_top, [](Scene &s) { s.motor.layer.loss_tangent = 0; },
+                                    {"alpha", "b_m", "c_m", "motor_force_n"}, probe_speed, "with_damping", "without_damping", progress
+#ifdef USM_HAVE_FEM_PLANAR
+                                    ,
+                                    options
+#endif
+    );
+    if (order_cause.is_object())
+      order_cause["change"] = fmt::format("the layer undamped: motor.layer.loss_tangent {:g} -> 0, the same meshes",
+                                          scene.motor.layer.loss_tangent);
+  }
+  const int  p_scene = scene.fem->degree;
+  const bool graded  = std::abs(q.graded_contact_half_cell_fraction - scene.fem->contact_half_cell_fraction) > 1e-12;
+  if (graded && std::find(q.degrees.begin(), q.degrees.end(), p_scene) != q.degrees.end())
+  {
+    const double f = q.graded_contact_half_cell_fraction;
+    grading = one_change_family(scene, q, runs, estimates, p_scene, [f](Scene &s) { s.fem->contact_half_cell_fraction = f; },
+                                {"alpha", "b_m", "c_m", "moment_amplitude_n", "stator_peak_m", "motor_force_n"}, probe_speed,
+                                "uniform", "graded", progress
+#ifdef USM_HAVE_FEM_PLANAR
+                                ,
+                                options
+#endif
+    );
+    if (grading.is_object())
+    {
+      grading["change"] = fmt::format("models.fem.contact_half_cell_fraction {:g} -> {:g} (the share of the cells per wavelength "
+                                      "in |x| < L/4 around the contact zone), the same cell counts",
+                                      scene.fem->contact_half_cell_fraction, f);
+      grading["contact_half_cell_fraction"] = f;
+      // the member with the scene's own cell counts, if the family has it
+      grading["scene_mesh_member"] = nullptr;
+      for (std::size_t i = 0; i < grading["meshes"].size(); ++i)
+        if (grading["meshes"][i]["cells_per_wavelength"] == scene.fem->cells_per_wavelength &&
+            grading["meshes"][i]["stator_cells_through_height"] == scene.fem->stator_cells_through_height)
+          grading["scene_mesh_member"] = i;
+    }
+  }
   if (!out_dir.empty() && !runs.empty())
     write_outputs(out_dir, t, q.degrees, probe_speed);
   return json{{"refinement", fmt::format("every direction by 2 per level from {} cells per wavelength x {} through the stator",
@@ -365,12 +428,8 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
               {"estimates_checked", checked},
               {"estimates_holding", bracketed},
               {"cheapest_all_below_1e-3", cheapest},
-              {"order_cause", undamped_layer_family(scene, q, runs, estimates, progress
-#ifdef USM_HAVE_FEM_PLANAR
-                                                    ,
-                                                    options
-#endif
-                                                    )},
+              {"order_cause", order_cause},
+              {"grading", grading},
               {"wall_time_s", seconds_since(t_start)}};
 }
 } // namespace usm::compare

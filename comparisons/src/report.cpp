@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 
@@ -152,53 +153,108 @@ std::string audit_markdown(const json &r)
   return md;
 }
 
-/// The FE convergence study's one-change family (layer undamped, fem_convergence.cpp): b, c and
-/// alpha with and without the layer's damping on the same meshes; the sentence follows the rows.
-std::string order_cause_markdown(const json &oc)
+/// A one-change family's table (fem_convergence.cpp, one_change_family): per quantity both
+/// families' values on the three meshes, behaviour, order and the finest member's estimate.
+std::string one_change_table(const json &oc, const std::array<std::pair<const char *, const char *>, 2> &sides)
 {
-  std::string meshes;
-  for (const auto &m : oc["meshes"])
-    meshes += (meshes.empty() ? "" : ", ") + fmt::format("{} × {}", m["cells_per_wavelength"].get<int>(), m["stator_cells_through_height"].get<int>());
-  std::string md = fmt::format("Why b converges slowly, one change at a time ({}; p{}, {} cells). The layer moves through "
-                               "the zone from x = c (entry) to x = −b (exit). With damping the force F_N = k_z c + d_z dc/dt "
-                               "(eq. 40) jumps to d_z dc/dt > 0 at the entry, where the compression c is zero, and falls to "
-                               "zero at the exit while c is still positive; undamped both ends are zeros of c.\n\n",
-                               oc["change"].get<std::string>(), oc["degree"].get<int>(), meshes) +
-                   std::string(
-                               "| quantity | layer | values on the three meshes | behaviour | observed order | relative error estimate |\n"
-                               "|---|---|---|---|---|---|\n");
+  std::string md = "| quantity | family | values on the three meshes | behaviour | observed order | relative error estimate (finest) |\n"
+                   "|---|---|---|---|---|---|\n";
   for (const auto &[k, q] : oc["quantities"].items())
-    for (const char *side : {"with_damping", "without_damping"})
+    for (const auto &[side, label] : sides)
     {
       const json &e = q[side];
       std::string values;
       for (const auto &v : e["values"])
         values += (values.empty() ? "" : ", ") + cell(v, "{:.7g}");
-      md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", k, std::string(side) == "with_damping" ? "damped" : "undamped", values,
-                        e.value("behaviour", std::string("—")), cell(e.value("observed_order", json(nullptr)), "{:.2f}"),
+      md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", k, label, values, e.value("behaviour", std::string("—")),
+                        cell(e.value("observed_order", json(nullptr)), "{:.2f}"),
                         cell(e.value("relative_error_estimate", json(nullptr)), "{:.1e}"));
     }
-  const json &b = oc["quantities"]["b_m"];
-  auto estimate = [&](const char *side) {
-    const json e = b[side].value("relative_error_estimate", json(nullptr)); // absent or null: not estimated
-    return e.is_number() ? e.get<double>() : NAN;
-  };
-  const double with = estimate("with_damping"), without = estimate("without_damping");
+  return md;
+}
+
+std::string mesh_list(const json &oc)
+{
+  std::string meshes;
+  for (const auto &m : oc["meshes"])
+    meshes += (meshes.empty() ? "" : ", ") + fmt::format("{} × {}", m["cells_per_wavelength"].get<int>(), m["stator_cells_through_height"].get<int>());
+  return meshes;
+}
+
+/// An estimate of a one-change family's member (finest if `member` < 0): NaN where absent or null.
+double member_estimate(const json &oc, const char *key, const char *side, const int member = -1)
+{
+  if (!oc["quantities"].contains(key))
+    return NAN;
+  const json &e = oc["quantities"][key][side];
+  if (member < 0)
+  {
+    const json v = e.value("relative_error_estimate", json(nullptr));
+    return v.is_number() ? v.get<double>() : NAN;
+  }
+  const json each = e.value("relative_error_estimates", json(nullptr));
+  return each.is_array() && std::size_t(member) < each.size() && each[member].is_number() ? each[member].get<double>() : NAN;
+}
+
+/// The FE convergence study's one change "layer undamped": b, c, alpha and F_motor with and without
+/// the layer's damping on the same meshes; the sentences follow the rows.
+std::string order_cause_markdown(const json &oc)
+{
+  std::string md = fmt::format("Why b converges slowly, one change at a time ({}; p{}, {} cells). The layer moves through "
+                               "the zone from x = c (entry) to x = −b (exit). With damping the force F_N = k_z c + d_z dc/dt "
+                               "(eq. 40) jumps to d_z dc/dt > 0 at the entry, where the compression c is zero, and falls to "
+                               "zero at the exit while c is still positive; undamped both ends are zeros of c.\n\n",
+                               oc["change"].get<std::string>(), oc["degree"].get<int>(), mesh_list(oc)) +
+                   one_change_table(oc, {{{"with_damping", "damped"}, {"without_damping", "undamped"}}});
+  const double with = member_estimate(oc, "b_m", "with_damping"), without = member_estimate(oc, "b_m", "without_damping");
   if (std::isfinite(with) && std::isfinite(without))
     md += without < 0.5 * with
             ? fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the damping is "
                           "what holds b back, while c, the end where F_N jumps, converges at order {} with it. A likely "
                           "mechanism, not isolated: with damping the exit is a zero of k_z c + d_z dc/dt, so its position "
-                          "follows the slope of the FE surface, which converges an order lower than the displacement. "
-                          "Grading the mesh in x towards x = −b would address it; not tried (the planar mesh is uniform in "
-                          "x). F_motor was not run without the damping (its probe costs most of the study), so the cause of "
-                          "its order near 1 is not isolated here.\n\n",
+                          "follows the slope of the FE surface, which converges an order lower than the displacement.",
                           without, with, cell(oc["quantities"]["c_m"]["with_damping"].value("observed_order", json(nullptr)), "{:.2f}"))
             : fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the change "
-                          "does not isolate the cause of b's slow convergence.\n\n",
+                          "does not isolate the cause of b's slow convergence.",
                           without, with);
+  const double fw = member_estimate(oc, "motor_force_n", "with_damping"), fo = member_estimate(oc, "motor_force_n", "without_damping");
+  if (std::isfinite(fw) && std::isfinite(fo))
+    md += fo < 0.5 * fw ? fmt::format(" F_motor's estimate falls from {:.1e} to {:.1e} without the damping: the damping holds it "
+                                      "back as well.",
+                                      fw, fo)
+                        : fmt::format(" F_motor's estimate is {:.1e} without the damping against {:.1e} with it: the damping "
+                                      "is not what holds F_motor's convergence back.",
+                                      fo, fw);
   else
-    md += "\n";
+    md += " F_motor was not estimated in both families (no stick/slip probe, or a family without an order).";
+  return md + "\n\n";
+}
+
+/// The FE convergence study's one change "grading": the scene's degree, the same cell counts with
+/// the cells concentrated in the contact half wavelength; estimates on the scene's own mesh.
+std::string grading_markdown(const json &g)
+{
+  std::string md = fmt::format("Grading the mesh towards the contact zone, one change ({}; p{}, {} cells):\n\n",
+                               g["change"].get<std::string>(), g["degree"].get<int>(), mesh_list(g)) +
+                   one_change_table(g, {{{"uniform", "uniform"}, {"graded", "graded"}}});
+  if (!g["scene_mesh_member"].is_number())
+    return md + "\nThe family has no member with the scene's own cell counts.\n\n";
+  const int   m = g["scene_mesh_member"].get<int>();
+  std::string below, above;
+  for (const auto &[k, q] : g["quantities"].items())
+  {
+    (void)q;
+    const double u = member_estimate(g, k.c_str(), "uniform", m), e = member_estimate(g, k.c_str(), "graded", m);
+    auto              sci = [](double x) { return std::isfinite(x) ? fmt::format("{:.1e}", x) : std::string("—"); };
+    const std::string s   = fmt::format("{} {} (uniform {})", k, sci(e), sci(u));
+    std::string      &to  = std::isfinite(e) && e < 1e-3 ? below : above;
+    to += (to.empty() ? "" : ", ") + s;
+  }
+  const json &mesh = g["meshes"][m];
+  md += fmt::format("\nOn the scene's own cell counts ({} × {}), graded: estimated relative error below 1e-3 for {}; not below "
+                    "1e-3 (or not estimated) for {}.\n\n",
+                    mesh["cells_per_wavelength"].get<int>(), mesh["stator_cells_through_height"].get<int>(),
+                    below.empty() ? "none" : below, above.empty() ? "none" : above);
   return md;
 }
 
@@ -279,6 +335,8 @@ std::string convergence_markdown(const json &r, const std::string &top, const st
                                                                              f["cheapest_all_below_1e-3"]["wall_time_s"].get<double>()));
       if (f.contains("order_cause") && f["order_cause"].is_object())
         md += order_cause_markdown(f["order_cause"]);
+      if (f.contains("grading") && f["grading"].is_object())
+        md += grading_markdown(f["grading"]);
       md += image(top, name + "/work_precision.png", "work-precision") + image(top, name + "/fem_convergence.png", "FE convergence");
     }
     if (r.contains("models") && r["models"].contains("fem") && r["models"]["fem"].contains("annular"))

@@ -141,3 +141,41 @@ BOOST_AUTO_TEST_CASE(order_cause_changes_only_the_layer_damping)
   undamped.motor.layer.loss_tangent = 0;
   BOOST_TEST(usm::compare::fem_convergence_study(undamped, q, NAN, "", nullptr, o)["order_cause"].is_null());
 }
+
+BOOST_AUTO_TEST_CASE(grading_family_changes_only_the_cell_distribution)
+{
+  // the convergence study's one change "grading": the scene's degree, the study's finest three
+  // meshes, 3/4 of the cells in |x| < L/4; its uniform rows are the study's own points, its graded
+  // rows equal independent solves, and the member with the scene's cell counts is named
+  const usm::Scene s = cheap_scene(32, 8);
+  usm::StudySettings::FemConvergence q{16, 4, 3, {2}, 1000000, {}};
+  BOOST_TEST(q.graded_contact_half_cell_fraction == 0.75); // the default
+  usm::fem::SolveOptions o;
+  o.verbose      = false;
+  const json out = usm::compare::fem_convergence_study(s, q, NAN, "", nullptr, o);
+  BOOST_REQUIRE(out["grading"].is_object());
+  const json &g = out["grading"];
+  BOOST_TEST(g["degree"].get<int>() == 2);
+  BOOST_TEST(g["scene_mesh_member"].get<int>() == 1);
+  for (int level = 0; level < 3; ++level)
+  {
+    usm::Scene u = usm::compare::convergence_level_scene(s, q, 2, level);
+    BOOST_TEST(g["meshes"][level]["cells_per_wavelength"].get<int>() == u.fem->cells_per_wavelength);
+    for (const char *key : {"alpha", "b_m", "c_m", "moment_amplitude_n"})
+      BOOST_TEST(g["quantities"][key]["uniform"]["values"][level].get<double>() == out["points"][level]["values"][key].get<double>());
+    u.fem->contact_half_cell_fraction = 0.75;
+    const auto r = usm::fem::solve_normal_contact(u, o);
+    BOOST_REQUIRE_MESSAGE(r.converged, r.failure);
+    BOOST_TEST(g["quantities"]["b_m"]["graded"]["values"][level].get<double>() == r.b_m);
+    BOOST_TEST(g["quantities"]["alpha"]["graded"]["values"][level].get<double>() == r.alpha);
+    // the change moves the solution (it is not the uniform mesh again), within the coarse mesh's error
+    BOOST_TEST(r.b_m != g["quantities"]["b_m"]["uniform"]["values"][level].get<double>());
+    BOOST_TEST(std::abs(r.b_m - g["quantities"]["b_m"]["uniform"]["values"][level].get<double>()) < 0.05 * r.b_m);
+  }
+  // every member's estimate is reported, the finest last
+  BOOST_TEST(g["quantities"]["c_m"]["graded"]["relative_error_estimates"].size() == 3u);
+  // a scene graded as the family would be has nothing to change
+  usm::Scene graded = s;
+  graded.fem->contact_half_cell_fraction = 0.75;
+  BOOST_TEST(usm::compare::fem_convergence_study(graded, q, NAN, "", nullptr, o)["grading"].is_null());
+}

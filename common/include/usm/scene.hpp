@@ -202,6 +202,9 @@ struct StudySettings
     std::vector<int>    degrees;
     int                 max_dofs; ///< a level above this is not run (its degree stops there)
     std::vector<double> penalty_factors;
+    /// the one-change family "grading": the scene's degree with this share of the cells in
+    /// |x| < L/4 (models.fem.contact_half_cell_fraction); not run where the scene has it already
+    double graded_contact_half_cell_fraction = 0.75;
   };
 
   bool                              normal_contact = false;
