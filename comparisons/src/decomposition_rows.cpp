@@ -53,17 +53,36 @@ namespace
 using support::num;
 using namespace decomposition_rows;
 
-/// As the reduced model's normal_contact and speed_force studies compute them (run_reduced_studies).
-json reduced_row(const Scene &s)
+/// A row's frame: blank, timed (wall and processor time), and a failure inside `body` recorded as
+/// the row's with the part that was being solved (`part`, set by the body as it goes).
+template <class Body>
+json timed_row(json r, Body &&body)
 {
-  json       r  = blank_row();
-  const auto t0 = Clock::now();
-  const auto c0 = std::clock();
-  const int  n  = s.reduced->harmonics;
-  r["harmonics"] = n;
+  const auto  t0   = Clock::now();
+  const auto  c0   = std::clock();
   std::string part = "normal contact";
   try
   {
+    body(r, part);
+  }
+  catch (const std::exception &e)
+  {
+    if (ends_the_decomposition(e))
+      throw;
+    r["failure"] = part + ": " + e.what();
+  }
+  r["wall_time_s"] = seconds_since(t0);
+  r["cpu_time_s"]  = cpu_seconds_since(c0);
+  return r;
+}
+
+/// As the reduced model's normal_contact and speed_force studies compute them (run_reduced_studies).
+json reduced_row(const Scene &s)
+{
+  const int n    = s.reduced->harmonics;
+  json      row  = blank_row();
+  row["harmonics"] = n;
+  return timed_row(row, [&](json &r, std::string &part) {
     const reduced::NormalContactModel m(s, n);
     const reduced::NormalSolution     sol = m.solve();
     r["alpha"]              = sol.alpha(m.wavelength());
@@ -88,16 +107,7 @@ json reduced_row(const Scene &s)
     r["no_load_speed_m_s"] = num(c.drives_at_stall ? c.no_load_speed_m_s : NAN);
     r["drives_at_stall"]   = c.drives_at_stall;
     r["converged"]         = true;
-  }
-  catch (const std::exception &e)
-  {
-    if (ends_the_decomposition(e))
-      throw;
-    r["failure"] = part + ": " + e.what();
-  }
-  r["wall_time_s"] = seconds_since(t0);
-  r["cpu_time_s"]  = cpu_seconds_since(c0);
-  return r;
+  });
 }
 
 #ifdef USM_HAVE_FEM_PLANAR
@@ -105,14 +115,10 @@ json reduced_row(const Scene &s)
 /// normal contact at the scene's rotor speed, then stall and no-load speed by continuation in v_r.
 json fem_row(const Scene &s)
 {
-  json       r  = blank_row();
-  const auto t0 = Clock::now();
-  const auto c0 = std::clock();
-  r["cells_per_wavelength"] = s.fem->cells_per_wavelength;
-  r["degree"]               = s.fem->degree;
-  std::string part = "normal contact";
-  try
-  {
+  json row                    = blank_row();
+  row["cells_per_wavelength"] = s.fem->cells_per_wavelength;
+  row["degree"]               = s.fem->degree;
+  return timed_row(row, [&](json &r, std::string &part) {
     fem::SolveOptions o;
     o.verbose = false;
     const fem::NormalContactResult n = fem::normal_contact_study(s, o);
@@ -145,16 +151,7 @@ json fem_row(const Scene &s)
         r["converged"]      = true;
       }
     }
-  }
-  catch (const std::exception &e)
-  {
-    if (ends_the_decomposition(e))
-      throw;
-    r["failure"] = part + ": " + e.what();
-  }
-  r["wall_time_s"] = seconds_since(t0);
-  r["cpu_time_s"]  = cpu_seconds_since(c0);
-  return r;
+  });
 }
 #endif
 

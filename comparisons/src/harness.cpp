@@ -36,7 +36,12 @@ void run_annular(rooms::SceneRunState &st, json &out)
   json a;
   try
   {
-    a              = fem::run_annular_study(st.scene, st.o.out_dir + "/fem_annular", st.o.show_progress);
+    a              = fem::run_annular_study(st.scene, st.o.out_dir + "/fem_annular", st.o.show_progress
+#ifdef USM_HAVE_FEM_PLANAR
+                                                         ,
+                                                         st.o.fem.communicator
+#endif
+      );
     a["converged"] = true;
     out["models"]["fem"]["annular"] = a;
   }

@@ -109,7 +109,7 @@ int main(int argc, char **argv)
         try
         {
           const dealii::TimerOutput::Scope phase(timer, "annular study");
-          summary["annular"] = usm::fem::run_annular_study(original, out, !cl.quiet);
+          summary["annular"] = usm::fem::run_annular_study(original, out, !cl.quiet, MPI_COMM_WORLD);
         }
         catch (const usm::NotConvergedError &e)
         {

@@ -358,8 +358,8 @@ void build_compliance(AnnularModel::Impl &impl)
   sparsity.copy_from(dsp);
 
   const unsigned int M = pb.harmonics;
-  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
-  const unsigned int rank    = Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(pb.communicator);
+  const unsigned int rank    = Utilities::MPI::this_mpi_process(pb.communicator);
   impl.info.assign(M + 1, {});
   impl.compliance.assign(M + 1, {});
   const PayloadLayout layout{S, pb.tangential_feedback ? 3u : 1u};
@@ -371,7 +371,7 @@ void build_compliance(AnnularModel::Impl &impl)
   {
     if (n_ranks > 1)
     {
-      const int ierr = MPI_Bcast(data[m].data(), int(layout.size()), MPI_DOUBLE, int(m % n_ranks), MPI_COMM_WORLD);
+      const int ierr = MPI_Bcast(data[m].data(), int(layout.size()), MPI_DOUBLE, int(m % n_ranks), pb.communicator);
       AssertThrowMPI(ierr);
     }
     unpack(impl, data[m], layout, m);

@@ -397,12 +397,14 @@ void write_annular_outputs(const std::string &out_dir, const usm::Table &map, co
 }
 } // namespace
 
-nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out_dir, const bool verbose)
+nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out_dir, const bool verbose,
+                                 const MPI_Comm communicator)
 {
   using nlohmann::json;
   auto say = [&](const std::string &m) { if (verbose && usm::is_writer()) usm::progress(m); };
   const auto t0 = clock_type::now();
   AnnularProblem p = annular_problem(scene);
+  p.communicator   = communicator;
   const unsigned int M = p.harmonics;
   p.harmonics = 2 * M; // the family M/2, M, 2M shares the compliances of 0..2M
   p.nearest_free_frequencies = false; // the test's check; the study needs the lowest of order n_w

@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <mpi.h>
+
 #include <array>
 #include <memory>
 #include <string>
@@ -58,6 +60,9 @@ struct AnnularProblem
   /// station and harmonic), and every tangential solve becomes a fixed point of the normal solve
   /// under the fed-back F_T and the stick/slip march (AnnularModel::solve_coupled).
   bool tangential_feedback = false;
+  /// The processes that share the harmonics' factorisations (the program's: usm-fem and
+  /// usm-compare pass MPI_COMM_WORLD); the default is one process.
+  MPI_Comm communicator = MPI_COMM_SELF;
   struct FeedbackSettings
   {
     double tolerance      = 1e-9; ///< max |F_T change| / max |F_T| over the coefficients ends the iteration
@@ -213,5 +218,6 @@ private:
 /// over (r, r theta~) at stall; rank 0 writes). Every rank must call it (the
 /// harmonics are distributed). Throws usm::NotConvergedError if a solve does not converge or fails
 /// its admissibility check (nothing written).
-nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out_dir, bool verbose = true);
+nlohmann::json run_annular_study(const usm::Scene &scene, const std::string &out_dir, bool verbose = true,
+                                 MPI_Comm communicator = MPI_COMM_SELF);
 } // namespace usm::fem
