@@ -220,6 +220,71 @@ json one_change_family(const Scene &scene, const StudySettings::FemConvergence &
   return {{"degree", p}, {"meshes", cells}, {"quantities", quantities_json}, {"wall_time_s", seconds_since(t0)}};
 }
 
+/// The study's one-change families.
+struct OneChanges
+{
+  json order_cause = nullptr, grading = nullptr;
+};
+
+/// One change at a time, against the study's own families. Order cause: the finest three of the
+/// highest degree with the layer undamped (motor.layer.loss_tangent = 0). With damping the
+/// Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) jumps to d_z dc/dt > 0 where the layer
+/// enters (x = c, compression zero) and falls to zero where it leaves (x = -b) at positive
+/// compression; undamped both ends are zeros of c. Grading: the finest three of the scene's own
+/// degree with models.fem.contact_half_cell_fraction = q.graded_contact_half_cell_fraction.
+OneChanges one_change_families(const Scene &scene, const StudySettings::FemConvergence &q, const std::vector<Run> &runs,
+                               const Estimates &estimates, const double probe_speed, const ProgressFn &progress
+#ifdef USM_HAVE_FEM_PLANAR
+                               ,
+                               const fem::SolveOptions &options
+#endif
+)
+{
+  const int p_top = q.degrees.empty() ? 0 : q.degrees.back();
+  json      order_cause = nullptr, grading = nullptr;
+  if (scene.motor.layer.loss_tangent > 0) // else nothing to change
+  {
+    order_cause = one_change_family(scene, q, runs, estimates, p_top, [](Scene &s) { s.motor.layer.loss_tangent = 0; },
+                                    {"alpha", "b_m", "c_m", "motor_force_n"}, probe_speed, "with_damping", "without_damping", progress
+#ifdef USM_HAVE_FEM_PLANAR
+                                    ,
+                                    options
+#endif
+    );
+    if (order_cause.is_object())
+      order_cause["change"] = fmt::format("the layer undamped: motor.layer.loss_tangent {:g} -> 0, the same meshes",
+                                          scene.motor.layer.loss_tangent);
+  }
+  const int  p_scene = scene.fem->degree;
+  const bool graded  = std::abs(q.graded_contact_half_cell_fraction - scene.fem->contact_half_cell_fraction) > 1e-12;
+  if (graded && std::find(q.degrees.begin(), q.degrees.end(), p_scene) != q.degrees.end())
+  {
+    const double f = q.graded_contact_half_cell_fraction;
+    grading = one_change_family(scene, q, runs, estimates, p_scene, [f](Scene &s) { s.fem->contact_half_cell_fraction = f; },
+                                {"alpha", "b_m", "c_m", "moment_amplitude_n", "stator_peak_m", "motor_force_n"}, probe_speed,
+                                "uniform", "graded", progress
+#ifdef USM_HAVE_FEM_PLANAR
+                                ,
+                                options
+#endif
+    );
+    if (grading.is_object())
+    {
+      grading["change"] = fmt::format("models.fem.contact_half_cell_fraction {:g} -> {:g} (the share of the cells per wavelength "
+                                      "in |x| < L/4 around the contact zone), the same cell counts",
+                                      scene.fem->contact_half_cell_fraction, f);
+      grading["contact_half_cell_fraction"] = f;
+      // the member with the scene's own cell counts, if the family has it
+      grading["scene_mesh_member"] = nullptr;
+      for (std::size_t i = 0; i < grading["meshes"].size(); ++i)
+        if (grading["meshes"][i]["cells_per_wavelength"] == scene.fem->cells_per_wavelength &&
+            grading["meshes"][i]["stator_cells_through_height"] == scene.fem->stator_cells_through_height)
+          grading["scene_mesh_member"] = i;
+    }
+  }
+  return {order_cause, grading};
+}
+
 /// The study's table as CSV and its two plots: work-precision from true errors, and c's true error
 /// beside its estimate, one curve per degree.
 void write_outputs(const std::string &out_dir, const Table &t, const std::vector<int> &degrees, const double probe_speed)
@@ -369,54 +434,12 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
     t.add({double(r.degree), double(r.cells), double(r.stator_cells), r.dofs, r.time, r.time_tangential, e("alpha"), e("c_m"),
            e("motor_force_n"), s("alpha"), s("c_m"), s("motor_force_n")});
   }
-  // One change at a time, against the study's own families. Order cause: the finest three of the
-  // highest degree with the layer undamped (motor.layer.loss_tangent = 0). With damping the
-  // Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) jumps to d_z dc/dt > 0 where the layer
-  // enters (x = c, compression zero) and falls to zero where it leaves (x = -b) at positive
-  // compression; undamped both ends are zeros of c. Grading: the finest three of the scene's own
-  // degree with models.fem.contact_half_cell_fraction = q.graded_contact_half_cell_fraction.
-  const int p_top = q.degrees.empty() ? 0 : q.degrees.back();
-  json      order_cause = nullptr, grading = nullptr;
-  if (scene.motor.layer.loss_tangent > 0) // else nothing to change
-  {
-    order_cause = one_change_family(scene, q, runs, estimates, p_top, [](Scene &s) { s.motor.layer.loss_tangent = 0; },
-                                    {"alpha", "b_m", "c_m", "motor_force_n"}, probe_speed, "with_damping", "without_damping", progress
+  const OneChanges changes = one_change_families(scene, q, runs, estimates, probe_speed, progress
 #ifdef USM_HAVE_FEM_PLANAR
-                                    ,
-                                    options
+                                                 ,
+                                                 options
 #endif
-    );
-    if (order_cause.is_object())
-      order_cause["change"] = fmt::format("the layer undamped: motor.layer.loss_tangent {:g} -> 0, the same meshes",
-                                          scene.motor.layer.loss_tangent);
-  }
-  const int  p_scene = scene.fem->degree;
-  const bool graded  = std::abs(q.graded_contact_half_cell_fraction - scene.fem->contact_half_cell_fraction) > 1e-12;
-  if (graded && std::find(q.degrees.begin(), q.degrees.end(), p_scene) != q.degrees.end())
-  {
-    const double f = q.graded_contact_half_cell_fraction;
-    grading = one_change_family(scene, q, runs, estimates, p_scene, [f](Scene &s) { s.fem->contact_half_cell_fraction = f; },
-                                {"alpha", "b_m", "c_m", "moment_amplitude_n", "stator_peak_m", "motor_force_n"}, probe_speed,
-                                "uniform", "graded", progress
-#ifdef USM_HAVE_FEM_PLANAR
-                                ,
-                                options
-#endif
-    );
-    if (grading.is_object())
-    {
-      grading["change"] = fmt::format("models.fem.contact_half_cell_fraction {:g} -> {:g} (the share of the cells per wavelength "
-                                      "in |x| < L/4 around the contact zone), the same cell counts",
-                                      scene.fem->contact_half_cell_fraction, f);
-      grading["contact_half_cell_fraction"] = f;
-      // the member with the scene's own cell counts, if the family has it
-      grading["scene_mesh_member"] = nullptr;
-      for (std::size_t i = 0; i < grading["meshes"].size(); ++i)
-        if (grading["meshes"][i]["cells_per_wavelength"] == scene.fem->cells_per_wavelength &&
-            grading["meshes"][i]["stator_cells_through_height"] == scene.fem->stator_cells_through_height)
-          grading["scene_mesh_member"] = i;
-    }
-  }
+  );
   if (!out_dir.empty() && !runs.empty())
     write_outputs(out_dir, t, q.degrees, probe_speed);
   return json{{"refinement", fmt::format("every direction by 2 per level from {} cells per wavelength x {} through the stator",
@@ -428,8 +451,8 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
               {"estimates_checked", checked},
               {"estimates_holding", bracketed},
               {"cheapest_all_below_1e-3", cheapest},
-              {"order_cause", order_cause},
-              {"grading", grading},
+              {"order_cause", changes.order_cause},
+              {"grading", changes.grading},
               {"wall_time_s", seconds_since(t_start)}};
 }
 } // namespace usm::compare
