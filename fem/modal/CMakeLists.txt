@@ -2,7 +2,7 @@
 find_program(GMSH_EXECUTABLE gmsh REQUIRED)
 
 add_library(usm_fem_modal STATIC
-  src/mesh_cache.cpp src/eigensolver.cc src/periodic_cell.cc src/annulus_operator.cc src/axisymmetric.cc src/dispersion.cc src/study.cc)
+  src/mesh_cache.cpp src/eigensolver.cc src/periodic_cell.cc src/periodic_cell_receptance.cc src/annulus_operator.cc src/axisymmetric.cc src/dispersion.cc src/study.cc)
 target_include_directories(usm_fem_modal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(usm_fem_modal PRIVATE
   USM_MESH_DIR="${USM_MESH_DIR}"
