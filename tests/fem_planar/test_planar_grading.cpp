@@ -77,6 +77,23 @@ BOOST_AUTO_TEST_CASE(grading_off_is_the_uniform_mesh_to_the_bit)
       BOOST_TEST(a.samples[k][q] == b.samples[k][q]);
 }
 
+// Off with a cell count that is not a multiple of 4 (allowed with the first-harmonic excitation):
+// still the uniform vertices; rounding f N to an even count must not grade it, or refuse an odd N.
+BOOST_AUTO_TEST_CASE(grading_off_keeps_any_cell_count_uniform)
+{
+  for (const int n : {18, 25})
+  {
+    json j = reference_mesh(2, n, 4);
+    j["operating_point"]["excitation"] = "first_harmonic";
+    const usm::Scene s  = scene_from(j);
+    const auto       xs = PlanarModel::vertex_xs(s);
+    const double     L  = s.motor.wavelength_m;
+    BOOST_REQUIRE(xs.size() == std::size_t(n + 1));
+    for (int i = 0; i <= n; ++i)
+      BOOST_TEST(xs[i] == -0.5 * L + L * i / n); // exact
+  }
+}
+
 // On: the x's are uniform inside |x| < L/4 (n_in = f N cells) and in each outer quarter, with
 // x = 0, +-L/4, +-L/2 vertices; the z's a geometric progression of the given top/bottom ratio.
 // With a continuum layer on a flexible rotor (both meshed), every contact pair's stator top face

@@ -18,7 +18,7 @@ std::vector<double> PlanarModel::vertex_xs(const Scene &scene)
   const double L = scene.motor.wavelength_m, f = scene.fem->contact_half_cell_fraction;
   const long   n_in = 2 * std::lround(0.5 * f * N); // even: x = 0 a vertex, as on the uniform mesh
   std::vector<double> xs;
-  if (2 * n_in == N) // uniform (the default): the vertices as they always were
+  if (f == 0.5 || 2 * n_in == N) // uniform (the default, any N): the vertices as they always were
   {
     for (int i = 0; i <= N; ++i)
       xs.push_back(-0.5 * L + L * i / N);
