@@ -68,7 +68,7 @@ Run run_level(const Scene &s, const int p, const int level, const double probe_s
   r.failure   = n.failure;
   if (n.converged)
     r.v = {{"alpha", n.alpha}, {"b_m", n.b_m}, {"c_m", n.c_m}, {"moment_amplitude_n", n.moment_amplitude_n},
-           {"stator_peak_m", n.stator_peak_m}};
+           {"stator_peak_m", n.stator_peak_m}, {"entry_normal_force_n_m", n.entry_normal_force_n_m}};
   if (n.converged && std::isfinite(probe_speed))
   {
     Scene st                           = s;
@@ -109,7 +109,8 @@ struct Estimates
   std::map<std::pair<int, std::string>, std::size_t>         first_of_family; ///< run index of the family's first member
 };
 
-Estimates estimate_by_degree(const std::vector<Run> &runs, const std::vector<int> &degrees)
+Estimates estimate_by_degree(const std::vector<Run> &runs, const std::vector<int> &degrees,
+                             const std::vector<QuantitySpec> &specs = quantities)
 {
   Estimates out;
   // per degree and quantity: Richardson / GCI from the finest three levels
@@ -120,7 +121,7 @@ Estimates estimate_by_degree(const std::vector<Run> &runs, const std::vector<int
       if (runs[i].degree == p)
         members.push_back(i);
     json d = json::object();
-    for (const auto &spec : quantities)
+    for (const auto &spec : specs)
     {
       std::vector<double> v;
       for (std::size_t i : members)
@@ -145,10 +146,9 @@ Estimates estimate_by_degree(const std::vector<Run> &runs, const std::vector<int
 /// `change` applied to each member's scene (normal contact, and F_motor at probe_speed unless NaN),
 /// estimated as the study estimates each degree. Per quantity, both families: the values, the
 /// behaviour, the observed order and every member's relative error estimate (the finest last).
-/// `estimates`: the study's own (the unchanged family is the same three runs). Null where the
-/// degree has fewer than three converged runs.
+/// Null where the degree has fewer than three converged runs.
 json one_change_family(const Scene &scene, const StudySettings::FemConvergence &q, const std::vector<Run> &runs,
-                       const Estimates &estimates, const int p, const std::function<void(Scene &)> &change,
+                       const int p, const std::function<void(Scene &)> &change,
                        const std::vector<const char *> &keys, const double probe_speed, const char *unchanged_label,
                        const char *changed_label, const ProgressFn &progress
 #ifdef USM_HAVE_FEM_PLANAR
@@ -192,8 +192,16 @@ json one_change_family(const Scene &scene, const StudySettings::FemConvergence &
 #else
   (void)q, (void)change, (void)probe_speed, (void)progress;
 #endif
-  // the changed family estimated as the study estimates each degree (its finest three: all three)
-  const Estimates changed_estimates = estimate_by_degree(changed, {p});
+  // both families estimated as the study estimates each degree (their finest three: all three; the
+  // unchanged side's estimates are the study's own where the study estimates the quantity)
+  std::vector<QuantitySpec> specs;
+  for (const char *key : keys)
+    specs.push_back({key, false});
+  std::vector<Run> unchanged_runs;
+  for (const Run *d : unchanged)
+    unchanged_runs.push_back(*d);
+  const Estimates unchanged_estimates = estimate_by_degree(unchanged_runs, {p}, specs);
+  const Estimates changed_estimates   = estimate_by_degree(changed, {p}, specs);
   auto family = [&](const Estimates &e, auto &&run, const char *key) {
     json v = json::array();
     for (std::size_t i = 0; i < unchanged.size(); ++i)
@@ -215,7 +223,7 @@ json one_change_family(const Scene &scene, const StudySettings::FemConvergence &
     cells.push_back({{"cells_per_wavelength", d->cells}, {"stator_cells_through_height", d->stator_cells}});
   for (const char *key : keys)
     quantities_json[key] = {
-      {unchanged_label, family(estimates, [&](std::size_t i) -> const Run & { return *unchanged[i]; }, key)},
+      {unchanged_label, family(unchanged_estimates, [&](std::size_t i) -> const Run & { return *unchanged[i]; }, key)},
       {changed_label, family(changed_estimates, [&](std::size_t i) -> const Run & { return changed[i]; }, key)}};
   return {{"degree", p}, {"meshes", cells}, {"quantities", quantities_json}, {"wall_time_s", seconds_since(t0)}};
 }
@@ -227,13 +235,14 @@ struct OneChanges
 };
 
 /// One change at a time, against the study's own families. Order cause: the finest three of the
-/// highest degree with the layer undamped (motor.layer.loss_tangent = 0). With damping the
+/// highest degree without the layer's normal damping (motor.layer.normal_damping_factor = 0: d_z = 0,
+/// the tangential d_x kept, so that F_motor's change names one of the two dashpots). With d_z the
 /// Kelvin-Voigt force F_N = k_z c + d_z dc/dt (eq. 40) jumps to d_z dc/dt > 0 where the layer
-/// enters (x = c, compression zero) and falls to zero where it leaves (x = -b) at positive
-/// compression; undamped both ends are zeros of c. Grading: the finest three of the scene's own
-/// degree with models.fem.contact_half_cell_fraction = q.graded_contact_half_cell_fraction.
+/// enters (x = c, compression zero; the jump is recorded) and falls to zero where it leaves (x = -b)
+/// at positive compression; without it both ends are zeros of c. Grading: the finest three of the
+/// scene's own degree with models.fem.contact_half_cell_fraction = q.graded_contact_half_cell_fraction.
 OneChanges one_change_families(const Scene &scene, const StudySettings::FemConvergence &q, const std::vector<Run> &runs,
-                               const Estimates &estimates, const double probe_speed, const ProgressFn &progress
+                               const double probe_speed, const ProgressFn &progress
 #ifdef USM_HAVE_FEM_PLANAR
                                ,
                                const fem::SolveOptions &options
@@ -242,25 +251,27 @@ OneChanges one_change_families(const Scene &scene, const StudySettings::FemConve
 {
   const int p_top = q.degrees.empty() ? 0 : q.degrees.back();
   json      order_cause = nullptr, grading = nullptr;
-  if (scene.motor.layer.loss_tangent > 0) // else nothing to change
+  if (scene.motor.layer.loss_tangent > 0 && scene.motor.layer.normal_damping_factor > 0) // else no d_z to remove
   {
-    order_cause = one_change_family(scene, q, runs, estimates, p_top, [](Scene &s) { s.motor.layer.loss_tangent = 0; },
-                                    {"alpha", "b_m", "c_m", "motor_force_n"}, probe_speed, "with_damping", "without_damping", progress
+    order_cause = one_change_family(scene, q, runs, p_top, [](Scene &s) { s.motor.layer.normal_damping_factor = 0; },
+                                    {"alpha", "b_m", "c_m", "entry_normal_force_n_m", "motor_force_n"}, probe_speed,
+                                    "with_normal_damping", "without_normal_damping", progress
 #ifdef USM_HAVE_FEM_PLANAR
                                     ,
                                     options
 #endif
     );
     if (order_cause.is_object())
-      order_cause["change"] = fmt::format("the layer undamped: motor.layer.loss_tangent {:g} -> 0, the same meshes",
-                                          scene.motor.layer.loss_tangent);
+      order_cause["change"] = fmt::format("the layer's normal dashpot removed: motor.layer.normal_damping_factor {:g} -> 0 "
+                                          "(d_z = 0; the tangential d_x of loss tangent {:g} kept), the same meshes",
+                                          scene.motor.layer.normal_damping_factor, scene.motor.layer.loss_tangent);
   }
   const int  p_scene = scene.fem->degree;
   const bool graded  = std::abs(q.graded_contact_half_cell_fraction - scene.fem->contact_half_cell_fraction) > 1e-12;
   if (graded && std::find(q.degrees.begin(), q.degrees.end(), p_scene) != q.degrees.end())
   {
     const double f = q.graded_contact_half_cell_fraction;
-    grading = one_change_family(scene, q, runs, estimates, p_scene, [f](Scene &s) { s.fem->contact_half_cell_fraction = f; },
+    grading = one_change_family(scene, q, runs, p_scene, [f](Scene &s) { s.fem->contact_half_cell_fraction = f; },
                                 {"alpha", "b_m", "c_m", "moment_amplitude_n", "stator_peak_m", "motor_force_n"}, probe_speed,
                                 "uniform", "graded", progress
 #ifdef USM_HAVE_FEM_PLANAR
@@ -434,7 +445,7 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
     t.add({double(r.degree), double(r.cells), double(r.stator_cells), r.dofs, r.time, r.time_tangential, e("alpha"), e("c_m"),
            e("motor_force_n"), s("alpha"), s("c_m"), s("motor_force_n")});
   }
-  const OneChanges changes = one_change_families(scene, q, runs, estimates, probe_speed, progress
+  const OneChanges changes = one_change_families(scene, q, runs, probe_speed, progress
 #ifdef USM_HAVE_FEM_PLANAR
                                                  ,
                                                  options

@@ -196,37 +196,50 @@ double member_estimate(const json &oc, const char *key, const char *side, const 
   return each.is_array() && std::size_t(member) < each.size() && each[member].is_number() ? each[member].get<double>() : NAN;
 }
 
-/// The FE convergence study's one change "layer undamped": b, c, alpha and F_motor with and without
-/// the layer's damping on the same meshes; the sentences follow the rows.
+/// The FE convergence study's one change "normal dashpot removed": b, c, alpha, the entry's F_N
+/// and F_motor with and without d_z on the same meshes (d_x kept); the sentences follow the rows.
 std::string order_cause_markdown(const json &oc)
 {
-  std::string md = fmt::format("Why b converges slowly, one change at a time ({}; p{}, {} cells). The layer moves through "
-                               "the zone from x = c (entry) to x = −b (exit). With damping the force F_N = k_z c + d_z dc/dt "
-                               "(eq. 40) jumps to d_z dc/dt > 0 at the entry, where the compression c is zero, and falls to "
-                               "zero at the exit while c is still positive; undamped both ends are zeros of c.\n\n",
+  const char *with_dz = "with_normal_damping", *without_dz = "without_normal_damping";
+  std::string md = fmt::format("Why b and F_motor converge slowly, one change at a time ({}; p{}, {} cells). The layer moves "
+                               "through the zone from x = c (entry) to x = −b (exit). With the normal dashpot the force "
+                               "F_N = k_z c + d_z dc/dt (eq. 40) jumps to d_z dc/dt > 0 at the entry, where the compression c "
+                               "is zero (entry_normal_force_n_m), and falls to zero at the exit while c is still positive; "
+                               "without it both ends are zeros of c. The tangential dashpot d_x is the same in both "
+                               "families.\n\n",
                                oc["change"].get<std::string>(), oc["degree"].get<int>(), mesh_list(oc)) +
-                   one_change_table(oc, {{{"with_damping", "damped"}, {"without_damping", "undamped"}}});
-  const double with = member_estimate(oc, "b_m", "with_damping"), without = member_estimate(oc, "b_m", "without_damping");
+                   one_change_table(oc, {{{with_dz, "with d_z"}, {without_dz, "d_z = 0"}}});
+  const double with = member_estimate(oc, "b_m", with_dz), without = member_estimate(oc, "b_m", without_dz);
   if (std::isfinite(with) && std::isfinite(without))
     md += without < 0.5 * with
-            ? fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the damping is "
-                          "what holds b back, while c, the end where F_N jumps, converges at order {} with it. A likely "
-                          "mechanism, not isolated: with damping the exit is a zero of k_z c + d_z dc/dt, so its position "
-                          "follows the slope of the FE surface, which converges an order lower than the displacement.",
-                          without, with, cell(oc["quantities"]["c_m"]["with_damping"].value("observed_order", json(nullptr)), "{:.2f}"))
-            : fmt::format("\nWithout the damping b's estimated error on the finest mesh is {:.1e} against {:.1e}: the change "
+            ? fmt::format("\nWithout d_z b's estimated error on the finest mesh is {:.1e} against {:.1e}: the normal dashpot is "
+                          "what holds b back, while c, the end where F_N jumps, converges at order {} with it.",
+                          without, with, cell(oc["quantities"]["c_m"][with_dz].value("observed_order", json(nullptr)), "{:.2f}"))
+            : fmt::format("\nWithout d_z b's estimated error on the finest mesh is {:.1e} against {:.1e}: the change "
                           "does not isolate the cause of b's slow convergence.",
                           without, with);
-  const double fw = member_estimate(oc, "motor_force_n", "with_damping"), fo = member_estimate(oc, "motor_force_n", "without_damping");
+  const double fw = member_estimate(oc, "motor_force_n", with_dz), fo = member_estimate(oc, "motor_force_n", without_dz);
   if (std::isfinite(fw) && std::isfinite(fo))
-    md += fo < 0.5 * fw ? fmt::format(" F_motor's estimate falls from {:.1e} to {:.1e} without the damping: the damping holds it "
-                                      "back as well.",
+    md += fo < 0.5 * fw ? fmt::format(" F_motor's estimate falls from {:.1e} to {:.1e} without d_z, with d_x unchanged: the "
+                                      "normal dashpot, not the tangential one, holds it back as well.",
                                       fw, fo)
-                        : fmt::format(" F_motor's estimate is {:.1e} without the damping against {:.1e} with it: the damping "
+                        : fmt::format(" F_motor's estimate is {:.1e} without d_z against {:.1e} with it: the normal dashpot "
                                       "is not what holds F_motor's convergence back.",
                                       fo, fw);
   else
     md += " F_motor was not estimated in both families (no stick/slip probe, or a family without an order).";
+  if (oc["quantities"].contains("entry_normal_force_n_m"))
+  {
+    const json &e = oc["quantities"]["entry_normal_force_n_m"][with_dz];
+    std::string values;
+    for (const auto &v : e["values"])
+      values += (values.empty() ? "" : ", ") + cell(v, "{:.5g}");
+    md += fmt::format(" The entry's jump of F_N, d_z dc/dt at x = c, is {} N/m on the three meshes ({}, observed order {}). "
+                      "Why the jump costs an order is not isolated here; a likely mechanism is that under a step of the "
+                      "surface load the 2D stator's surface slope, which sets d_z dc/dt, is singular at the step, while "
+                      "the beam's is smooth (docs/x_damping.md measures F_N near the entry and away from it).",
+                      values, e.value("behaviour", std::string("no behaviour")), cell(e.value("observed_order", json(nullptr)), "{:.2f}"));
+  }
   return md + "\n\n";
 }
 
@@ -402,8 +415,11 @@ std::string summary_table(const json &r)
                       pct(row["fem_vs_reduced"]), v, row["note"].get<std::string>());
   }
   md += "\nVerdicts: a FE-reduced difference within the sum of the two error bars \"agrees within discretisation "
-        "error\"; otherwise agrees < 2 %, close < 10 %, differs, marked \"beyond the error bars\" (or \"no error bar\" "
-        "where neither value has one). Paper values are Table 1, Sec. 4 and App. B.\n\n";
+        "error\"; beyond them but within the solvers' band (models.reduced.tolerance + models.fem.tolerance, relative to "
+        "the value: where neither mesh nor N matters, as for the stall force mu F_axial, the algebraic error is what is "
+        "left) \"agrees within the solvers' tolerances\"; otherwise agrees < 2 %, close < 10 %, differs, marked "
+        "\"beyond the error bars\" (or \"no error bar\" where neither value has one). Paper values are Table 1, Sec. 4 "
+        "and App. B.\n\n";
   return md;
 }
 

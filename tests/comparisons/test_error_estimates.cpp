@@ -105,12 +105,14 @@ BOOST_AUTO_TEST_CASE(fem_estimates_are_written_beside_the_values)
              boost::test_tools::tolerance(1e-9));
 }
 
-BOOST_AUTO_TEST_CASE(order_cause_changes_only_the_layer_damping)
+BOOST_AUTO_TEST_CASE(order_cause_changes_only_the_normal_damping)
 {
   // the convergence study's one-change family: the same meshes as the study's finest three of its
-  // highest degree, the layer undamped; every row is a solve the test repeats on its own
+  // highest degree, the layer's normal dashpot removed (d_z = 0, d_x kept); every row is a solve the
+  // test repeats on its own
   const usm::Scene s = cheap_scene(16, 4);
   BOOST_REQUIRE(s.motor.layer.loss_tangent > 0);
+  BOOST_REQUIRE(s.motor.layer.normal_damping_factor > 0);
   usm::StudySettings::FemConvergence q{8, 2, 3, {2}, 1000000, {}};
   usm::fem::SolveOptions o;
   o.verbose      = false;
@@ -118,25 +120,33 @@ BOOST_AUTO_TEST_CASE(order_cause_changes_only_the_layer_damping)
   BOOST_REQUIRE(out["order_cause"].is_object());
   const json &oc = out["order_cause"];
   BOOST_TEST(oc["degree"].get<int>() == 2);
-  const json &b = oc["quantities"]["b_m"], &c = oc["quantities"]["c_m"];
+  const json &b = oc["quantities"]["b_m"], &c = oc["quantities"]["c_m"], &jump = oc["quantities"]["entry_normal_force_n_m"];
   for (int level = 0; level < 3; ++level)
   {
-    usm::Scene u                = usm::compare::convergence_level_scene(s, q, 2, level);
+    usm::Scene u = usm::compare::convergence_level_scene(s, q, 2, level);
     BOOST_TEST(oc["meshes"][level]["cells_per_wavelength"].get<int>() == u.fem->cells_per_wavelength);
-    // the damped rows are the study's own points
-    BOOST_TEST(b["with_damping"]["values"][level].get<double>() == out["points"][level]["values"]["b_m"].get<double>());
-    u.motor.layer.loss_tangent = 0;
+    // the damped rows are the study's own points; the entry's jump is that of an independent solve
+    BOOST_TEST(b["with_normal_damping"]["values"][level].get<double>() == out["points"][level]["values"]["b_m"].get<double>());
+    const auto d = usm::fem::solve_normal_contact(u, o);
+    BOOST_REQUIRE_MESSAGE(d.converged, d.failure);
+    BOOST_TEST(jump["with_normal_damping"]["values"][level].get<double>() == d.entry_normal_force_n_m);
+    BOOST_TEST(d.entry_normal_force_n_m > 0); // d_z dc/dt > 0 where the layer enters (eq. 41)
+    u.motor.layer.normal_damping_factor = 0;
     const auto r = usm::fem::solve_normal_contact(u, o);
     BOOST_REQUIRE_MESSAGE(r.converged, r.failure);
-    BOOST_TEST(b["without_damping"]["values"][level].get<double>() == r.b_m);
-    // undamped, the first-harmonic wave loads a zone symmetric about the crest; damped it is not
+    BOOST_TEST(b["without_normal_damping"]["values"][level].get<double>() == r.b_m);
+    BOOST_TEST(r.entry_normal_force_n_m <= 1e-9 * d.entry_normal_force_n_m); // F_N = k_z c: zero where c is
+    // without d_z the first-harmonic wave loads a zone symmetric about the crest; with it, not
     BOOST_TEST(std::abs(r.b_m - r.c_m) <= 1e-9 * r.c_m);
-    BOOST_TEST(std::abs(b["with_damping"]["values"][level].get<double>() - c["with_damping"]["values"][level].get<double>()) >
-               1e-3 * r.c_m);
+    BOOST_TEST(std::abs(b["with_normal_damping"]["values"][level].get<double>() -
+                        c["with_normal_damping"]["values"][level].get<double>()) > 1e-3 * r.c_m);
   }
-  BOOST_TEST_MESSAGE("b's order damped " << b["with_damping"]["observed_order"] << ", undamped "
-                                         << b["without_damping"]["observed_order"]);
-  // a scene whose layer is undamped has nothing to change
+  BOOST_TEST_MESSAGE("b's order with d_z " << b["with_normal_damping"]["observed_order"] << ", without "
+                                           << b["without_normal_damping"]["observed_order"]);
+  // a scene without a normal dashpot (no d_z, or no loss at all) has nothing to change
+  usm::Scene no_dz = s;
+  no_dz.motor.layer.normal_damping_factor = 0;
+  BOOST_TEST(usm::compare::fem_convergence_study(no_dz, q, NAN, "", nullptr, o)["order_cause"].is_null());
   usm::Scene undamped = s;
   undamped.motor.layer.loss_tangent = 0;
   BOOST_TEST(usm::compare::fem_convergence_study(undamped, q, NAN, "", nullptr, o)["order_cause"].is_null());

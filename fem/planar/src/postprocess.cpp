@@ -136,6 +136,17 @@ void PlanarModel::postprocess_contact(const double mean)
     });
     result.b_m = -main.x_begin;
     result.c_m = main.x_end;
+    // F_N where the layer enters (x~ = c~, compression zero): the damped point layer's jump to
+    // d_z dc/dt (eq. 41), from the cell inside the zone; zero undamped
+    for (std::size_t p = 0; p < contact_pairs.size(); ++p)
+    {
+      const PairState ps = pair_state(p);
+      if (main.x_end > ps.x0 && main.x_end <= ps.x0 + ps.dx)
+      {
+        result.entry_normal_force_n_m = std::max(0.0, poly(ps.ff, (main.x_end - ps.x0) / ps.dx));
+        break;
+      }
+    }
     // stator mid-plane u_z at c~, relative to its mean (App. B: w~_s(c~*))
     for (const auto &cell : mid_cells)
     {

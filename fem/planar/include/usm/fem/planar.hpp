@@ -79,6 +79,9 @@ struct NormalContactResult
   double stator_amplitude_m = 0;         ///< |first harmonic| of the mid-plane u_z (formulation §2)
   double stator_A1_m = 0, stator_B1_m = 0; ///< cos / sin coefficients of that harmonic
   double stator_peak_m = 0;              ///< max |u_z - mean| on the mid-plane
+  /// F_N where the layer enters the main zone (x~ = c~) [N/m]: the damped point layer's jump to
+  /// d_z dc/dt (eq. 41); zero with an undamped layer
+  double entry_normal_force_n_m = 0;
   double stator_mean_m = 0;              ///< mean mid-plane u_z (moves by -p/k_s)
   double rotor_mean_m = 0;               ///< rotor w_r0 (flexible: mean top u_z) relative to the stator mean
   double rotor_amplitude_m = 0;          ///< flexible rotor: |first harmonic| of its bottom surface u_z
