@@ -102,6 +102,59 @@ BOOST_AUTO_TEST_CASE(jacobian_matches_difference_quotient_near_no_load)
   }
 }
 
+// The node equation where a node's stick margin passes through zero. At a slip node whose upstream
+// node sticks, the upstream g is moved alone (d = e_g_up) across the value at which the node would
+// stick: the node's residual row switches branch there. The change of D(sigma) = R(U + sigma d) -
+// R(U) - sigma J d from one sample of sigma to the next is small and smooth unless R jumps, and
+// then one step's change is the jump, whatever the step. The branch that let the whole segment
+// slip from its upstream end, while the material there still stuck, did not meet the stick branch:
+// R jumped at every such switch.
+BOOST_AUTO_TEST_CASE(node_equation_has_no_jump_where_a_node_switches_between_stick_and_slip)
+{
+  const usm::Scene scene = reference_scene();
+  PlanarModel      model(scene, stick_slip());
+  BOOST_REQUIRE(model.run().converged);
+  march(model, -0.6);
+  const auto &nodes = model.last_result().tangential.samples; // x, F_N, F_T, g, v_rel, state per node
+  const dealii::Vector<double> u = model.checkpoint().solution;
+  std::size_t i_g0 = 0;
+  while (i_g0 < u.size() && model.unknown_kind(i_g0) != "g")
+    ++i_g0;
+  BOOST_REQUIRE(i_g0 + nodes.size() <= u.size());
+  int checked = 0;
+  for (std::size_t j = 0; j < nodes.size(); ++j)
+  {
+    const std::size_t up = (j + 1) % nodes.size();
+    if (!(std::abs(nodes[j][5]) == 1.0 && nodes[up][5] == 0.0)) // slip node, upstream node in stick
+      continue;
+    dealii::Vector<double> d(u.size());
+    d(i_g0 + up)     = 1.0;
+    const double span = std::abs(nodes[j][3]); // g_up moved by up to this either way
+    BOOST_REQUIRE(span > 0);
+    const int n_steps = 200;
+    std::vector<double> phi; // |D(sigma)| / |J d| for sigma from -span to span
+    for (int i = -n_steps; i <= n_steps; ++i)
+    {
+      const double sigma = span * i / n_steps;
+      phi.push_back(i == 0 ? 0.0 : std::abs(model.check_jacobian(d, sigma).defect * sigma));
+    }
+    std::vector<double> inc;
+    for (std::size_t i = 0; i + 1 < phi.size(); ++i)
+      inc.push_back(std::abs(phi[i + 1] - phi[i]));
+    std::vector<double> sorted = inc;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = sorted[sorted.size() / 2], largest = sorted.back();
+    const auto   at     = std::max_element(inc.begin(), inc.end()) - inc.begin();
+    BOOST_TEST_MESSAGE("slip node at x = " << nodes[j][0] << ", stick upstream: g_up moved by up to " << span
+                                           << "; |D|/|Jd| at the ends " << phi.front() << ", " << phi.back()
+                                           << "; step changes: median " << median << ", largest " << largest
+                                           << " at sigma = " << span * (double(at) + 0.5 - n_steps) / n_steps);
+    BOOST_TEST(largest <= 20 * median);
+    ++checked;
+  }
+  BOOST_TEST(checked > 0);
+}
+
 // Newton from the converged neighbour on the curve: without a restart, in few iterations, and with
 // a superlinear step on the way (the linear convergence of issue 11 kept |R_k+1| / |R_k| near 0.85
 // for a dozen iterations; a consistent Jacobian gains orders of magnitude per step near the root).

@@ -230,6 +230,19 @@ private:
   /// slip path (eq. 50 relaxed along the material, F linear) to where its stick trial meets
   /// mu F_N, stick from there; ue becomes that point. False (ue unchanged): no slip arrives.
   bool resume_stick(const PairState &ps, const InterfaceNode &node, double g_e, UpstreamEnd &ue) const;
+  /// g at a slip node (sign s) whose material arrives at the upstream end ue still sticking, and its
+  /// derivatives over ps.l and g_up
+  struct StickThenSlip
+  {
+    double              t = 0, g = 0, dg_up = 0; ///< t: where the stick trial meets s mu F_N
+    std::vector<double> dg;
+  };
+  /// The counterpart of resume_stick: stick from ue to the point where the stick trial meets the
+  /// bound, then the slip path (eq. 50 relaxed along the material, F linear) to the node, so that g
+  /// is continuous in U where the node's stick margin passes through zero. False (out unchanged):
+  /// the material arrives slipping, or the layer is undamped (no path memory).
+  bool stick_then_slip(const PairState &ps, const InterfaceNode &node, const UpstreamEnd &ue, double g_up, int s,
+                       StickThenSlip &out) const;
   double excitation_power() const;    ///< power of the travelling eigenstress on the stator [W per wavelength]
   void make_interface_nodes();
   /// The node equations and F_T (replicated: their Jacobian if jacobian_here); the node states, int F_T

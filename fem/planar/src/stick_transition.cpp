@@ -159,4 +159,75 @@ bool PlanarModel::resume_stick(const PairState &ps, const InterfaceNode &node, c
     ue.dA[k] = -v_d_now * (dg[k] - qr[k] / v_d_now + dG_dt * dtr[k]);
   return true;
 }
+
+bool PlanarModel::stick_then_slip(const PairState &ps, const InterfaceNode &node, const UpstreamEnd &ue, const double g_up,
+                                  const int s, StickThenSlip &out) const
+{
+  // The node's stick trial exceeds mu F_N, but at the upstream end t_e the material still sticks
+  // (|T(t_e)| <= mu F_N there). It sticks down to t_s, the root of h(t) = s T(t) - mu F_N(t) in
+  // (t_j, t_e), with g = G(t) = g_up + (Q(t) - v_r x(t) - A_e) / v_d, and slips from t_s to the node:
+  // g_j = f1 (1 - beta) + f_s (beta - E) + G(t_s) E, f = s mu F_N / k_t, over Delta = x_s - x_j. As
+  // the margin at the node passes through zero, t_s reaches t_j and g_j the stick value; as the
+  // margin at t_e does, t_s reaches t_e and g_j the whole-segment slip value: no jump in R.
+  if (!(d_t > 0) || ue.resumed)
+    return false;
+  const double k_t = now.slip_penalty, v_d = now.v_d, v_r = now.v_r, dx = ps.dx, t_e = ue.t;
+  const double ell = std::abs(v_d) * d_t / k_t;
+  const unsigned int n = ps.l.size();
+  std::vector<double> q, dq, F_rows;
+  auto vrel0_at = [&](double t) {
+    kinematic_rows(ps, t, q, dq);
+    return pair_dot(ps, dq) - v_r;
+  };
+  auto F_at = [&](double t) { // F_N as the slip node equation takes it (at C: the element's value, eq. 41)
+    double F = 0;
+    normal_force_at(ps, t, F, F_rows);
+    if (ue.entry && t == t_e)
+      F = std::max(0.0, poly(ps.ff, t_e));
+    return F;
+  };
+  auto h = [&](double t) { return s * stick_trial(ps, ue, g_up, t, q, dq) - mu * F_at(t); };
+  const double h_e = h(t_e), h_j = h(node.t);
+  if (!(h_e <= 0 && h_j > 0)) // arrives slipping (or a trial of the other sign): the whole segment slips
+    return false;
+  const double t_s = bracketed_root(h, node.t, h_j, t_e, h_e, 1e-13, 200);
+  // values at t_s and at the node
+  const double              Delta = (t_s - node.t) * dx;
+  const double              F_s   = F_at(t_s);
+  const std::vector<double> dF_s  = F_rows; // normal_force_at's rows at t_s
+  const double              vr_s  = vrel0_at(t_s); // leaves q, dq at t_s
+  const std::vector<double> q_s = q, dq_s = dq;
+  const double G_s = g_up + (pair_dot(ps, q_s) - v_r * (ps.x0 + t_s * dx) - ue.A) / v_d;
+  double              F_1 = 0;
+  std::vector<double> dF_1;
+  normal_force_at(ps, node.t, F_1, dF_1);
+  const double E = Delta > 0 ? std::exp(-Delta / ell) : 1.0, beta = Delta > 0 ? ell / Delta * (1 - E) : 1.0;
+  const double f1 = s * mu * F_1 / k_t, f_s = s * mu * F_s / k_t;
+  out.t = t_s;
+  out.g = f1 * (1 - beta) + f_s * (beta - E) + G_s * E;
+  // partials at fixed t_s, then the motion of t_s (a root of h): dt_s = -(dh/dU) / (dh/dt)
+  const double dbeta = Delta > 0 ? (E - beta) / Delta : 0.0, dE = -E / ell;
+  const double dg_dDelta = -(f1 - f_s) * dbeta + (G_s - f_s) * dE;
+  const double dF_s_dt   = F_s > 0 ? dpoly(ps.ff, t_s) : 0.0;
+  const double dG_dt     = dx * vr_s / v_d;
+  const double dg_dt     = (beta - E) * s * mu * dF_s_dt / k_t + E * dG_dt + dg_dDelta * dx;
+  double       dh_dt     = 0;
+  {
+    const double e  = 1e-7;
+    const double t1 = std::min(t_s + e, 1.0), t0 = std::max(t_s - e, 0.0);
+    const double dvrel_dt = (vrel0_at(t1) - vrel0_at(t0)) / (t1 - t0);
+    dh_dt = s * (k_t * dG_dt + d_t * dvrel_dt) - mu * dF_s_dt;
+  }
+  out.dg.assign(n, 0.0);
+  const double dts_dgup = dh_dt != 0 ? -s * k_t / dh_dt : 0.0;
+  for (unsigned int k = 0; k < n; ++k)
+  {
+    const double dG_dU  = (q_s[k] - ue.dA[k]) / v_d;
+    const double dh_dU  = s * (k_t * dG_dU + d_t * dq_s[k]) - mu * dF_s[k];
+    const double dts_dU = dh_dt != 0 ? -dh_dU / dh_dt : 0.0;
+    out.dg[k] = (1 - beta) * s * mu * dF_1[k] / k_t + (beta - E) * s * mu * dF_s[k] / k_t + E * dG_dU + dg_dt * dts_dU;
+  }
+  out.dg_up = E + dg_dt * dts_dgup;
+  return true;
+}
 } // namespace usm::fem::planar
