@@ -192,8 +192,8 @@ json one_change_family(const Scene &scene, const StudySettings::FemConvergence &
 #else
   (void)q, (void)change, (void)probe_speed, (void)progress;
 #endif
-  // both families estimated as the study estimates each degree (their finest three: all three; the
-  // unchanged side's estimates are the study's own where the study estimates the quantity)
+  // both families estimated as the study estimates each degree (their finest three: all three; on
+  // the unchanged side these equal the study's own estimates where it has them: the same three runs)
   std::vector<QuantitySpec> specs;
   for (const char *key : keys)
     specs.push_back({key, false});
@@ -251,7 +251,8 @@ OneChanges one_change_families(const Scene &scene, const StudySettings::FemConve
 {
   const int p_top = q.degrees.empty() ? 0 : q.degrees.back();
   json      order_cause = nullptr, grading = nullptr;
-  if (scene.motor.layer.loss_tangent > 0 && scene.motor.layer.normal_damping_factor > 0) // else no d_z to remove
+  // the point layer's d_z (the continuum layer's loss is in its bulk: no d_z to remove)
+  if (scene.fem->layer_model != "continuum" && scene.motor.layer.loss_tangent > 0 && scene.motor.layer.normal_damping_factor > 0)
   {
     order_cause = one_change_family(scene, q, runs, p_top, [](Scene &s) { s.motor.layer.normal_damping_factor = 0; },
                                     {"alpha", "b_m", "c_m", "entry_normal_force_n_m", "motor_force_n"}, probe_speed,
