@@ -64,6 +64,7 @@ int main(int argc, char **argv)
     return 2;
   }
   out["alpha"] = n.alpha, out["b_m"] = n.b_m, out["c_m"] = n.c_m, out["moment_amplitude_n"] = n.moment_amplitude_n;
+  out["entry_normal_force_n_m"] = n.entry_normal_force_n_m;
   if (std::isfinite(probe))
   {
     usm::Scene st                      = scene;
