@@ -70,6 +70,7 @@ void PlanarModel::postprocess_contact(const double mean)
 {
   const double L = scene.motor.wavelength_m;
   std::vector<ContactZone> segs;
+  std::vector<double>      end_force; // per segment: F_N at x_end from the cell inside it (the entry's jump, eq. 41)
   double total = 0, force_integral = 0, p_normal = 0, p_damp = 0, p_relax = 0;
   for (std::size_t p = 0; p < contact_pairs.size(); ++p)
   {
@@ -90,9 +91,9 @@ void PlanarModel::postprocess_contact(const double mean)
       {
         const double a = x0 + cuts[s] * dx, b = x0 + cuts[s + 1] * dx;
         if (!segs.empty() && std::abs(segs.back().x_end - a) < 1e-12 * L)
-          segs.back().x_end = b;
+          segs.back().x_end = b, end_force.back() = std::max(0.0, poly(ff, cuts[s + 1]));
         else
-          segs.push_back({a, b});
+          segs.push_back({a, b}), end_force.push_back(std::max(0.0, poly(ff, cuts[s + 1])));
         total += b - a;
         for (int k = 0; k <= degree; ++k) // exact: F is a polynomial on the sub-segment
           force_integral += ff[k] * (std::pow(cuts[s + 1], k + 1) - std::pow(cuts[s], k + 1)) / (k + 1) * dx;
@@ -125,28 +126,21 @@ void PlanarModel::postprocess_contact(const double mean)
       std::abs(segs.back().x_end - 0.5 * L) < 1e-12 * L)
   {
     segs.front().x_begin = segs.back().x_begin - L;
-    segs.pop_back();
+    segs.pop_back(), end_force.pop_back();
   }
   result.zones = segs;
   result.alpha = total / L;
   if (!segs.empty())
   {
-    const auto main = *std::max_element(segs.begin(), segs.end(), [](auto &a, auto &b) {
+    const auto it = std::max_element(segs.begin(), segs.end(), [](auto &a, auto &b) {
       return a.x_end - a.x_begin < b.x_end - b.x_begin;
     });
+    const auto main = *it;
     result.b_m = -main.x_begin;
     result.c_m = main.x_end;
     // F_N where the layer enters (x~ = c~, compression zero): the damped point layer's jump to
     // d_z dc/dt (eq. 41), from the cell inside the zone; zero undamped
-    for (std::size_t p = 0; p < contact_pairs.size(); ++p)
-    {
-      const PairState ps = pair_state(p);
-      if (main.x_end > ps.x0 && main.x_end <= ps.x0 + ps.dx)
-      {
-        result.entry_normal_force_n_m = std::max(0.0, poly(ps.ff, (main.x_end - ps.x0) / ps.dx));
-        break;
-      }
-    }
+    result.entry_normal_force_n_m = end_force[it - segs.begin()];
     // stator mid-plane u_z at c~, relative to its mean (App. B: w~_s(c~*))
     for (const auto &cell : mid_cells)
     {
