@@ -102,6 +102,50 @@ BOOST_AUTO_TEST_CASE(jacobian_matches_difference_quotient_near_no_load)
   }
 }
 
+// The slip path's closed form (eq. 50 relaxed along the material), which the whole-segment slip,
+// resume_stick and stick_then_slip all take: g at the path's end against a Runge-Kutta integration
+// of ell dg/ds = f(s) - g with f linear from f0 to f1 (not the formula it checks), dg/dDelta
+// against a difference quotient, the limits ell = 0 and Delta = 0, and no step where the closed
+// form hands over to its series (Delta / ell = 1e-4).
+BOOST_AUTO_TEST_CASE(relaxed_slip_integrates_the_slip_path_exactly)
+{
+  using usm::fem::planar::relaxed_slip;
+  const double f0 = 0.7, f1 = -1.3, g0 = 2.1;
+  for (const double ell : {1e-6, 1e-3, 0.5})
+    for (const double x : {1e-7, 3e-5, 2e-3, 0.1, 1.0, 7.0, 60.0})
+    {
+      const double Delta = x * ell;
+      // classical RK4 on s in [0, Delta], 4000 steps: error ~ (x / 4000)^4 relative
+      const int    steps = 4000;
+      const double ds    = Delta / steps;
+      auto         rate  = [&](double s, double g) { return (f0 + (f1 - f0) * s / Delta - g) / ell; };
+      double       g     = g0;
+      for (int i = 0; i < steps; ++i)
+      {
+        const double s = i * ds, k1 = rate(s, g), k2 = rate(s + ds / 2, g + ds / 2 * k1),
+                     k3 = rate(s + ds / 2, g + ds / 2 * k2), k4 = rate(s + ds, g + ds * k3);
+        g += ds / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      }
+      const auto r = relaxed_slip(Delta, ell, f0, f1, g0);
+      BOOST_TEST_INFO("ell = " << ell << ", Delta / ell = " << x);
+      BOOST_TEST(std::abs(r.g - g) < 1e-12);
+      BOOST_TEST(std::abs(r.E - std::exp(-x)) < 1e-15);
+      // dg/dDelta at fixed f0, f1, g0: a central difference of the closed form (h on the scale of
+      // ell; below Delta = h the series continues the closed form analytically to Delta < 0)
+      const double h = 1e-5 * ell, dq = (relaxed_slip(Delta + h, ell, f0, f1, g0).g - relaxed_slip(Delta - h, ell, f0, f1, g0).g) / (2 * h);
+      BOOST_TEST(std::abs(r.dg_dDelta - dq) < 1e-6 * (1 + std::abs(dq)));
+    }
+  // no dashpot: the material has no memory, g = f1 at once; no path: g = g0
+  BOOST_TEST(relaxed_slip(1e-3, 0.0, f0, f1, g0).g == f1);
+  const auto zero = relaxed_slip(0.0, 1e-3, f0, f1, g0);
+  BOOST_TEST(zero.g == g0);
+  BOOST_TEST(std::abs(zero.dg_dDelta - (-f1 * -0.5 + f0 * (-0.5 + 1) - g0) / 1e-3) < 1e-9);
+  // the hand-over to the series at Delta / ell = 1e-4 is continuous to round-off
+  const double ell = 2e-4, below = relaxed_slip(ell * 1e-4 * (1 - 1e-12), ell, f0, f1, g0).g,
+               above = relaxed_slip(ell * 1e-4 * (1 + 1e-12), ell, f0, f1, g0).g;
+  BOOST_TEST(std::abs(below - above) < 1e-14);
+}
+
 // The node equation where a node's stick margin passes through zero. At a slip node whose upstream
 // node sticks, the upstream g is moved alone (d = e_g_up) across the value at which the node would
 // stick: the node's residual row switches branch there. The change of D(sigma) = R(U + sigma d) -

@@ -237,6 +237,10 @@ private:
     double              t = 0, g = 0, dg_up = 0; ///< t: where the stick trial meets s mu F_N
     std::vector<double> dg;
   };
+  /// v_rel of stick at t (g' = 0): Q(t) U - v_r, with the rows q, dq of kinematic_rows at t
+  double stick_relative_velocity(const PairState &ps, double t, std::vector<double> &q, std::vector<double> &dq) const;
+  /// d/dt of stick_relative_velocity at t: a central difference of 1e-7 in t, kept inside [0, 1]
+  double stick_relative_velocity_slope(const PairState &ps, double t) const;
   /// The counterpart of resume_stick: stick from ue to the point where the stick trial meets the
   /// bound, then the slip path (eq. 50 relaxed along the material, F linear) to the node, so that g
   /// is continuous in U where the node's stick margin passes through zero. False (out unchanged):
@@ -379,4 +383,17 @@ private:
   /// (from a soft one up to its value); the last fallback. True if converged.
   bool continue_tangential_penalty(const Vector<double> &start);
 };
+
+/// The slip path of the point layer's material (eq. 50 relaxed along the material; eq. 53's
+/// relaxation length ell = |v_d| d_t / k_t): k_t g + d_t v_d dg/dx = F_T = s mu F_N with F_N linear
+/// along a path of length Delta, integrated exactly from g0 at its upstream end:
+///   g = f1 (1 - beta) + f0 (beta - E) + g0 E,  E = exp(-Delta / ell),  beta = ell / Delta (1 - E),
+/// with f = s mu F_N / k_t at the upstream end (f0) and at the path's end (f1). Limits: ell = 0 (no
+/// dashpot, no memory) g = f1; Delta = 0: g = g0.
+struct RelaxedSlip
+{
+  double g = 0, E = 0, beta = 0;
+  double dg_dDelta = 0; ///< at fixed f0, f1, g0
+};
+RelaxedSlip relaxed_slip(double Delta, double ell, double f0, double f1, double g0);
 } // namespace usm::fem::planar

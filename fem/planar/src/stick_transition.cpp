@@ -38,6 +38,47 @@ PlanarModel::UpstreamEnd PlanarModel::upstream_end(const PairState &ps, const In
   return ue;
 }
 
+RelaxedSlip relaxed_slip(const double Delta, const double ell, const double f0, const double f1, const double g0)
+{
+  RelaxedSlip r;
+  if (!(ell > 0)) // no dashpot: F_T = k_t g at once (E = beta = 0)
+  {
+    r.g = f1;
+    return r;
+  }
+  const double x = Delta / ell;
+  double       dbeta_dx; // beta = (1 - e^-x) / x
+  r.E = std::exp(-x);
+  if (x < 1e-4) // series: 1 - E and E - beta cancel
+  {
+    r.beta   = 1 - x / 2 + x * x / 6 - x * x * x / 24;
+    dbeta_dx = -0.5 + x / 3 - x * x / 8;
+  }
+  else
+  {
+    r.beta   = -std::expm1(-x) / x;
+    dbeta_dx = (r.E - r.beta) / x;
+  }
+  r.g = f1 * (1 - r.beta) + f0 * (r.beta - r.E) + g0 * r.E;
+  const double dbeta = dbeta_dx / ell, dE = -r.E / ell;
+  r.dg_dDelta = -f1 * dbeta + f0 * (dbeta - dE) + g0 * dE;
+  return r;
+}
+
+double PlanarModel::stick_relative_velocity(const PairState &ps, const double t, std::vector<double> &q,
+                                            std::vector<double> &dq) const
+{
+  kinematic_rows(ps, t, q, dq);
+  return pair_dot(ps, dq) - now.v_r;
+}
+
+double PlanarModel::stick_relative_velocity_slope(const PairState &ps, const double t) const
+{
+  std::vector<double> q, dq;
+  const double        h = 1e-7, t1 = std::min(t + h, 1.0), t0 = std::max(t - h, 0.0);
+  return (stick_relative_velocity(ps, t1, q, dq) - stick_relative_velocity(ps, t0, q, dq)) / (t1 - t0);
+}
+
 bool PlanarModel::resume_stick(const PairState &ps, const InterfaceNode &node, const double g_e, UpstreamEnd &ue) const
 {
   // The material arrives at the upstream end t_e slipping when its stick trial there, with the g it
@@ -55,10 +96,7 @@ bool PlanarModel::resume_stick(const PairState &ps, const InterfaceNode &node, c
   const double t_e = ue.t, v_r = now.v_r, dx = ps.dx;
   const unsigned int n = ps.l.size();
   std::vector<double> q, dq, dFN, phi, dphi;
-  auto vrel0_at = [&](double t) {
-    kinematic_rows(ps, t, q, dq);
-    return pair_dot(ps, dq) - v_r;
-  };
+  auto vrel0_at = [&](double t) { return stick_relative_velocity(ps, t, q, dq); }; // leaves q, dq at t
   double F0 = 0;
   normal_force_at(ps, t_e, F0, dFN);
   if (ue.entry) // F_N at C (eq. 41), the element's polynomial there
@@ -68,22 +106,14 @@ bool PlanarModel::resume_stick(const PairState &ps, const InterfaceNode &node, c
     return false;
   const int    sg = T_e > 0 ? 1 : -1;
   const double f0 = sg * mu * F0 / k_t;
-  // g on the slip path at t < t_e
-  auto g_slip = [&](double t, double &F1, double &E, double &beta) {
-    const double Delta = (t_e - t) * dx;
+  // the slip path from t_e to t < t_e, and F_N at t
+  auto slip_to = [&](double t, double &F1) {
     F1 = std::max(0.0, poly(ps.ff, t));
-    if (!(Delta > 0))
-    {
-      E = 1, beta = 1;
-      return g_e;
-    }
-    E = std::exp(-Delta / ell), beta = ell / Delta * (1 - E);
-    const double f1 = sg * mu * F1 / k_t;
-    return f1 * (1 - beta) + f0 * (beta - E) + g_e * E;
+    return relaxed_slip(std::max(0.0, (t_e - t) * dx), ell, f0, sg * mu * F1 / k_t, g_e);
   };
   auto phi_at = [&](double t) {
-    double F1, E, beta;
-    const double g = g_slip(t, F1, E, beta);
+    double       F1;
+    const double g = slip_to(t, F1).g;
     return sg * (k_t * g + d_t * vrel0_at(t)) - mu * F1;
   };
   const double phi_j = phi_at(node.t);
@@ -94,12 +124,9 @@ bool PlanarModel::resume_stick(const PairState &ps, const InterfaceNode &node, c
     t_r = bracketed_root(phi_at, node.t, phi_j, t_e, phi_e, 1e-13, 200);
   }
   // the slip path at t_r and its derivatives
-  double       F1, E, beta;
-  const double g     = g_slip(t_r, F1, E, beta);
-  const double Delta = (t_e - t_r) * dx;
-  const double f1    = sg * mu * F1 / k_t;
-  const double dbeta = Delta > 0 ? (E - beta) / Delta : 0.0, dE = -E / ell;
-  const double dg_dDelta = -f1 * dbeta + f0 * (dbeta - dE) + g_e * dE;
+  double            F1;
+  const RelaxedSlip path = slip_to(t_r, F1);
+  const double      g = path.g, E = path.E, beta = path.beta, dg_dDelta = path.dg_dDelta;
   // rows of F_N at t_r and at t_e (with the motion of C, as the slip node equation)
   std::vector<double> dF1(n, 0.0), dF0(n, 0.0), dte(n, 0.0);
   {
@@ -136,10 +163,8 @@ bool PlanarModel::resume_stick(const PairState &ps, const InterfaceNode &node, c
   double              dtr_dge = 0;
   if (t_r > node.t && t_r < t_e)
   {
-    const double h  = 1e-7;
-    const double a1 = vrel0_at(std::min(t_r + h, 1.0)), a0 = vrel0_at(std::max(t_r - h, 0.0));
-    const double dvrel_dt = (a1 - a0) / (std::min(t_r + h, 1.0) - std::max(t_r - h, 0.0));
-    const double phi_t = sg * (k_t * dg_dt + d_t * dvrel_dt) - mu * (F1 > 0 ? dpoly(ps.ff, t_r) : 0.0);
+    const double dvrel_dt = stick_relative_velocity_slope(ps, t_r);
+    const double phi_t    = sg * (k_t * dg_dt + d_t * dvrel_dt) - mu * (F1 > 0 ? dpoly(ps.ff, t_r) : 0.0);
     if (phi_t != 0)
     {
       for (unsigned int k = 0; k < n; ++k)
@@ -175,10 +200,6 @@ bool PlanarModel::stick_then_slip(const PairState &ps, const InterfaceNode &node
   const double ell = std::abs(v_d) * d_t / k_t;
   const unsigned int n = ps.l.size();
   std::vector<double> q, dq, F_rows;
-  auto vrel0_at = [&](double t) {
-    kinematic_rows(ps, t, q, dq);
-    return pair_dot(ps, dq) - v_r;
-  };
   auto F_at = [&](double t) { // F_N as the slip node equation takes it (at C: the element's value, eq. 41)
     double F = 0;
     normal_force_at(ps, t, F, F_rows);
@@ -195,29 +216,22 @@ bool PlanarModel::stick_then_slip(const PairState &ps, const InterfaceNode &node
   const double              Delta = (t_s - node.t) * dx;
   const double              F_s   = F_at(t_s);
   const std::vector<double> dF_s  = F_rows; // normal_force_at's rows at t_s
-  const double              vr_s  = vrel0_at(t_s); // leaves q, dq at t_s
+  const double              vr_s  = stick_relative_velocity(ps, t_s, q, dq); // leaves q, dq at t_s
   const std::vector<double> q_s = q, dq_s = dq;
   const double G_s = g_up + (pair_dot(ps, q_s) - v_r * (ps.x0 + t_s * dx) - ue.A) / v_d;
   double              F_1 = 0;
   std::vector<double> dF_1;
   normal_force_at(ps, node.t, F_1, dF_1);
-  const double E = Delta > 0 ? std::exp(-Delta / ell) : 1.0, beta = Delta > 0 ? ell / Delta * (1 - E) : 1.0;
-  const double f1 = s * mu * F_1 / k_t, f_s = s * mu * F_s / k_t;
+  const RelaxedSlip path = relaxed_slip(Delta, ell, s * mu * F_s / k_t, s * mu * F_1 / k_t, G_s);
+  const double      E = path.E, beta = path.beta, dg_dDelta = path.dg_dDelta;
   out.t = t_s;
-  out.g = f1 * (1 - beta) + f_s * (beta - E) + G_s * E;
+  out.g = path.g;
   // partials at fixed t_s, then the motion of t_s (a root of h): dt_s = -(dh/dU) / (dh/dt)
-  const double dbeta = Delta > 0 ? (E - beta) / Delta : 0.0, dE = -E / ell;
-  const double dg_dDelta = -(f1 - f_s) * dbeta + (G_s - f_s) * dE;
   const double dF_s_dt   = F_s > 0 ? dpoly(ps.ff, t_s) : 0.0;
   const double dG_dt     = dx * vr_s / v_d;
   const double dg_dt     = (beta - E) * s * mu * dF_s_dt / k_t + E * dG_dt + dg_dDelta * dx;
   double       dh_dt     = 0;
-  {
-    const double e  = 1e-7;
-    const double t1 = std::min(t_s + e, 1.0), t0 = std::max(t_s - e, 0.0);
-    const double dvrel_dt = (vrel0_at(t1) - vrel0_at(t0)) / (t1 - t0);
-    dh_dt = s * (k_t * dG_dt + d_t * dvrel_dt) - mu * dF_s_dt;
-  }
+  dh_dt = s * (k_t * dG_dt + d_t * stick_relative_velocity_slope(ps, t_s)) - mu * dF_s_dt;
   out.dg.assign(n, 0.0);
   const double dts_dgup = dh_dt != 0 ? -s * k_t / dh_dt : 0.0;
   for (unsigned int k = 0; k < n; ++k)

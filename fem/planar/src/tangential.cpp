@@ -182,11 +182,9 @@ void PlanarModel::assemble_node_equations(const bool with_jacobian, std::vector<
           // damped layer starts with F_N = d_z dc/dt > 0, eq. 41)
           compression_rows(ps, t_e, phi, dphi);
           const double F0 = std::max(0.0, poly(ps.ff, t_e));
-          const double ell = std::abs(v_d) * d_t / k_t, E = ell > 0 ? std::exp(-Delta / ell) : 0.0;
-          const double beta = ell > 0 ? ell / Delta * (1 - E) : 0.0; // weight of the force slope
-          const double f1 = s * mu * F_N / k_t, f0 = s * mu * F0 / k_t;
-          // g_j = f1 - (f1 - f0) beta + (g_up - f0) E
-          r(ig)     = w_g * (g_j - (f1 - (f1 - f0) * beta + (g_up - f0) * E));
+          const RelaxedSlip path = relaxed_slip(Delta, std::abs(v_d) * d_t / k_t, s * mu * F0 / k_t, s * mu * F_N / k_t, g_up);
+          const double      E = path.E, beta = path.beta;
+          r(ig)     = w_g * (g_j - path.g);
           A(ig, ig) = w_g;
           if (!entry)
             A(ig, iu) = -w_g * E;
@@ -194,14 +192,12 @@ void PlanarModel::assemble_node_equations(const bool with_jacobian, std::vector<
           // F_N there (eq. 41) and the path length Delta enters E and beta
           const double slope_e = entry ? dpoly(ps.cc, t_e) : 0.0;
           const double dF0_dt  = entry && F0 > 0 ? dpoly(ps.ff, t_e) : 0.0;
-          const double dbeta   = ell > 0 ? (E - beta) / Delta : 0.0, dE = ell > 0 ? -E / ell : 0.0;
-          const double dr_dDelta = -(-(f1 - f0) * dbeta + (g_up - f0) * dE);
           for (unsigned int k = 0; k < n; ++k)
           {
             const double dt_e = entry && slope_e != 0 ? -phi[k] / slope_e : 0.0;
             const double df1  = s * mu * dFN[k] / k_t;
             const double df0  = F0 > 0 ? s * mu * (force_row(ps, k, phi, dphi) + dF0_dt * dt_e) / k_t : 0.0;
-            A(ig, k) = -w_g * (df1 * (1 - beta) + df0 * (beta - E)) + w_g * dr_dDelta * ps.dx * dt_e;
+            A(ig, k) = -w_g * (df1 * (1 - beta) + df0 * (beta - E) + path.dg_dDelta * ps.dx * dt_e);
           }
         }
         st.F_T = s * mu * F_N;
