@@ -253,6 +253,8 @@ std::optional<FemModelSettings> read_fem(Reader &r)
   q.rotor_cells_through_height  = r.integer(p + "rotor_cells_through_height", 1, 4096, 2);
   q.contact_half_cell_fraction  = r.number(p + "contact_half_cell_fraction", 0, 1, 0.5, true);
   q.stator_top_cell_ratio       = r.number(p + "stator_top_cell_ratio", 1e-3, 1e3, 1.0);
+  q.x_focus_m                   = r.numbers(p + "x_focus_m", -1e3, 1e3, {});
+  q.x_focus_power               = r.number(p + "x_focus_power", 1.0, 4.0, 2.0);
   q.normal_penalty_factor       = r.number(p + "normal_penalty_factor", 0, 1e12, 1e3, true);
   q.tangential_penalty_factor   = r.number(p + "tangential_penalty_factor", 0, 1e12, 1e3, true);
   q.tolerance                   = r.number(p + "tolerance", 0, 1e-2, 1e-10, true);
@@ -294,6 +296,20 @@ Scene build(Reader &r, const std::string &file)
   sc.operating_point = read_operating_point(r);
   sc.reduced         = read_reduced(r);
   sc.fem             = read_fem(r);
+  if (sc.fem && !sc.fem->x_focus_m.empty())
+  { // each focus strictly inside a quarter next to the crest, at most one per quarter
+    const double L = sc.motor.wavelength_m;
+    int          in_quarter[2] = {0, 0};
+    for (const double x : sc.fem->x_focus_m)
+    {
+      if (!(std::abs(x) > 0 && std::abs(x) < 0.25 * L))
+        r.fail("models.fem.x_focus_m", fmt::format("{} m is not inside a quarter wavelength next to the crest: "
+                                                   "0 < |x| < lambda/4 = {} m",
+                                                   x, 0.25 * L));
+      if (++in_quarter[x > 0] > 1)
+        r.fail("models.fem.x_focus_m", "at most one focus in each quarter (-lambda/4, 0) and (0, lambda/4)");
+    }
+  }
   if (!sc.reduced && !sc.fem)
     r.fail("models", "the scene names no model (models.reduced and/or models.fem)");
   sc.checks = read_checks(r);

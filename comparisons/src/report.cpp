@@ -235,9 +235,12 @@ std::string order_cause_markdown(const json &oc)
     for (const auto &v : e["values"])
       values += (values.empty() ? "" : ", ") + cell(v, "{:.5g}");
     md += fmt::format(" The entry's jump of F_N, d_z dc/dt at x = c, is {} N/m on the three meshes ({}, observed order {}). "
-                      "Why the jump costs an order is not isolated here; a likely mechanism is that under a step of the "
-                      "surface load the 2D stator's surface slope, which sets d_z dc/dt, is singular at the step, while "
-                      "the beam's is smooth (docs/x_damping.md measures F_N near the entry and away from it).",
+                      "Why the jump has no mesh limit is not isolated by these rows: a likely mechanism is that under a "
+                      "step of the surface load the 2D stator's surface slope, which sets d_z dc/dt, is singular at the "
+                      "step, while the beam's is smooth. docs/x_damping.md section 6 changes one thing at a time at the "
+                      "entry, outside this report: the jump's mesh dependence grows with d_z; F_motor does not follow the "
+                      "jump's value, nor F_T fed back, but the resolution through the height at the entry; and on meshes "
+                      "refined there (models.fem.x_focus_m) F_motor stays inside this family's bar.",
                       values, e.value("behaviour", std::string("no behaviour")), cell(e.value("observed_order", json(nullptr)), "{:.2f}"));
   }
   return md + "\n\n";

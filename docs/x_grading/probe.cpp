@@ -26,6 +26,7 @@ int main(int argc, char **argv)
   in >> j;
   double probe   = NAN;
   bool   no_load = false;
+  std::string samples_file; // --samples FILE: the operating point's F_N, F_T, u, v_rel, state per sample
   for (int a = 2; a < argc; ++a)
   {
     const std::string s = argv[a];
@@ -33,6 +34,8 @@ int main(int argc, char **argv)
       probe = std::stod(argv[++a]);
     else if (s == "--no-load")
       no_load = true;
+    else if (s == "--samples")
+      samples_file = argv[++a];
     else
     {
       const auto eq = s.find('=');
@@ -75,6 +78,14 @@ int main(int argc, char **argv)
     out["operating_point_converged"]   = t.converged;
     if (t.converged)
       out["motor_force_n"] = t.tangential.motor_force_n;
+    if (t.converged && !samples_file.empty())
+    {
+      std::ofstream f(samples_file);
+      f.precision(17);
+      f << "x_m,normal_force_n_m,tangential_force_n_m,layer_tip_displacement_m,relative_velocity_m_s,state\n";
+      for (const auto &r : t.tangential.samples)
+        f << r[0] << ',' << r[1] << ',' << r[2] << ',' << r[3] << ',' << r[4] << ',' << r[5] << '\n';
+    }
   }
   if (no_load)
   {

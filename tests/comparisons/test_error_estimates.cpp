@@ -4,6 +4,7 @@
 #define BOOST_TEST_MODULE error_estimates
 #include <usm/compare/error_estimates.hpp>
 #include <usm/compare/fem_convergence.hpp>
+#include <usm/convergence.hpp>
 #include <usm/fem/modal.hpp>
 #include <usm/fem/planar.hpp>
 
@@ -93,6 +94,52 @@ BOOST_AUTO_TEST_CASE(coarse_error_estimate_covers_the_error_against_a_much_finer
   BOOST_TEST(true_err <= e.error.back());
   // and it is an estimate, not a blanket: within a factor 10 of the truth
   BOOST_TEST(e.error.back() <= 10 * true_err);
+}
+
+BOOST_AUTO_TEST_CASE(motor_force_estimate_covers_the_error_against_a_mesh_refined_at_the_entry)
+{
+  // F_motor converges at order ~1 on uniform meshes: the normal dashpot makes F_N singular where the
+  // layer enters (docs/x_damping.md). The study's estimate for p3 128 x 32 (from 32 x 8 ... 128 x 32,
+  // the reference scene at a mid-curve speed) against a mesh refined at the entry instead: 64 x 16
+  // with its x-vertices graded towards x = c (x_focus_m, power 2) and the stator's top cell 1/50
+  // of its bottom one (docs/x_damping.md section 6: within 1e-4 of the same grading on 128 x 32).
+  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
+  BOOST_REQUIRE(in.good());
+  json j;
+  in >> j;
+  j["models"].erase("reduced");
+  j["models"]["fem"]["degree"]              = 3;
+  j["operating_point"]["rotor_speed_m_s"]   = -0.3011066301769623;
+  usm::fem::SolveOptions o;
+  o.verbose = false;
+  auto motor_force = [&](const json &scene, double *c_m = nullptr) {
+    const auto r = usm::fem::operating_point_study(usm::parse_scene(scene.dump(), "test-scene.json"), o);
+    BOOST_REQUIRE_MESSAGE(r.converged, r.failure);
+    if (c_m)
+      *c_m = r.c_m;
+    return r.tangential.motor_force_n;
+  };
+  std::vector<double> f;
+  double              c = NAN;
+  for (int level = 0; level < 3; ++level)
+  {
+    j["models"]["fem"]["cells_per_wavelength"]        = 32 << level;
+    j["models"]["fem"]["stator_cells_through_height"] = 8 << level;
+    f.push_back(motor_force(j, &c));
+  }
+  const auto e = usm::estimate_discretisation_error(f, 2.0, usm::fe_estimate_settings(usm::FeQuantity::contact, 3));
+  j["models"]["fem"]["cells_per_wavelength"]        = 64;
+  j["models"]["fem"]["stator_cells_through_height"] = 16;
+  j["models"]["fem"]["x_focus_m"]                   = {c};
+  j["models"]["fem"]["stator_top_cell_ratio"]       = 0.02;
+  const double refined  = motor_force(j);
+  const double true_err = std::abs(f.back() - refined);
+  BOOST_TEST_MESSAGE("F_motor " << f[0] << " " << f[1] << " " << f[2] << " (" << e.behaviour << ", order " << e.observed_order
+                                << "), estimate " << e.error.back() << "; refined at the entry " << refined << ", difference "
+                                << true_err);
+  BOOST_TEST(e.behaviour == "monotone");
+  BOOST_TEST(true_err <= e.error.back());
+  BOOST_TEST(e.error.back() <= 10 * true_err); // an estimate, not a blanket
 }
 
 BOOST_AUTO_TEST_CASE(fem_estimates_are_written_beside_the_values)

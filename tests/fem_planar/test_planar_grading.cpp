@@ -185,3 +185,90 @@ BOOST_AUTO_TEST_CASE(grading_without_outer_cells_is_refused)
     BOOST_TEST(std::string(e.what()).find("contact_half_cell_fraction") != std::string::npos);
   }
 }
+
+// models.fem.x_focus_m: each focus grades its quarter (-L/4, 0) or (0, L/4) by a power law in the
+// vertex index towards a vertex at the focus; every vertex outside the two quarters, and the
+// quarters' ends x = 0, +-L/4, stay where they were, and the cells shrink monotonically towards the
+// focus from both sides, the two next to it (x_f - a) / i_f^power and (b - x_f) / (n - i_f)^power.
+BOOST_AUTO_TEST_CASE(focus_grades_its_quarter_towards_a_vertex_at_the_focus)
+{
+  json j = reference_mesh(2, 64, 16);
+  const usm::Scene plain = scene_from(j);
+  const double     L = plain.motor.wavelength_m, c = 1.9297e-3, b = -1.6409e-3;
+  j["models"]["fem"]["x_focus_m"] = {c, b};
+  for (const double power : {1.0, 2.0, 3.0})
+  {
+    j["models"]["fem"]["x_focus_power"] = power;
+    const usm::Scene s  = scene_from(j);
+    const auto       xs = PlanarModel::vertex_xs(s), x0 = PlanarModel::vertex_xs(plain);
+    BOOST_REQUIRE(xs.size() == 65u);
+    BOOST_TEST(PlanarModel::uniform_or_graded_vertex_xs(s) == x0);
+    for (int i : {0, 1, 15, 16, 32, 48, 49, 63, 64}) // outside the quarters and their ends: unchanged
+      BOOST_TEST(xs[i] == x0[i]);
+    for (const auto &[x_f, i0] : {std::pair{c, 32}, std::pair{b, 16}})
+    {
+      const double a = xs[i0], e = xs[i0 + 16];
+      const long   i_f = std::lround(16 * (x_f - a) / (e - a));
+      BOOST_TEST(xs[i0 + i_f] == x_f, boost::test_tools::tolerance(1e-15));
+      for (long i = 0; i < 16; ++i)
+      {
+        const double h = xs[i0 + i + 1] - xs[i0 + i];
+        BOOST_TEST(h > 0);
+        if (power > 1 && i + 1 < i_f) // shrinking towards the focus from the left ...
+          BOOST_TEST(xs[i0 + i + 2] - xs[i0 + i + 1] < h);
+        if (power > 1 && i > i_f) // ... and from the right
+          BOOST_TEST(xs[i0 + i] - xs[i0 + i - 1] < h);
+      }
+      BOOST_TEST(x_f - xs[i0 + i_f - 1] == (x_f - a) / std::pow(double(i_f), power), boost::test_tools::tolerance(1e-9));
+      BOOST_TEST(xs[i0 + i_f + 1] - x_f == (e - x_f) / std::pow(double(16 - i_f), power), boost::test_tools::tolerance(1e-9));
+    }
+  }
+  // the normal contact runs on it and the pairs stay face to face (one per column)
+  j["models"]["fem"]["x_focus_power"] = 2.0;
+  const usm::Scene s = scene_from(j);
+  PlanarModel      model(s, planar_test::quiet());
+  const auto       r = model.run();
+  BOOST_TEST_REQUIRE(r.converged, r.failure);
+  const auto xs = PlanarModel::vertex_xs(s);
+  const auto pairs = model.contact_pair_x_ranges();
+  BOOST_REQUIRE_EQUAL(pairs.size(), 64u);
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+    BOOST_TEST((pairs[p][0] == xs[p] && pairs[p][1] == xs[p + 1]));
+  BOOST_TEST(r.c_m == 1.9297e-3, boost::test_tools::tolerance(1e-3)); // the entry near the focus put there
+  (void)L;
+}
+
+// A focus on the crest, outside the quarters, two in one quarter, or a cell count without x = +-L/4
+// as vertices is refused, naming the key (and, where the scene is read, the file).
+BOOST_AUTO_TEST_CASE(focus_outside_a_quarter_is_refused)
+{
+  const double L = 0.0234;
+  for (const json &foci : {json{0.0}, json{0.25 * L}, json{-0.3 * L}, json{1e-3, 2e-3}})
+  {
+    json j                          = reference_mesh(2, 64, 16);
+    j["models"]["fem"]["x_focus_m"] = foci;
+    try
+    {
+      scene_from(j);
+      BOOST_FAIL("no error for " << foci.dump());
+    }
+    catch (const std::exception &e)
+    {
+      BOOST_TEST(std::string(e.what()).find("models.fem.x_focus_m") != std::string::npos);
+      BOOST_TEST(std::string(e.what()).find("test-scene.json") != std::string::npos);
+    }
+  }
+  json j                              = reference_mesh(2, 18, 4); // 18 cells: x = +-L/4 not vertices
+  j["operating_point"]["excitation"]  = "first_harmonic";
+  j["models"]["fem"]["x_focus_m"]     = {1.9e-3};
+  const usm::Scene s                  = scene_from(j);
+  try
+  {
+    PlanarModel::vertex_xs(s);
+    BOOST_FAIL("no error");
+  }
+  catch (const std::runtime_error &e)
+  {
+    BOOST_TEST(std::string(e.what()).find("x_focus_m") != std::string::npos);
+  }
+}

@@ -129,6 +129,13 @@ struct FemModelSettings
   /// Planar FE stator: height of its top (contact) cell over its bottom cell, a geometric progression
   /// between them; a ratio of the whole height, the same for every cell count. 1: uniform (default)
   double      stator_top_cell_ratio = 1.0;
+  /// Planar FE: points x~ (wave frame, at most one in each quarter -L/4 < x~ < 0 and 0 < x~ < L/4)
+  /// towards which the x-vertices of that quarter are graded, a power law x_focus_power in the
+  /// vertex index on each side, so that the focus is a vertex and the cells shrink like
+  /// (distance)^(1 - 1/power) towards it; for refining at the ends of the contact zone (the
+  /// entry x~ = c~, where F_N is singular with the normal dashpot: docs/x_damping.md). Empty: none
+  std::vector<double> x_focus_m;
+  double              x_focus_power = 2.0;
   double      normal_penalty_factor;     ///< epsilon_N in units of E_c / h_c
   double      tangential_penalty_factor; ///< epsilon_T in units of G_c / h_c
   double      tolerance;

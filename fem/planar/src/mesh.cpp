@@ -10,7 +10,49 @@
 
 namespace usm::fem::planar
 {
+namespace
+{
+/// Moves the vertices strictly between xs[i0] and xs[i1] so that they cluster at x_f (between
+/// them): x_f becomes vertex i_f (the nearest in the old spacing) and on each side the distance
+/// to it goes like ((index distance) / (cells on that side))^power.
+void grade_towards(std::vector<double> &xs, const long i0, const long i1, const double x_f, const double power)
+{
+  const double a = xs[i0], b = xs[i1];
+  const long   n   = i1 - i0;
+  const long   i_f = std::clamp(std::lround(n * (x_f - a) / (b - a)), 1L, n - 1);
+  for (long i = 1; i < n; ++i)
+    xs[i0 + i] = i <= i_f ? x_f - (x_f - a) * std::pow(double(i_f - i) / double(i_f), power)
+                          : x_f + (b - x_f) * std::pow(double(i - i_f) / double(n - i_f), power);
+}
+} // namespace
+
 std::vector<double> PlanarModel::vertex_xs(const Scene &scene)
+{
+  std::vector<double> xs = uniform_or_graded_vertex_xs(scene);
+  const auto         &foci = scene.fem->x_focus_m;
+  if (foci.empty())
+    return xs;
+  // each focus grades the vertices of its quarter (-L/4, 0) or (0, L/4), whose ends are vertices
+  const double L   = scene.motor.wavelength_m;
+  auto         at  = [&](double x) {
+    const auto it = std::min_element(xs.begin(), xs.end(), [x](double u, double v) { return std::abs(u - x) < std::abs(v - x); });
+    return std::abs(*it - x) < 1e-9 * L ? long(it - xs.begin()) : -1L;
+  };
+  const long i_mq = at(-0.25 * L), i_0 = at(0.0), i_pq = at(0.25 * L);
+  require(i_mq >= 0 && i_0 >= 0 && i_pq >= 0 && i_0 - i_mq >= 2 && i_pq - i_0 >= 2,
+          fmt::format("usm-fem: models.fem.x_focus_m needs x = 0 and x = +-lambda/4 as vertices with at least 2 cells in "
+                      "each quarter between them; models.fem.cells_per_wavelength = {} does not give that (a multiple of "
+                      "4, at least 8, does)",
+                      scene.fem->cells_per_wavelength));
+  for (const double x_f : foci)
+    if (x_f > 0)
+      grade_towards(xs, i_0, i_pq, x_f, scene.fem->x_focus_power);
+    else
+      grade_towards(xs, i_mq, i_0, x_f, scene.fem->x_focus_power);
+  return xs;
+}
+
+std::vector<double> PlanarModel::uniform_or_graded_vertex_xs(const Scene &scene)
 {
   // uniform: N cells of L/N; graded: n_in cells uniform in |x| < L/4 (around the contact zone at the
   // crest x = 0) and (N - n_in)/2 uniform in each outer quarter, so x = 0, +-L/4 and +-L/2 stay vertices

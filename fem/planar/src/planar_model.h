@@ -292,8 +292,10 @@ public:
   std::size_t                        mid_plane_cells() const { return mid_cells.size(); }
   double                             mid_plane_eta() const { return eta_mid; }
   /// The mesh's vertex x's (N + 1, sorted, -L/2 .. L/2) and the stator's vertex z's (sorted, -h_s/2 ..
-  /// h_s/2), uniform or graded (models.fem.contact_half_cell_fraction, stator_top_cell_ratio)
+  /// h_s/2), uniform or graded (models.fem.contact_half_cell_fraction, stator_top_cell_ratio), the
+  /// x's then graded towards the foci models.fem.x_focus_m
   static std::vector<double> vertex_xs(const Scene &scene);
+  static std::vector<double> uniform_or_graded_vertex_xs(const Scene &scene); ///< vertex_xs without the foci
   static std::vector<double> stator_vertex_zs(const Scene &scene);
   std::string   unknown_kind(types::global_dof_index i) const;
   /// Dissipation per cycle of the bonded KV layer carrying a prescribed traveling field.

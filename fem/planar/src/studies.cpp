@@ -160,6 +160,8 @@ nlohmann::json normal_contact_json(const Scene &scene, const NormalContactResult
                     {"layer_cells_through_height", scene.fem->layer_cells_through_height},
                     {"contact_half_cell_fraction", scene.fem->contact_half_cell_fraction},
                     {"stator_top_cell_ratio", scene.fem->stator_top_cell_ratio},
+                    {"x_focus_m", scene.fem->x_focus_m},
+                    {"x_focus_power", scene.fem->x_focus_power},
                     {"layer_model", scene.fem->layer_model},
                     {"plane_condition", scene.fem->plane_condition},
                     {"normal_penalty_factor", scene.fem->normal_penalty_factor}};
