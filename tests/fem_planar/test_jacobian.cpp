@@ -199,6 +199,62 @@ BOOST_AUTO_TEST_CASE(node_equation_has_no_jump_where_a_node_switches_between_sti
   BOOST_TEST(checked > 0);
 }
 
+// The node equation where the exit B crosses a node. The rigid rotor's height w_r0 is moved alone,
+// which shifts F_N by -k_z sigma everywhere, across the value at which the last node in contact
+// leaves it (and, the other way, at which the first node out of it enters). Out of contact the
+// layer's tip relaxes freely from B (free_relaxation_row), so the node's row passes continuously
+// from the slip equation to the free one; with g = 0 outside (before), R jumped by g_j there and
+// the line search held the exit at the node (the calibrated scene's stagnation at -0.2328 m/s).
+BOOST_AUTO_TEST_CASE(node_equation_has_no_jump_where_the_exit_crosses_a_node)
+{
+  const usm::Scene scene = reference_scene();
+  PlanarModel      model(scene, stick_slip());
+  BOOST_REQUIRE(model.run().converged);
+  march(model, -0.3);
+  const auto &nodes = model.last_result().tangential.samples; // x, F_N, F_T, g, v_rel, state per node
+  const dealii::Vector<double> u = model.checkpoint().solution;
+  std::size_t i_w = 0, i_g0 = 0;
+  while (i_w < u.size() && model.unknown_kind(i_w) != "w_r0")
+    ++i_w;
+  while (i_g0 < u.size() && model.unknown_kind(i_g0) != "g")
+    ++i_g0;
+  BOOST_REQUIRE(i_w < u.size());
+  BOOST_REQUIRE(i_g0 + nodes.size() <= u.size());
+  // the exit: the in-contact node whose downstream neighbour (lower x) is out of contact
+  std::size_t j_exit = nodes.size();
+  for (std::size_t j = 0; j < nodes.size(); ++j)
+    if (nodes[j][1] > 0 && nodes[(j + nodes.size() - 1) % nodes.size()][1] == 0)
+      j_exit = j;
+  BOOST_REQUIRE(j_exit < nodes.size());
+  BOOST_REQUIRE(std::abs(nodes[j_exit][3]) > 0); // it carries a layer deformation out of the zone
+  const double k_z   = scene.motor.contact_width_m * scene.motor.layer.youngs_modulus_pa / scene.motor.layer.height_m;
+  const double span  = 2.5 * nodes[j_exit][1] / k_z; // the node leaves contact at sigma ~ +-F_N / k_z
+  dealii::Vector<double> d(u.size());
+  d(i_w) = 1.0;
+  // D in the node equations of the exit node and of its downstream neighbour (which enters contact
+  // as B moves down): a jump of either row shows as one large step change
+  const int           n_steps = 200;
+  std::vector<double> phi;
+  for (int i = -n_steps; i <= n_steps; ++i)
+  {
+    const double sigma = span * i / n_steps;
+    phi.push_back(i == 0 ? 0.0
+                         : std::abs(model.check_jacobian(d, sigma, i_g0 + j_exit).watched_defect) +
+                             std::abs(model.check_jacobian(d, sigma, i_g0 + (j_exit + nodes.size() - 1) % nodes.size()).watched_defect));
+  }
+  std::vector<double> inc;
+  for (std::size_t i = 0; i + 1 < phi.size(); ++i)
+    inc.push_back(std::abs(phi[i + 1] - phi[i]));
+  std::vector<double> sorted = inc;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2], largest = sorted.back();
+  const auto   at     = std::max_element(inc.begin(), inc.end()) - inc.begin();
+  BOOST_TEST_MESSAGE("exit node at x = " << nodes[j_exit][0] << " (F_N " << nodes[j_exit][1] << " N/m, g " << nodes[j_exit][3]
+                                         << " m); w_r0 moved by up to " << span << " m; step changes: median " << median
+                                         << ", largest " << largest << " at sigma = " << span * (double(at) + 0.5 - n_steps) / n_steps);
+  BOOST_TEST(largest <= 20 * median);
+}
+
 // Newton from the converged neighbour on the curve: without a restart, in few iterations, and with
 // a superlinear step on the way (the linear convergence of issue 11 kept |R_k+1| / |R_k| near 0.85
 // for a dozen iterations; a consistent Jacobian gains orders of magnitude per step near the root).

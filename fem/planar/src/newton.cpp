@@ -124,7 +124,8 @@ std::string PlanarModel::unknown_kind(const types::global_dof_index i) const
   return i == i_wr ? "w_r0" : i == i_lx ? "lambda_x" : i == i_M ? "M" : i == i_rx ? "lambda_xr" : "extra";
 }
 
-PlanarModel::JacobianCheck PlanarModel::check_jacobian(Vector<double> direction, const double step)
+PlanarModel::JacobianCheck PlanarModel::check_jacobian(Vector<double> direction, const double step,
+                                                       const types::global_dof_index watch)
 {
   constraints.distribute(direction);
   const Vector<double> u0 = solution;
@@ -147,6 +148,8 @@ PlanarModel::JacobianCheck PlanarModel::check_jacobian(Vector<double> direction,
   c.worst_defect = D(c.worst_row) / step;
   c.worst_Jd     = Jd(c.worst_row);
   c.worst_kind   = unknown_kind(c.worst_row);
+  if (watch < n_total)
+    c.watched_defect = D(watch);
   solution = u0;
   assemble(true);
   return c;

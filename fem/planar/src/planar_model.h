@@ -255,6 +255,11 @@ private:
   /// The node equations for g (stick: the recurrence of eq. (48); slip: eq. (50) relaxed along the
   /// material path) and the node states
   void assemble_node_equations(bool jacobian, std::vector<NodeState> &node_states);
+  /// The node equation of node j out of contact (F_T = 0): g relaxed freely from the upstream node,
+  /// or from the exit B inside the segment; its residual and Jacobian rows into r, A (local: ps.l,
+  /// then g_j, g_up)
+  void free_relaxation_row(const PairState &ps, const InterfaceNode &node, std::size_t j, FullMatrix<double> &A,
+                           Vector<double> &r) const;
   /// F_T on the bodies, integrated on the sub-segments of each node's segment (the transitions
   /// inside them into out.node_states, the integrals into out)
   void assemble_tangential_force(bool jacobian, AssemblyResults &out);
@@ -284,8 +289,10 @@ public:
     double                  step = 0, defect = 0, worst_defect = 0, worst_Jd = 0;
     types::global_dof_index worst_row = 0;
     std::string             worst_kind; ///< stator, layer, rotor, g (node equation), w_r0, lambda_x, M, lambda_xr
+    double                  watched_defect = 0; ///< the defect's component in row `watch` (not divided by step)
   };
-  JacobianCheck check_jacobian(Vector<double> direction, double step);
+  JacobianCheck check_jacobian(Vector<double> direction, double step,
+                               types::global_dof_index watch = numbers::invalid_dof_index);
   /// Per contact pair (in x order): the stator top face's x-range and the upper body's bottom face's
   /// (NaN, NaN for the rigid rotor without a layer mesh): {x0_s, x1_s, x0_u, x1_u}
   std::vector<std::array<double, 4>> contact_pair_x_ranges() const;

@@ -86,6 +86,69 @@ void PlanarModel::assemble_tangential(const bool with_jacobian, AssemblyResults 
   assemble_tangential_force(with_jacobian, out);
 }
 
+void PlanarModel::free_relaxation_row(const PairState &ps, const InterfaceNode &node, const std::size_t j,
+                                      FullMatrix<double> &A, Vector<double> &r) const
+{
+  // Out of contact F_T = 0, and the layer's tip relaxes freely, k_t g + d_t v_d g' = 0, from the
+  // upstream node, or, where the exit B lies inside the segment, from B, where the slip path
+  // (eq. 50, F_N falling linearly to 0 at B) ends. As B crosses the node this is the slip node
+  // equation with F_N(x_j) = 0, so R has no jump there and Newton can move the exit across a node
+  // (g = 0 outside made R jump by g_j). Round the free part of the wavelength g falls to
+  // exp(-(free length) / ell) g_B, zero to round-off, so the layer still enters undeformed (eq.
+  // 41): the contact nodes do not read these g. Undamped (ell = 0): g = 0, as before.
+  const std::size_t  up = (j + 1) % nodes.size();
+  const unsigned int n = ps.l.size(), ig = n, iu = n + 1;
+  const double       k_t = now.slip_penalty, v_d = now.v_d, v_r = now.v_r, w_g = slip_weight(), dx = ps.dx;
+  const double       ell = std::abs(v_d) * d_t / k_t, g_j = solution(i_g0 + j), g_up = solution(i_g0 + up);
+  double              F0 = 0, g = 0, dg_up = 0;
+  std::vector<double> dF0, dg(n, 0.0);
+  if (ell > 0 && now.contact && normal_force_at(ps, node.t_up, F0, dF0))
+  { // B: the zone end nearest below the upstream node (a root of F_N, or of c where F_N = k_z c)
+    double t_B = node.t, slope = 0;
+    bool   of_force = false;
+    for (const bool force : {false, true})
+      if (!force || !continuum())
+        for (double t : roots_in_unit_interval(force ? ps.ff : ps.cc))
+          if (t > t_B && t < node.t_up)
+            t_B = t, of_force = force;
+    // the slip sign the node equation would take with the node in contact (its stick trial)
+    const UpstreamEnd   ue = upstream_end(ps, node);
+    std::vector<double> qj, dqj;
+    kinematic_rows(ps, node.t, qj, dqj);
+    const double K = ue.A - (pair_dot(ps, qj) - v_r * node.x);
+    const int    s = k_t * (g_up - K / v_d) + d_t * (pair_dot(ps, dqj) - v_r) > 0 ? 1 : -1;
+    const RelaxedSlip to_B = relaxed_slip((node.t_up - t_B) * dx, ell, s * mu * F0 / k_t, 0.0, g_up);
+    const double      E2   = std::exp(-(t_B - node.t) * dx / ell);
+    g     = E2 * to_B.g;
+    dg_up = E2 * to_B.E;
+    // B moves with U: dt_B/dU = -(d(poly)/dU) / poly'(t_B)
+    std::vector<double> phi, dphi;
+    double              dg_dtB = 0;
+    if (t_B > node.t)
+    {
+      compression_rows(ps, t_B, phi, dphi);
+      slope  = dpoly(of_force ? ps.ff : ps.cc, t_B);
+      dg_dtB = -dx * E2 * (to_B.dg_dDelta + to_B.g / ell);
+    }
+    for (unsigned int k = 0; k < n; ++k)
+    {
+      const double row  = of_force ? force_row(ps, k, phi, dphi) : (phi.empty() ? 0.0 : phi[k]);
+      const double dt_B = slope != 0 ? -row / slope : 0.0;
+      dg[k] = E2 * (to_B.beta - to_B.E) * s * mu * dF0[k] / k_t + dg_dtB * dt_B;
+    }
+  }
+  else if (ell > 0)
+  { // free from the upstream node
+    dg_up = std::exp(-(node.t_up - node.t) * dx / ell);
+    g     = dg_up * g_up;
+  }
+  r(ig)     = w_g * (g_j - g);
+  A(ig, ig) = w_g;
+  A(ig, iu) = -w_g * dg_up;
+  for (unsigned int k = 0; k < n; ++k)
+    A(ig, k) = -w_g * dg[k];
+}
+
 void PlanarModel::assemble_node_equations(const bool with_jacobian, std::vector<NodeState> &node_states)
 {
   const std::size_t  nn = nodes.size();
@@ -108,11 +171,13 @@ void PlanarModel::assemble_node_equations(const bool with_jacobian, std::vector<
     double       F_N = 0;
     const bool   in_contact = now.contact && normal_force_at(ps, node.t, F_N, dFN);
     st.F_N = F_N;
-    if (!now.tangential || !in_contact)
-    { // the layer enters the contact undeformed, eq. (41)/(44): g = 0 outside
+    if (!now.tangential)
+    {
       r(ig)     = w_g * g_j;
       A(ig, ig) = w_g;
     }
+    else if (!in_contact)
+      free_relaxation_row(ps, node, j, A, r);
     else
     {
       auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) { kinematic_rows(ps, t, q, dq); };
