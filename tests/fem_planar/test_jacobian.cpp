@@ -55,6 +55,36 @@ void march(PlanarModel &model, double v_r)
     BOOST_REQUIRE_MESSAGE(model.solve_at_speed(std::max(v, v_r)), "no converged state at v_r = " << v);
 }
 
+/// The index of the first unknown of a kind (PlanarModel::unknown_kind: "g", "w_r0", ...), or n
+std::size_t first_unknown(const PlanarModel &model, const std::size_t n, const std::string &kind)
+{
+  std::size_t i = 0;
+  while (i < n && model.unknown_kind(i) != kind)
+    ++i;
+  return i;
+}
+
+/// The changes of a sampled D(sigma) from one sample to the next: their median, the largest and the
+/// step where it lies. A jump of R shows as one step change far above the median, whatever the step.
+struct StepChanges
+{
+  double      median = 0, largest = 0;
+  std::size_t at = 0;
+};
+StepChanges step_changes(const std::vector<double> &phi)
+{
+  std::vector<double> inc;
+  for (std::size_t i = 0; i + 1 < phi.size(); ++i)
+    inc.push_back(std::abs(phi[i + 1] - phi[i]));
+  StepChanges c;
+  c.at                       = std::max_element(inc.begin(), inc.end()) - inc.begin();
+  std::vector<double> sorted = inc;
+  std::sort(sorted.begin(), sorted.end());
+  c.median  = sorted[sorted.size() / 2];
+  c.largest = sorted.back();
+  return c;
+}
+
 bool has_state(const usm::fem::NormalContactResult &r, int state)
 {
   return std::any_of(r.tangential.subzones.begin(), r.tangential.subzones.end(),
@@ -161,9 +191,7 @@ BOOST_AUTO_TEST_CASE(node_equation_has_no_jump_where_a_node_switches_between_sti
   march(model, -0.6);
   const auto &nodes = model.last_result().tangential.samples; // x, F_N, F_T, g, v_rel, state per node
   const dealii::Vector<double> u = model.checkpoint().solution;
-  std::size_t i_g0 = 0;
-  while (i_g0 < u.size() && model.unknown_kind(i_g0) != "g")
-    ++i_g0;
+  const std::size_t i_g0 = first_unknown(model, u.size(), "g");
   BOOST_REQUIRE(i_g0 + nodes.size() <= u.size());
   int checked = 0;
   for (std::size_t j = 0; j < nodes.size(); ++j)
@@ -182,13 +210,9 @@ BOOST_AUTO_TEST_CASE(node_equation_has_no_jump_where_a_node_switches_between_sti
       const double sigma = span * i / n_steps;
       phi.push_back(i == 0 ? 0.0 : std::abs(model.check_jacobian(d, sigma).defect * sigma));
     }
-    std::vector<double> inc;
-    for (std::size_t i = 0; i + 1 < phi.size(); ++i)
-      inc.push_back(std::abs(phi[i + 1] - phi[i]));
-    std::vector<double> sorted = inc;
-    std::sort(sorted.begin(), sorted.end());
-    const double median = sorted[sorted.size() / 2], largest = sorted.back();
-    const auto   at     = std::max_element(inc.begin(), inc.end()) - inc.begin();
+    const StepChanges c = step_changes(phi);
+    const double      median = c.median, largest = c.largest;
+    const auto        at     = c.at;
     BOOST_TEST_MESSAGE("slip node at x = " << nodes[j][0] << ", stick upstream: g_up moved by up to " << span
                                            << "; |D|/|Jd| at the ends " << phi.front() << ", " << phi.back()
                                            << "; step changes: median " << median << ", largest " << largest
@@ -213,11 +237,7 @@ BOOST_AUTO_TEST_CASE(node_equation_has_no_jump_where_the_exit_crosses_a_node)
   march(model, -0.3);
   const auto &nodes = model.last_result().tangential.samples; // x, F_N, F_T, g, v_rel, state per node
   const dealii::Vector<double> u = model.checkpoint().solution;
-  std::size_t i_w = 0, i_g0 = 0;
-  while (i_w < u.size() && model.unknown_kind(i_w) != "w_r0")
-    ++i_w;
-  while (i_g0 < u.size() && model.unknown_kind(i_g0) != "g")
-    ++i_g0;
+  const std::size_t i_w = first_unknown(model, u.size(), "w_r0"), i_g0 = first_unknown(model, u.size(), "g");
   BOOST_REQUIRE(i_w < u.size());
   BOOST_REQUIRE(i_g0 + nodes.size() <= u.size());
   // the exit: the in-contact node whose downstream neighbour (lower x) is out of contact
@@ -242,13 +262,9 @@ BOOST_AUTO_TEST_CASE(node_equation_has_no_jump_where_the_exit_crosses_a_node)
                          : std::abs(model.check_jacobian(d, sigma, i_g0 + j_exit).watched_defect) +
                              std::abs(model.check_jacobian(d, sigma, i_g0 + (j_exit + nodes.size() - 1) % nodes.size()).watched_defect));
   }
-  std::vector<double> inc;
-  for (std::size_t i = 0; i + 1 < phi.size(); ++i)
-    inc.push_back(std::abs(phi[i + 1] - phi[i]));
-  std::vector<double> sorted = inc;
-  std::sort(sorted.begin(), sorted.end());
-  const double median = sorted[sorted.size() / 2], largest = sorted.back();
-  const auto   at     = std::max_element(inc.begin(), inc.end()) - inc.begin();
+  const StepChanges c = step_changes(phi);
+  const double      median = c.median, largest = c.largest;
+  const auto        at     = c.at;
   BOOST_TEST_MESSAGE("exit node at x = " << nodes[j_exit][0] << " (F_N " << nodes[j_exit][1] << " N/m, g " << nodes[j_exit][3]
                                          << " m); w_r0 moved by up to " << span << " m; step changes: median " << median
                                          << ", largest " << largest << " at sigma = " << span * (double(at) + 0.5 - n_steps) / n_steps);
