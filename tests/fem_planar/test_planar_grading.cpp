@@ -194,7 +194,7 @@ BOOST_AUTO_TEST_CASE(focus_grades_its_quarter_towards_a_vertex_at_the_focus)
 {
   json j = reference_mesh(2, 64, 16);
   const usm::Scene plain = scene_from(j);
-  const double     L = plain.motor.wavelength_m, c = 1.9297e-3, b = -1.6409e-3;
+  const double     c = 1.9297e-3, b = -1.6409e-3;
   j["models"]["fem"]["x_focus_m"] = {c, b};
   for (const double power : {1.0, 2.0, 3.0})
   {
@@ -235,7 +235,6 @@ BOOST_AUTO_TEST_CASE(focus_grades_its_quarter_towards_a_vertex_at_the_focus)
   for (std::size_t p = 0; p < pairs.size(); ++p)
     BOOST_TEST((pairs[p][0] == xs[p] && pairs[p][1] == xs[p + 1]));
   BOOST_TEST(r.c_m == 1.9297e-3, boost::test_tools::tolerance(1e-3)); // the entry near the focus put there
-  (void)L;
 }
 
 // A focus on the crest, outside the quarters, two in one quarter, or a cell count without x = +-L/4

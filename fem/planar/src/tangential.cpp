@@ -98,7 +98,7 @@ void PlanarModel::free_relaxation_row(const PairState &ps, const InterfaceNode &
   // 41): the contact nodes do not read these g. Undamped (ell = 0): g = 0, as before.
   const std::size_t  up = (j + 1) % nodes.size();
   const unsigned int n = ps.l.size(), ig = n, iu = n + 1;
-  const double       k_t = now.slip_penalty, v_d = now.v_d, v_r = now.v_r, w_g = slip_weight(), dx = ps.dx;
+  const double       k_t = now.slip_penalty, v_d = now.v_d, w_g = slip_weight(), dx = ps.dx;
   const double       ell = std::abs(v_d) * d_t / k_t, g_j = solution(i_g0 + j), g_up = solution(i_g0 + up);
   double              F0 = 0, g = 0, dg_up = 0;
   std::vector<double> dF0, dg(n, 0.0);
@@ -112,11 +112,8 @@ void PlanarModel::free_relaxation_row(const PairState &ps, const InterfaceNode &
           if (t > t_B && t < node.t_up)
             t_B = t, of_force = force;
     // the slip sign the node equation would take with the node in contact (its stick trial)
-    const UpstreamEnd   ue = upstream_end(ps, node);
     std::vector<double> qj, dqj;
-    kinematic_rows(ps, node.t, qj, dqj);
-    const double K = ue.A - (pair_dot(ps, qj) - v_r * node.x);
-    const int    s = k_t * (g_up - K / v_d) + d_t * (pair_dot(ps, dqj) - v_r) > 0 ? 1 : -1;
+    const int s = stick_trial(ps, upstream_end(ps, node), g_up, node.t, qj, dqj) > 0 ? 1 : -1;
     const RelaxedSlip to_B = relaxed_slip((node.t_up - t_B) * dx, ell, s * mu * F0 / k_t, 0.0, g_up);
     const double      E2   = std::exp(-(t_B - node.t) * dx / ell);
     g     = E2 * to_B.g;
@@ -180,23 +177,20 @@ void PlanarModel::assemble_node_equations(const bool with_jacobian, std::vector<
       free_relaxation_row(ps, node, j, A, r);
     else
     {
-      auto q_rows = [&](double t, std::vector<double> &q, std::vector<double> &dq) { kinematic_rows(ps, t, q, dq); };
-      auto dot    = [&](const std::vector<double> &row) { return pair_dot(ps, row); };
+      auto dot = [&](const std::vector<double> &row) { return pair_dot(ps, row); };
       const UpstreamEnd ue = upstream_end(ps, node);
       const double      t_e = ue.t;
       const bool        entry = ue.entry;
+      const double      g_up = entry ? 0.0 : solution(i_g0 + up);
       std::vector<double> qj, dqj;
-      q_rows(node.t, qj, dqj);
+      const double F_tr = stick_trial(ps, ue, g_up, node.t, qj, dqj); // leaves the rows at the node in qj, dqj
       // v_d (g_up - g_j) = int_{x_j}^{x_e} v_rel dx in stick: K = Q(x_e) - Q(x_j) - v_r (x_e - x_j)
       const double x_e = ps.x0 + t_e * ps.dx, Delta = x_e - node.x;
       const double K = ue.A - (dot(qj) - v_r * node.x);
       std::vector<double> dK(n);
       for (unsigned int k = 0; k < n; ++k)
         dK[k] = ue.dA[k] - qj[k];
-      const double g_up = entry ? 0.0 : solution(i_g0 + up);
       const double vrel0 = dot(dqj) - v_r; // v_rel with the layer tip at rest relative to the rotor
-      const double g_tr  = g_up - K / v_d;
-      const double F_tr  = k_t * g_tr + d_t * vrel0;
       st.margin = mu * F_N - std::abs(F_tr);
       UpstreamEnd rs = ue;
       if (st.margin >= 0 && resume_stick(ps, node, g_up, rs))
