@@ -107,7 +107,7 @@ json comparison_rows(const SceneRunState &st)
   add("contact end b", "mm", NAN, value(r, "/normal_contact/b_m", 1e3), value(f, "/normal_contact/b_m", 1e3));
   add("contact begin c", "mm", NAN, value(r, "/normal_contact/c_m", 1e3), value(f, "/normal_contact/c_m", 1e3));
   add("stator peak deflection / first-harmonic amplitude", "-", NAN,
-      get(r, "/normal_contact/stator_peak_m") / get(r, "/normal_contact/stator_amplitude_m"),
+      value(r, "/normal_contact/stator_peak_m", 1.0 / get(r, "/normal_contact/stator_amplitude_m")),
       value(f, "/normal_contact/stator_peak_m", 1.0 / get(f, "/normal_contact/stator_amplitude_m")),
       "higher harmonics of the stator shape (contact-force harmonics near a dispersion branch)");
   add("moment amplitude for the target amplitude", "N m", NAN, value(r, "/normal_contact/moment_amplitude_n"),

@@ -139,7 +139,7 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       for (const char *k : {"reference_state/c_star_m", "reference_state/w_s_at_c_star_m"})
         if (reference)
           take_scene_value(k);
-      for (const char *k : {"modal/f_free_hz", "modal/f_full_contact_hz"})
+      for (const char *k : {"modal/f_free_hz", "modal/f_full_contact_hz", "modal/f_full_contact_flexible_hz"})
         if (modal)
           take_scene_value(k);
     }
@@ -181,15 +181,19 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       using Partner = fem::PeriodicCellProblem::Partner;
       try
       {
-        add("modal/f_free_hz", fem::solve_periodic_cell(fem::periodic_cell_problem(s, Partner::none)).frequency_symmetric_hz());
-        add("modal/f_full_contact_hz",
-            fem::solve_periodic_cell(fem::periodic_cell_problem(s, s.motor.rotor.rigid ? Partner::rigid : Partner::flexible))
-              .frequency_symmetric_hz());
+        auto f = [&](const Partner partner) {
+          return fem::solve_periodic_cell(fem::periodic_cell_problem(s, partner)).frequency_symmetric_hz();
+        };
+        const double f_flexible = f(Partner::flexible);
+        add("modal/f_free_hz", f(Partner::none));
+        add("modal/f_full_contact_hz", s.motor.rotor.rigid ? f(Partner::rigid) : f_flexible);
+        add("modal/f_full_contact_flexible_hz", f_flexible);
       }
       catch (const std::exception &)
       {
-        add("modal/f_free_hz", NAN);
-        add("modal/f_full_contact_hz", NAN);
+        for (const char *k : {"modal/f_free_hz", "modal/f_full_contact_hz", "modal/f_full_contact_flexible_hz"})
+          if (family[k].size() < (level > 0 ? 3u : 1u)) // this member not yet added
+            add(k, NAN);
       }
     }
 #endif
@@ -235,12 +239,19 @@ json reduced_error_estimates(const Scene &scene, const json &reduced, const Prog
     return json{{"quantities", quantities}};
   const int  N = scene.reduced->harmonics;
   std::map<std::string, std::vector<double>> family;
-  const bool normal = reduced.contains("normal_contact"), speed = reduced.contains("speed_force");
-  for (const char *k : {"normal_contact/c_m", "normal_contact/b_m", "normal_contact/alpha", "normal_contact/moment_amplitude_n"})
+  const bool normal = reduced.contains("normal_contact"), speed = reduced.contains("speed_force"),
+             reference = reduced.contains("reference_state");
+  for (const char *k : {"normal_contact/c_m", "normal_contact/b_m", "normal_contact/alpha", "normal_contact/moment_amplitude_n",
+                        "normal_contact/stator_peak_m"})
     if (normal)
       family[k].push_back(value_at(reduced, std::string("/") + k));
   for (const char *k : {"speed_force/stall_force_n", "speed_force/no_load_speed_m_s"})
     if (speed)
+      family[k].push_back(value_at(reduced, std::string("/") + k));
+  // App. B's reference state (its frequencies are closed forms of the beam, without truncation)
+  for (const char *k : {"reference_state/c_star_m", "reference_state/w_s_at_c_star_m", "reference_state/v_r_ref_m_s",
+                        "reference_state/v_r_pure_stick_m_s", "reference_state/stall_force_n"})
+    if (reference)
       family[k].push_back(value_at(reduced, std::string("/") + k));
   for (int level = 1; level <= 2; ++level)
   {
@@ -257,6 +268,16 @@ json reduced_error_estimates(const Scene &scene, const json &reduced, const Prog
         family["normal_contact/b_m"].push_back(s.b);
         family["normal_contact/alpha"].push_back(s.alpha(scene.motor.wavelength_m));
         family["normal_contact/moment_amplitude_n"].push_back(s.moment_amplitude);
+        family["normal_contact/stator_peak_m"].push_back(m.stator_peak(s));
+      }
+      if (reference)
+      {
+        const reduced::ReferenceState r = reduced::reference_state(scene, n);
+        family["reference_state/c_star_m"].push_back(r.c_star_m);
+        family["reference_state/w_s_at_c_star_m"].push_back(r.w_s_at_c_star_m);
+        family["reference_state/v_r_ref_m_s"].push_back(r.v_r_ref_eq_b1);
+        family["reference_state/v_r_pure_stick_m_s"].push_back(r.v_r_pure_stick);
+        family["reference_state/stall_force_n"].push_back(r.stall_force_n);
       }
       if (speed)
       {

@@ -402,7 +402,9 @@ std::string summary_table(const json &r)
   std::string md;
   md += "### Summary: paper, reduced model, FE model\n\n"
         "Each model value with its estimated discretisation error (± , see *Error bars* below; none shown: no "
-        "estimate).\n\n"
+        "estimate). The reduced linear frequencies are closed forms of the beam (no truncation in N); the jump "
+        "frequencies (both models) and the decoupled FE no-load speed have no family (each would "
+        "repeat a continuation or a curve per member).\n\n"
         "| quantity | unit | paper | reduced | FE | reduced vs paper | FE vs reduced | verdict | note |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto &row : r["comparison"])

@@ -105,6 +105,15 @@ Eigen::VectorXd NormalContactModel::normal_force_coefficients(const NormalSoluti
   return d_.k_z * g + damping_scale_ * d_.d_z * d_.v_d * (basis_.derivative_matrix() * g);
 }
 
+double NormalContactModel::stator_peak(const NormalSolution &s) const
+{
+  const int n = 8 * s.harmonics() + 64;
+  double    peak = 0.0;
+  for (int i = 0; i < n; ++i)
+    peak = std::max(peak, std::abs(stator(s, wavelength() * (double(i) / n - 0.5))));
+  return peak;
+}
+
 double NormalContactModel::stator(const NormalSolution &s, const double x, const int derivative) const
 {
   Eigen::VectorXd phi, d1, d2;

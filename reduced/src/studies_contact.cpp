@@ -16,10 +16,8 @@ std::vector<double> to_vector(const Eigen::VectorXd &v) { return {v.data(), v.da
 
 json normal_section(const NormalContactModel &m, const NormalSolution &s)
 {
-  const int n = s.harmonics();
-  double    peak = 0.0;
-  for (int i = 0; i < 8 * n + 64; ++i)
-    peak = std::max(peak, std::abs(m.stator(s, m.wavelength() * (i / (8.0 * n + 64) - 0.5))));
+  const int    n    = s.harmonics();
+  const double peak = m.stator_peak(s);
   json distance_s = json::array(), distance_r = json::array();
   for (int h = 1; h <= std::min(n, 5); ++h)
   {

@@ -7,6 +7,8 @@
 #include <usm/convergence.hpp>
 #include <usm/fem/modal.hpp>
 #include <usm/fem/planar.hpp>
+#include <usm/reduced/normal_contact.hpp>
+#include <usm/reduced/studies.hpp>
 
 #include "../support/parallel_fixture.hpp"
 
@@ -150,6 +152,48 @@ BOOST_AUTO_TEST_CASE(fem_estimates_are_written_beside_the_values)
   BOOST_TEST(summary["normal_contact"].contains("c_m_error_estimate"));
   BOOST_TEST(summary["normal_contact"]["c_m_error_estimate"].get<double>() == 1.25 * 0.01875 / 3.0, // GCI: F_s |f_3 - f_2| / (r^p - 1)
              boost::test_tools::tolerance(1e-9));
+}
+
+// The reduced model's App. B reference state and the stator's peak carry the bar of the N family
+// (N, 2N, 4N), and that bar covers the error of N against 16 N (an answer the estimate did not use).
+BOOST_AUTO_TEST_CASE(reduced_reference_state_estimate_covers_the_error_against_16_n)
+{
+  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
+  BOOST_REQUIRE(in.good());
+  json j;
+  in >> j;
+  const usm::Scene scene = usm::parse_scene(j.dump(), "reference.json");
+  const int        N     = scene.reduced->harmonics;
+  const auto       at    = [&](int n) { return usm::reduced::reference_state(scene, n); };
+  const auto       peak  = [&](int n) {
+    const usm::reduced::NormalContactModel m(scene, n);
+    return m.stator_peak(m.solve());
+  };
+  const auto r = at(N);
+  const usm::reduced::NormalContactModel m(scene, N);
+  const usm::reduced::NormalSolution     s = m.solve();
+  json reduced{{"normal_contact", {{"c_m", s.c}, {"b_m", s.b}, {"alpha", s.alpha(scene.motor.wavelength_m)},
+                                   {"moment_amplitude_n", s.moment_amplitude}, {"stator_peak_m", m.stator_peak(s)}}},
+               {"reference_state", {{"c_star_m", r.c_star_m}, {"w_s_at_c_star_m", r.w_s_at_c_star_m},
+                                    {"v_r_ref_m_s", r.v_r_ref_eq_b1}, {"v_r_pure_stick_m_s", r.v_r_pure_stick},
+                                    {"stall_force_n", r.stall_force_n}}}};
+  const json est = usm::compare::reduced_error_estimates(scene, reduced, nullptr)["quantities"];
+  const auto fine = at(16 * N);
+  for (const auto &[key, truth] : {std::pair{"reference_state/c_star_m", fine.c_star_m},
+                                   std::pair{"reference_state/w_s_at_c_star_m", fine.w_s_at_c_star_m},
+                                   std::pair{"reference_state/v_r_pure_stick_m_s", fine.v_r_pure_stick},
+                                   std::pair{"normal_contact/stator_peak_m", peak(16 * N)}})
+  {
+    BOOST_TEST_REQUIRE(est.contains(key), key);
+    const json  &q      = est[key];
+    const double value  = q["values"][0].get<double>(), bar = q["error_estimate"].get<double>();
+    BOOST_TEST_MESSAGE(key << ": " << q["values"].dump() << " bar " << bar << ", error against 16 N " << std::abs(value - truth));
+    BOOST_TEST(q["values"].size() == 3u);
+    BOOST_TEST(std::isfinite(bar));
+    BOOST_TEST(std::abs(value - truth) <= bar, key << ": error " << std::abs(value - truth) << " > bar " << bar);
+  }
+  BOOST_TEST(est["reference_state/c_star_m"]["values"][1].get<double>() == at(2 * N).c_star_m);
+  BOOST_TEST(est["normal_contact/stator_peak_m"]["values"][2].get<double>() == peak(4 * N));
 }
 
 BOOST_AUTO_TEST_CASE(order_cause_changes_only_the_normal_damping)

@@ -271,3 +271,37 @@ BOOST_AUTO_TEST_CASE(focus_outside_a_quarter_is_refused)
     BOOST_TEST(std::string(e.what()).find("x_focus_m") != std::string::npos);
   }
 }
+
+// A mesh graded hard towards the zone ends (power 4: the cell at the focus is 1/16^4 of the
+// quarter) lifts the residual's round-off floor above models.fem.tolerance of the force-scaled
+// measure (1.3e-10 ... 3e-10 against 1e-10; every row then sits at ~1e-16 of the magnitude of its
+// own terms). Newton accepts such a residual as round-off, and the answer is the one a tolerance
+// above the floor accepts; an iterate still converging (max_iterations cut before the floor, its
+// rows at ~1e-9 of their terms, its relative residual already below round_off_residual) is refused.
+BOOST_AUTO_TEST_CASE(strongly_graded_mesh_converges_at_its_round_off_floor)
+{
+  json j                              = reference_mesh(2, 64, 16);
+  j["models"]["fem"]["x_focus_m"]     = {1.9297e-3, -1.6409e-3};
+  j["models"]["fem"]["x_focus_power"] = 4.0;
+  const auto   at_floor = normal_contact(j);
+  const double tol      = scene_from(j).fem->tolerance;
+  BOOST_TEST_REQUIRE(!at_floor.residual_history.empty());
+  BOOST_TEST_MESSAGE("last relative residual " << at_floor.residual_history.back());
+  // the scene still exercises the floor: its last residual lies above the tolerance
+  BOOST_TEST(at_floor.residual_history.back() > tol);
+  json loose                          = j;
+  loose["models"]["fem"]["tolerance"] = 1e-9;
+  const auto by_tolerance             = normal_contact(loose);
+  BOOST_TEST(by_tolerance.residual_history.back() < 1e-9);
+  for (const auto &[a, b] : {std::pair{at_floor.alpha, by_tolerance.alpha}, std::pair{at_floor.c_m, by_tolerance.c_m},
+                             std::pair{at_floor.b_m, by_tolerance.b_m},
+                             std::pair{at_floor.moment_amplitude_n, by_tolerance.moment_amplitude_n}})
+    BOOST_TEST(a == b, boost::test_tools::tolerance(1e-9));
+
+  json cut                                 = j;
+  cut["models"]["fem"]["max_iterations"]   = 3;
+  const auto unconverged                   = usm::fem::normal_contact_study(scene_from(cut), planar_test::quiet());
+  BOOST_TEST(!unconverged.converged);
+  BOOST_TEST_REQUIRE(!unconverged.residual_history.empty());
+  BOOST_TEST(unconverged.residual_history.back() < 1e-6); // below round_off_residual: the row test refused it
+}

@@ -4,7 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
+#include <limits>
 #include <cstdlib>
 #include <iostream>
 
@@ -38,6 +41,22 @@ double PlanarModel::residual_measure() const
   return rel;
 }
 
+double PlanarModel::residual_round_off_ratio() const
+{
+  std::vector<double> terms(n_total, 0.0); // sum_j |J_ij u_j| of this process's part of J
+  for (types::global_dof_index i = 0; i < n_total; ++i)
+    for (auto e = jacobian_matrix.begin(i); e != jacobian_matrix.end(i); ++e)
+      terms[i] += std::abs(e->value() * solution(e->column()));
+  if (n_proc > 1)
+    Utilities::MPI::sum(ArrayView<const double>(terms), opts.communicator, ArrayView<double>(terms));
+  // a row without terms (all its unknowns zero) must hold R_i = 0 up to round-off of the largest
+  const double floor = std::numeric_limits<double>::epsilon() * *std::max_element(terms.begin(), terms.end());
+  double       ratio = 0;
+  for (types::global_dof_index i = 0; i < n_total; ++i)
+    ratio = std::max(ratio, std::abs(residual(i)) / (terms[i] + floor + std::numeric_limits<double>::min()));
+  return ratio;
+}
+
 bool PlanarModel::newton(const std::string &stage)
 {
   const int    max_it = scene.fem->max_iterations;
@@ -46,6 +65,23 @@ bool PlanarModel::newton(const std::string &stage)
   AssemblyResults at = assemble(true); // the last assembly with the Jacobian
   double r0 = residual.l2_norm();
   auto measure = [&]() { return residual_measure(); };
+  // below tol, or the residual at the round-off level of its own terms (on strongly graded meshes
+  // the cells' aspect ratios put that floor above tol of the force-scaled measure): no step can
+  // lower it. Needs the Jacobian at the current solution.
+  auto converged = [&](const double rel) {
+    if (rel < tol)
+      return true;
+    if (rel >= ns.round_off_residual)
+      return false;
+    const double ratio = residual_round_off_ratio();
+    if (ratio >= ns.round_off_row)
+      return false;
+    if (opts.verbose)
+      std::cerr << fmt::format("  [{}] residual at round-off (max_i |R_i| / sum_j |J_ij u_j| = {:.2e}); accepted at "
+                               "|R|/R_ref = {:.3e}\n",
+                               stage, ratio, rel);
+    return true;
+  };
 
   for (int it = 0; it < max_it; ++it)
   {
@@ -61,7 +97,7 @@ bool PlanarModel::newton(const std::string &stage)
           states += fmt::format("{}{} ", j, ".s+-"[at.node_states[j].state]);
       std::cerr << "    states: " << states << "\n";
     }
-    if (rel < tol)
+    if (converged(rel))
       return true;
     // stagnation with F_T fed back (the states frozen on an ended branch, see restart_decoupled):
     // give up early, the caller restarts
@@ -112,7 +148,7 @@ bool PlanarModel::newton(const std::string &stage)
   }
   const double rel = measure();
   result.residual_history.push_back(rel);
-  return rel < tol;
+  return converged(rel);
 }
 
 std::string PlanarModel::unknown_kind(const types::global_dof_index i) const

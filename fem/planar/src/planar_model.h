@@ -111,6 +111,9 @@ private:
   HarmonicRows stator_harmonic_rows() const;
   bool newton(const std::string &stage);
   double residual_measure() const; ///< relative residual of the last assembly (per body, see newton)
+  /// max_i |R_i| / sum_j |J_ij u_j| of the last assembly with the Jacobian (the parts of all
+  /// processes): near machine epsilon the residual is the round-off of its own terms
+  double residual_round_off_ratio() const;
   void postprocess(const StatorHarmonic &harmonic);
   /// mid-plane mean, harmonic, peak; flexible rotor's harmonic; returns the mean
   double postprocess_stator(const StatorHarmonic &harmonic);

@@ -170,7 +170,7 @@ nlohmann::json normal_contact_json(const Scene &scene, const NormalContactResult
 
 // the settings structs as summary.json records them: one key per field, named as the field
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NewtonSettings, residual_floor, stagnation_from, stagnation_window, stagnation_ratio,
-                                   round_off_step, round_off_residual, line_search_steps, line_search_factor, armijo,
+                                   round_off_step, round_off_residual, round_off_row, line_search_steps, line_search_factor, armijo,
                                    state_trace)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ContinuationSettings, step_growth, step_cut, damping_min_step,
                                    coupling_min_step_continuum, coupling_min_step_point, eps_t_start, eps_t_growth_max,

@@ -76,6 +76,9 @@ public:
   // Field evaluation (wave frame), valid for any x.
   double stator(const NormalSolution &s, double x, int derivative = 0) const;
   double rotor(const NormalSolution &s, double x, int derivative = 0) const;
+  /// The stator's largest |w_s| over the wavelength, sampled at 8 N + 64 points (N: the
+  /// solution's harmonics; the summary's stator_peak_m).
+  double stator_peak(const NormalSolution &s) const;
   /// Coefficients of the gap g = w_s - w_r (= w_c in contact, eq. 46) in the basis.
   Eigen::VectorXd gap_coefficients(const NormalSolution &s) const;
   /// Coefficients of k_z g + d_z v_d g': F_N inside the contact zone (eqs. 38, 40).

@@ -113,6 +113,10 @@ struct NewtonSettings
   double stagnation_ratio   = 0.5;   ///< iterations
   double round_off_step     = 1e-13; ///< a step below this x |u|_max at a relative residual below
   double round_off_residual = 1e-6;  ///< this is accepted (the floor of double precision)
+  double round_off_row      = 1e-14; ///< at a relative residual below round_off_residual, a residual whose every
+                                     ///< row is below this x the magnitude of its terms, sum_j |J_ij u_j|, is
+                                     ///< round-off and accepted (strongly graded meshes lift that floor above
+                                     ///< the tolerance)
   int    line_search_steps  = 12;    ///< at most this many step lengths 1, f, f^2, ... (f: line_search_factor)
   double line_search_factor = 0.5;
   double armijo             = 1e-4;  ///< sufficient decrease |R_new| < (1 - armijo x step) |R|
