@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace usm::compare
 {
 using nlohmann::json;
@@ -80,6 +82,20 @@ std::string dispersion_markdown(const json &modal)
   for (const json &n : flagged)
     list += (list.empty() ? "" : ", ") + n.dump();
   md += "\nFlagged harmonics: " + (list.empty() ? std::string("none") : list) + ".";
+  if (d.contains("surface_waves") && d["surface_waves"].is_object())
+  {
+    const json  &w     = d["surface_waves"];
+    const double limit = w.value("rayleigh_limit_distance", NAN);
+    md += fmt::format(
+      " Surface waves: every harmonic travels at v_w = lambda f = {} m/s; the strip's shear and Rayleigh speeds are {} "
+      "and {} m/s, so for n k h_s >> 1 its branch is the Rayleigh wave and the distance tends to v_w / c_R - 1 = {}{}. "
+      "A normal load moving at v_w meets a surface {} times as compliant as a static one (half-plane, steady; "
+      "docs/x_damping.md §6.5).",
+      number(w.value("wave_speed_m_s", json()), "{:.1f}"), number(w.value("strip_shear_wave_speed_m_s", json()), "{:.1f}"),
+      number(w.value("strip_rayleigh_speed_m_s", json()), "{:.1f}"), percent(w.value("rayleigh_limit_distance", json())),
+      std::abs(limit) <= d.value("flag_distance", 0.0) ? " (within the flag distance: the high harmonics are flagged by it)" : "",
+      number(w.value("moving_load_compliance_factor", json()), "{:.2f}"));
+  }
   if (d.contains("harmonics_requested") && d["harmonics_requested"].is_number() &&
       d["harmonics_requested"].get<std::size_t>() > d.value("harmonics", json::array()).size())
     md += fmt::format(" Computed up to n = {} of the N = {} harmonics.", d["harmonics"].size(),

@@ -1,7 +1,8 @@
 // Tests of the dispersion diagnostics (issue 11): the beam's branches against their closed form,
 // the strip's branch at n = 1 against the free periodic cell, the fundamental-harmonic measure, the
 // strip's branch against the Rayleigh-Lamb A0 root, a resonance placed on purpose, and the limits
-// of the dynamic-stiffness ratio (-> 1 as Omega -> 0, sign change across the branch).
+// of the dynamic-stiffness ratio (-> 1 as Omega -> 0, sign change across the branch), the Rayleigh
+// speed and the moving load's compliance factor, and the high harmonics' Rayleigh limit.
 #define BOOST_TEST_MODULE fem_dispersion
 #include <boost/test/unit_test.hpp>
 
@@ -263,6 +264,59 @@ BOOST_AUTO_TEST_CASE(receptance_has_the_slender_beam_limit)
   BOOST_TEST(d.strip_branch_hz / d.beam_branch_hz == 1.0, boost::test_tools::tolerance(5e-3));
 }
 
+// The Rayleigh speed against its closed form (Rayleigh 1885): nu = 1/4 in plane strain gives
+// c_R / c_2 = sqrt(2 - 2 / sqrt(3)), and so does plane stress with nu = 1/3 (the same c_2 / c_1). The
+// moving load's compliance factor tends to 1 as v -> 0, grows without bound towards c_R, is negative
+// between c_R and c_2 and undefined from c_2 on.
+BOOST_AUTO_TEST_CASE(rayleigh_speed_and_moving_load_factor_have_their_classical_limits)
+{
+  const double exact = std::sqrt(2 - 2 / std::sqrt(3.0));
+  for (const auto &[material, plane_stress] : {std::pair{BodyMaterial{70e9, 0.25, 2700, 1}, false},
+                                               std::pair{BodyMaterial{70e9, 1.0 / 3.0, 2700, 1}, true}})
+  {
+    const ElasticWaveSpeeds w = elastic_wave_speeds(material, plane_stress);
+    BOOST_TEST(w.shear_m_s == std::sqrt(material.youngs_modulus_pa / (2 * (1 + material.poisson_ratio)) / 2700),
+               boost::test_tools::tolerance(1e-14));
+    BOOST_TEST(w.shear_m_s * w.shear_m_s / (w.p_m_s * w.p_m_s) == 1.0 / 3.0, boost::test_tools::tolerance(1e-13));
+    BOOST_TEST(w.rayleigh_m_s / w.shear_m_s == exact, boost::test_tools::tolerance(1e-12));
+    const double c_R = w.rayleigh_m_s, c_2 = w.shear_m_s;
+    BOOST_TEST(moving_load_compliance_factor(material, plane_stress, 1e-5 * c_2) == 1.0, boost::test_tools::tolerance(1e-8));
+    BOOST_TEST(moving_load_compliance_factor(material, plane_stress, 1e-2 * c_2) == 1.0, boost::test_tools::tolerance(1e-3));
+    double previous = 1.0;
+    for (const double f : {0.2, 0.4, 0.6, 0.8, 0.95, 0.999})
+    {
+      const double D = moving_load_compliance_factor(material, plane_stress, f * c_R);
+      BOOST_TEST(D > previous);
+      previous = D;
+    }
+    BOOST_TEST(previous > 100);
+    BOOST_TEST(moving_load_compliance_factor(material, plane_stress, 0.5 * (c_R + c_2)) < 0);
+    BOOST_TEST(std::isnan(moving_load_compliance_factor(material, plane_stress, c_2)));
+  }
+}
+
+// Every harmonic travels at v_w: for n k h_s >> 1 the strip's branch is the Rayleigh wave, and its
+// distance tends to v_w / c_R - 1 (the FE periodic cells against the closed-form root).
+BOOST_AUTO_TEST_CASE(high_harmonics_approach_the_rayleigh_limit)
+{
+  const usm::Scene            scene = scene_with();
+  const DispersionDiagnostics d     = dispersion_diagnostics(scene, 16);
+  const auto                 &s     = scene.motor.stator;
+  const ElasticWaveSpeeds     w =
+    elastic_wave_speeds(BodyMaterial{s.effective_modulus_pa(), s.poisson_ratio, s.density_kg_m3, s.width_m}, d.plane_stress);
+  BOOST_TEST(d.strip_waves.rayleigh_m_s == w.rayleigh_m_s, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(d.wave_speed_m_s == scene.motor.wavelength_m * scene.operating_point.frequency_hz);
+  BOOST_TEST(d.rayleigh_limit_distance == d.wave_speed_m_s / w.rayleigh_m_s - 1, boost::test_tools::tolerance(1e-14));
+  print(d, "reference scene up to n = 16");
+  std::cout << "Rayleigh limit " << d.rayleigh_limit_distance << ", moving-load factor " << d.moving_load_compliance_factor
+            << "\n";
+  BOOST_TEST(std::abs(d.harmonics[15].strip_distance - d.rayleigh_limit_distance) < 2e-4);
+  BOOST_TEST(std::abs(d.harmonics[7].strip_distance - d.rayleigh_limit_distance) >
+             std::abs(d.harmonics[15].strip_distance - d.rayleigh_limit_distance)); // approached from n = 8 to 16
+  const nlohmann::json j = dispersion_json(d);
+  BOOST_TEST(j["surface_waves"]["rayleigh_limit_distance"].get<double>() == d.rayleigh_limit_distance);
+}
+
 BOOST_AUTO_TEST_CASE(markdown_table_has_a_row_per_harmonic)
 {
   const DispersionDiagnostics d = dispersion_diagnostics(scene_with(), 3);
@@ -279,6 +333,8 @@ BOOST_AUTO_TEST_CASE(markdown_table_has_a_row_per_harmonic)
     flagged += (flagged.empty() ? "" : ", ") + std::to_string(n);
   BOOST_TEST(md.find("Flagged harmonics: " + (flagged.empty() ? std::string("none") : flagged) + ".") != std::string::npos);
   BOOST_TEST(md.find("Computed up to n = 3 of the N = 16 harmonics.") != std::string::npos);
+  BOOST_TEST(md.find(fmt::format("the strip's shear and Rayleigh speeds are {:.1f} and {:.1f} m/s", d.strip_waves.shear_m_s,
+                                 d.strip_waves.rayleigh_m_s)) != std::string::npos);
   BOOST_TEST(usm::compare::dispersion_markdown(nlohmann::json{{"f_free_hz", 1.0}}).empty());
   const std::string failed = usm::compare::dispersion_markdown({{"converged", false}, {"error", "SLEPc gave up"}});
   BOOST_TEST(failed.find("not computed (—): SLEPc gave up") != std::string::npos);

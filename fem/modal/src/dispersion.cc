@@ -6,6 +6,7 @@
 // different branches at n k (k h_s = 1.76 at n = 1): both are reported.
 #include <usm/derived.hpp>
 #include <usm/fem/modal.hpp>
+#include <usm/roots.hpp>
 
 #include <deal.II/base/timer.h>
 
@@ -74,6 +75,41 @@ StripBranch nearest_strip_branch(PeriodicCellProblem p, const double omega_n, co
 }
 } // namespace
 
+ElasticWaveSpeeds elastic_wave_speeds(const BodyMaterial &m, const bool plane_stress)
+{
+  const double E = m.youngs_modulus_pa, nu = m.poisson_ratio, rho = m.density_kg_m3;
+  if (!(E > 0 && rho > 0 && nu > -1 && nu < 0.5))
+    throw std::invalid_argument("elastic wave speeds: E > 0, rho > 0, -1 < nu < 1/2");
+  ElasticWaveSpeeds w;
+  w.shear_m_s = std::sqrt(E / (2 * (1 + nu)) / rho);
+  w.p_m_s     = plane_stress ? std::sqrt(E / (rho * (1 - nu * nu))) : std::sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu)));
+  const double c1 = w.p_m_s, c2 = w.shear_m_s;
+  // R(v) = 4 alpha_1 alpha_2 - (1 + alpha_2^2)^2: R(0) = 0, R < 0 as v -> c_2, one root in (0.5 c_2,
+  // c_2) for every nu (c_R / c_2 lies in 0.87 ... 0.96)
+  auto R = [&](const double v) {
+    const double a1 = std::sqrt(1 - v * v / (c1 * c1)), a2 = std::sqrt(1 - v * v / (c2 * c2));
+    return 4 * a1 * a2 - (1 + a2 * a2) * (1 + a2 * a2);
+  };
+  const double a = 0.5 * c2, b = c2;
+  w.rayleigh_m_s = bracketed_root(R, a, R(a), b, R(b), 1e-14 * c2);
+  return w;
+}
+
+double moving_load_compliance_factor(const BodyMaterial &m, const bool plane_stress, const double v)
+{
+  const ElasticWaveSpeeds w = elastic_wave_speeds(m, plane_stress);
+  const double c1 = w.p_m_s, c2 = w.shear_m_s;
+  if (!(std::abs(v) < c2))
+    return std::numeric_limits<double>::quiet_NaN();
+  const double r2 = c2 * c2 / (c1 * c1), K0 = 1 / (2 * (1 - r2)); // times 1/G, as K(v)
+  const double m2 = v * v / (c2 * c2);
+  if (m2 < 1e-8) // R ~ 2 v^2 (1/c_2^2 - 1/c_1^2): the series' first term is the static value
+    return 1.0;
+  const double a1 = std::sqrt(1 - m2 * r2), a2 = std::sqrt(1 - m2);
+  const double R = 4 * a1 * a2 - (1 + a2 * a2) * (1 + a2 * a2);
+  return m2 * a1 / R / K0;
+}
+
 PeriodicCellProblem dispersion_cell_problem(const usm::Scene &scene, const unsigned int n,
                                             const DispersionSettings &settings)
 {
@@ -119,6 +155,13 @@ DispersionDiagnostics dispersion_diagnostics(const usm::Scene &scene, const unsi
   d.beam_modulus_factor = scene.motor.stator.modulus_factor;
   d.plane_stress        = periodic_cell_problem(scene, PeriodicCellProblem::Partner::none).plane_stress;
   d.excitation = scene.operating_point.excitation == Excitation::square_wave ? "square_wave" : "first_harmonic";
+  {
+    const PeriodicCellProblem strip = dispersion_cell_problem(scene, 1, d.settings); // the strip's material
+    d.wave_speed_m_s                = scene.motor.wavelength_m * scene.operating_point.frequency_hz;
+    d.strip_waves                   = elastic_wave_speeds(strip.stator, strip.plane_stress);
+    d.rayleigh_limit_distance       = d.wave_speed_m_s / d.strip_waves.rayleigh_m_s - 1;
+    d.moving_load_compliance_factor = moving_load_compliance_factor(strip.stator, strip.plane_stress, d.wave_speed_m_s);
+  }
 
   const Derived der   = derive(scene); // the reduced model's beam: scene modulus factor
   const double  Omega = 2 * M_PI * scene.operating_point.frequency_hz;
@@ -208,6 +251,13 @@ nlohmann::json dispersion_json(const DispersionDiagnostics &d)
             {"cells_through_height", "round(h_s n cells_per_wavelength / lambda), at least " +
                                        std::to_string(s.min_cells_through_height) + ", uniform"},
             {"branch_share", s.branch_share}}},
+          {"surface_waves",
+           {{"wave_speed_m_s", d.wave_speed_m_s},
+            {"strip_p_wave_speed_m_s", d.strip_waves.p_m_s},
+            {"strip_shear_wave_speed_m_s", d.strip_waves.shear_m_s},
+            {"strip_rayleigh_speed_m_s", d.strip_waves.rayleigh_m_s},
+            {"rayleigh_limit_distance", d.rayleigh_limit_distance},
+            {"moving_load_compliance_factor", d.moving_load_compliance_factor}}},
           {"wall_time_s", d.wall_time_s}};
 }
 } // namespace usm::fem

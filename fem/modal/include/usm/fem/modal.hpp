@@ -285,6 +285,22 @@ struct DispersionHarmonic
   bool beam_flagged, strip_flagged, flagged;
 };
 
+/// Plane elastic waves of a body: P (plane stress: the plate's sqrt(E / (rho (1 - nu^2))); plane
+/// strain: the bulk one), shear sqrt(G / rho) and Rayleigh speed (the root of R(v) below).
+struct ElasticWaveSpeeds
+{
+  double p_m_s = 0, shear_m_s = 0, rayleigh_m_s = 0;
+};
+ElasticWaveSpeeds elastic_wave_speeds(const BodyMaterial &material, bool plane_stress);
+
+/// The surface slope of a half-plane under a normal load moving steadily at speed v, relative to the
+/// static one: D(v) = K(v) / K(0), K(v) = (v/c_2)^2 alpha_1 / (G R(v)), R = 4 alpha_1 alpha_2 -
+/// (1 + alpha_2^2)^2, alpha_i = sqrt(1 - v^2 / c_i^2), K(0) = 1 / (2 G (1 - c_2^2 / c_1^2)) (2 / E in
+/// plane stress). D > 1 below the Rayleigh speed, diverging at it, negative between c_R and c_2;
+/// NaN from c_2 on. In the wave frame the contact load stands still and the stator flows under it at
+/// v_w (docs/x_damping.md §6.5: the exponent of F_N at the entry follows D).
+double moving_load_compliance_factor(const BodyMaterial &material, bool plane_stress, double speed_m_s);
+
 struct DispersionDiagnostics
 {
   std::vector<DispersionHarmonic> harmonics; ///< n = 1..N
@@ -294,6 +310,12 @@ struct DispersionDiagnostics
   bool   plane_stress        = true;
   std::string excitation;                     ///< "square_wave" | "first_harmonic"
   std::string modulus_calibration;            ///< the scene's models.fem.modulus_calibration
+  /// Every harmonic travels at v_w = lambda f; for n k h_s >> 1 the strip's branch is the Rayleigh
+  /// wave, so its distance tends to v_w / c_R - 1 (the strip's material, its modulus factor).
+  double            wave_speed_m_s = 0;
+  ElasticWaveSpeeds strip_waves;
+  double            rayleigh_limit_distance       = 0;
+  double            moving_load_compliance_factor = 0; ///< D(v_w) of the strip's half-plane
   double wall_time_s = 0;
 };
 
