@@ -2,17 +2,12 @@
 # (s = c - x < 0.6 mm) for three lower ends of the window. Usage: entry_exponent_fit.py RUN_DIR...
 import sys, math, json, os
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fit import load, lsq
+from fit import best_exponent, power_law, window
 for d in sys.argv[1:]:
     c=json.load(open(f'{d}/summary.json'))['normal_contact']['c_m']
     row=[]
     for smin in (1e-6,1e-5,3e-5):
-        pts=[p for p in load(f'{d}/normal_force.csv',c,6e-4) if p[0]>smin]
-        s=[p[0]/1e-4 for p in pts]; Fn=[p[1] for p in pts]
-        best=None
-        for i in range(1,800):
-            b=i*0.0005
-            x,rms=lsq([[v**b for v in s],s,[v*v for v in s]],Fn)
-            if best is None or rms<best[0]: best=(rms,b,x)
+        s,Fn=window(f'{d}/normal_force.csv',c,smin)
+        best=best_exponent(power_law(s),Fn,step=0.0005,count=800)
         row.append(f's>{smin:.0e}: {best[1]:.4f} (n={len(s)}, rms {best[0]:.1f}, A {best[2][0]:.0f})')
     print(d,' | '.join(row))
