@@ -2,9 +2,13 @@
 // study, the FE convergence in h and p (fem_convergence.cpp) and the FE penalty study.
 #include "harness_rooms.h"
 #include <usm/compare/fem_convergence.hpp>
+#ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/independent_solves.hpp>
+#endif
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace usm::compare::rooms
 {
@@ -31,26 +35,33 @@ json convergence_and_cost(const SceneRunState &st)
 
     // penalty study (continuum layer: the penalty enforces contact; foundation: no penalty)
     st.say("FE penalty study (continuum layer, elastic)");
-    json pen = json::array();
-    for (double pf : q.penalty_factors)
-    {
-      Scene s = st.fem_scene;
-      s.fem->layer_model = "continuum";
-      s.motor.layer.loss_tangent = 0.0; // no Kelvin-Voigt damping in the FE continuum layer yet
-      s.fem->normal_penalty_factor = pf;
-      s.fem->cells_per_wavelength = std::min(128, s.fem->cells_per_wavelength);
-      try
-      {
-        const auto t0 = Clock::now();
-        const auto r  = fem::normal_contact_study(s, st.fem_options());
-        pen.push_back({{"penalty_factor", pf}, {"converged", r.converged}, {"alpha", num(r.converged ? r.alpha : NAN)},
-                       {"iterations", r.iterations}, {"wall_time_s", seconds_since(t0)}, {"failure", r.failure}});
-      }
-      catch (const std::exception &e)
-      {
-        pen.push_back({{"penalty_factor", pf}, {"converged", false}, {"failure", e.what()}});
-      }
-    }
+    // the runs are independent: at once where the program runs as one process
+    json                               pen = json::array();
+    std::vector<json>                  rows(q.penalty_factors.size());
+    std::vector<fem::IndependentSolve> solves;
+    for (std::size_t i = 0; i < q.penalty_factors.size(); ++i)
+      solves.push_back([&, i](const fem::SolveOptions &o) {
+        const double pf = q.penalty_factors[i];
+        Scene s = st.fem_scene;
+        s.fem->layer_model = "continuum";
+        s.motor.layer.loss_tangent = 0.0; // no Kelvin-Voigt damping in the FE continuum layer yet
+        s.fem->normal_penalty_factor = pf;
+        s.fem->cells_per_wavelength = std::min(128, s.fem->cells_per_wavelength);
+        try
+        {
+          const auto t0 = Clock::now();
+          const auto r  = fem::normal_contact_study(s, o);
+          rows[i] = {{"penalty_factor", pf}, {"converged", r.converged}, {"alpha", num(r.converged ? r.alpha : NAN)},
+                     {"iterations", r.iterations}, {"wall_time_s", seconds_since(t0)}, {"failure", r.failure}};
+        }
+        catch (const std::exception &e)
+        {
+          rows[i] = {{"penalty_factor", pf}, {"converged", false}, {"failure", e.what()}};
+        }
+      });
+    fem::run_independent_solves(solves, st.fem_options());
+    for (auto &r : rows)
+      pen.push_back(std::move(r));
     out["fem_penalty"] = pen;
   }
 #endif

@@ -5,6 +5,7 @@
 #include "harness_support.h"
 
 #ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/independent_solves.hpp>
 #include <usm/fem/planar.hpp>
 #endif
 #ifdef USM_HAVE_FEM_MODAL
@@ -14,7 +15,9 @@
 #include <fmt/format.h>
 
 #include <ctime>
+#include <functional>
 #include <map>
+#include <vector>
 
 namespace usm::compare
 {
@@ -286,7 +289,7 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
   return chain;
 }
 
-json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress)
+json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress, const bool concurrent)
 {
   const auto t0  = Clock::now();
   const auto c0  = std::clock();
@@ -311,10 +314,53 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
 #endif
   const std::vector<DecompositionStep> chain = decomposition_chain(scene, calibrate);
 
+  // the rows to solve, each on its own (independent: at once where `concurrent`); the chain's
+  // other rows are copies or blanks
+  auto bars_note = [&](const DecompositionStep &st) {
+    return scene.studies.decomposition_error_bars == "none"
+             ? std::string()
+             : ", with error bars (" + (st.model == "reduced" ? std::string("truncation") : scene.studies.decomposition_error_bars + " mesh") +
+                 " family)";
+  };
+  std::vector<json>        solved_rows(chain.size());
+  std::vector<std::size_t> to_solve;
+  std::size_t              rows_at_once = 1;
+  for (std::size_t i = 0; i < chain.size(); ++i)
+    if (chain[i].recomputed && chain[i].unavailable.empty())
+      to_solve.push_back(i);
+  say(fmt::format("decomposition: {} rows to solve{}", to_solve.size(), concurrent ? ", independent rows at once" : ""));
+  {
+    std::vector<std::function<void()>> solves;
+    for (const std::size_t i : to_solve)
+      solves.push_back([&, i] { solved_rows[i] = solve_decomposition_row(chain[i], scene.studies.decomposition_error_bars); });
+    // a row's progress line when it ends (one at a time)
+    auto finished = [&](const std::size_t k) {
+      const DecompositionStep &st = chain[to_solve[k]];
+      const json              &r  = solved_rows[to_solve[k]];
+      if (r.value("converged", false))
+        say(fmt::format("decomposition: row {} ({}): {}{}: {:.1f} s", st.step, st.model, st.change, bars_note(st),
+                        r.value("wall_time_s", 0.0) + r.value("error_estimates_wall_time_s", 0.0)));
+      else
+        say(fmt::format("decomposition: row {} not computed: {}", st.step, r.value("failure", std::string())));
+    };
+#ifdef USM_HAVE_FEM_PLANAR
+    // the rows' FE solves are on MPI_COMM_SELF (fem_row's options): the helper's options unused
+    std::vector<fem::IndependentSolve> tasks;
+    for (auto &f : solves)
+      tasks.push_back([&f](const fem::SolveOptions &) { f(); });
+    rows_at_once = fem::independent_solve_workers(fem::SolveOptions{}, concurrent, tasks.size());
+    fem::run_independent_solves(tasks, fem::SolveOptions{}, concurrent, finished);
+#else
+    for (std::size_t k = 0; k < solves.size(); ++k)
+      solves[k](), finished(k);
+#endif
+  }
+
   json                        rows = json::array();
   std::map<std::string, json> solved; // by step, for the "no change" rows
-  for (const auto &st : chain)
+  for (std::size_t i = 0; i < chain.size(); ++i)
   {
+    const DecompositionStep &st = chain[i];
     json r;
     if (!st.recomputed)
     {
@@ -334,15 +380,7 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
       r["cpu_time_s"]  = 0.0;
     }
     else
-    {
-      say(fmt::format("decomposition: row {} ({}): {}{}", st.step, st.model, st.change,
-                      scene.studies.decomposition_error_bars == "none"
-                        ? std::string()
-                        : ", with error bars (" + (st.model == "reduced" ? std::string("truncation") : scene.studies.decomposition_error_bars + " mesh") + " family)"));
-      r = solve_decomposition_row(st, scene.studies.decomposition_error_bars);
-      if (!r.value("converged", false))
-        say(fmt::format("decomposition: row {} not computed: {}", st.step, r.value("failure", std::string())));
-    }
+      r = solved_rows[i];
     r["step"]       = st.step;
     r["change"]     = st.change;
     r["model"]      = st.model;
@@ -359,7 +397,8 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
   for (const auto &r : rows)
     all = all && r.value("converged", false);
   return json{{"rows", rows}, {"converged", all}, {"modulus_calibrations", calibrations},
-              {"error_bars", scene.studies.decomposition_error_bars}, {"wall_time_s", seconds_since(t0)},
+              {"error_bars", scene.studies.decomposition_error_bars}, {"rows_solved_at_once", rows_at_once},
+              {"wall_time_s", seconds_since(t0)},
               {"cpu_time_s", cpu_seconds_since(c0)}};
 }
 

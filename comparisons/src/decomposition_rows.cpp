@@ -59,7 +59,7 @@ template <class Body>
 json timed_row(json r, Body &&body)
 {
   const auto  t0   = Clock::now();
-  const auto  c0   = std::clock();
+  const double c0  = thread_cpu_seconds();
   std::string part = "normal contact";
   try
   {
@@ -72,7 +72,7 @@ json timed_row(json r, Body &&body)
     r["failure"] = part + ": " + e.what();
   }
   r["wall_time_s"] = seconds_since(t0);
-  r["cpu_time_s"]  = cpu_seconds_since(c0);
+  r["cpu_time_s"]  = thread_cpu_seconds() - c0;
   return r;
 }
 
@@ -212,8 +212,8 @@ void add_error_bars(json &row, const DecompositionStep &st, const std::string &k
 {
   if (kind == "none" || !row.value("converged", false))
     return;
-  const auto t0 = Clock::now();
-  const auto c0 = std::clock();
+  const auto   t0 = Clock::now();
+  const double c0 = thread_cpu_seconds();
   const RowFamily f = row_family(st, kind);
   if (!f.unavailable.empty())
   {
@@ -245,7 +245,7 @@ void add_error_bars(json &row, const DecompositionStep &st, const std::string &k
   }
   row["error_estimates"]            = estimates;
   row["error_estimates_wall_time_s"] = seconds_since(t0);
-  row["error_estimates_cpu_time_s"]  = cpu_seconds_since(c0);
+  row["error_estimates_cpu_time_s"]  = thread_cpu_seconds() - c0;
 }
 } // namespace
 

@@ -13,9 +13,18 @@
 
 namespace usm::compare::decomposition_rows
 {
-/// Processor time of this process since c0: the cost of a row apart from what other programs on
-/// the machine take from its wall time.
+/// Processor time of this process since c0 (every thread's): the cost of the study apart from what
+/// other programs on the machine take from its wall time.
 inline double cpu_seconds_since(std::clock_t c0) { return double(std::clock() - c0) / CLOCKS_PER_SEC; }
+
+/// Processor time of the calling thread: a row's cost apart from what other programs and the rows
+/// solved beside it (decomposition.cpp solves the rows at once) take from its wall time.
+inline double thread_cpu_seconds()
+{
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 /// The quantities of a row, in the order of the table; a row's delta has the same keys.
 const std::vector<std::string> &quantities();

@@ -9,6 +9,7 @@
 #include <usm/reduced/studies.hpp>
 
 #ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/independent_solves.hpp>
 #include <usm/fem/planar.hpp>
 #endif
 #ifdef USM_HAVE_FEM_MODAL
@@ -17,6 +18,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -122,12 +124,41 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   const bool normal = fem.contains("normal_contact"), speed = fem.contains("speed_force"),
              reference = fem.contains("reference_state"), modal = fem.contains("modal");
   std::vector<std::string> names;
-  for (const int level : {-1, 1})
+  const std::array<Scene, 2> member{{coarsened_fem_mesh(scene, 1), refined_fem_mesh(scene, 1)}};
+#ifdef USM_HAVE_FEM_PLANAR
+  // the planar solves of both members are independent (each builds its own model): at once where
+  // the program runs as one process (fem::run_independent_solves), the values those of the solves
+  // run one after the other
+  std::array<fem::NormalContactResult, 2> normal_result, reference_result;
+  std::array<fem::SpeedForceResult, 2>    speed_result;
   {
-    const Scene s = level < 0 ? coarsened_fem_mesh(scene, 1) : refined_fem_mesh(scene, 1);
+    std::vector<fem::IndependentSolve> solves;
+    auto quiet = [](fem::SolveOptions o) {
+      o.verbose = false;
+      o.vtu_file.clear();
+      return o;
+    };
+    for (std::size_t m = 0; m < 2; ++m)
+    {
+      if (normal)
+        solves.push_back([&, m](const fem::SolveOptions &o) { normal_result[m] = fem::normal_contact_study(member[m], quiet(o)); });
+      if (reference)
+        solves.push_back([&, m](const fem::SolveOptions &o) { reference_result[m] = fem::reference_state_study(member[m], quiet(o)); });
+      if (speed)
+        solves.push_back([&, m](const fem::SolveOptions &o) { speed_result[m] = fem::speed_force_study(member[m], quiet(o), 2, 1.0); });
+    }
+    if (progress)
+      progress(fmt::format("error estimate: FE on the mesh coarsened and refined by 2 in every direction ({}, {})", mesh_name(member[0]),
+                           mesh_name(member[1])));
+    fem::run_independent_solves(solves, options);
+  }
+#endif
+  for (std::size_t m = 0; m < 2; ++m)
+  {
+    const Scene &s = member[m];
     names.push_back(mesh_name(s));
     // the scene's own values go between the coarse and the fine member
-    if (level > 0)
+    if (m > 0)
     {
       for (const char *k : {"normal_contact/c_m", "normal_contact/b_m", "normal_contact/alpha", "normal_contact/moment_amplitude_n",
                             "normal_contact/stator_peak_m"})
@@ -143,17 +174,11 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
         if (modal)
           take_scene_value(k);
     }
-    if (progress)
-      progress(fmt::format("error estimate: FE on the mesh {} by 2 in every direction ({})", level < 0 ? "coarsened" : "refined",
-                           mesh_name(s)));
 #ifdef USM_HAVE_FEM_PLANAR
-    fem::SolveOptions o = options;
-    o.verbose           = false;
-    o.vtu_file.clear();
     if (normal)
     {
-      const auto r  = fem::normal_contact_study(s, o);
-      const bool ok = r.converged;
+      const auto &r  = normal_result[m];
+      const bool  ok = r.converged;
       add("normal_contact/c_m", ok ? r.c_m : NAN);
       add("normal_contact/b_m", ok ? r.b_m : NAN);
       add("normal_contact/alpha", ok ? r.alpha : NAN);
@@ -162,14 +187,14 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
     }
     if (reference)
     {
-      const auto r = fem::reference_state_study(s, o);
+      const auto &r = reference_result[m];
       add("reference_state/c_star_m", r.converged ? r.c_m : NAN);
       add("reference_state/w_s_at_c_star_m", r.converged ? r.w_s_at_c_m : NAN);
     }
     if (speed)
     {
-      const auto d  = fem::speed_force_study(s, o, 2, 1.0);
-      const bool ok = d.converged;
+      const auto &d  = speed_result[m];
+      const bool  ok = d.converged;
       add("speed_force/stall_force_n", ok ? d.stall_force_n : NAN);
       add("speed_force/no_load_speed_m_s", ok && d.drives_at_stall ? d.no_load_speed_m_s : NAN);
       add("speed_force/stator_surface_speed_peak_m_s", ok ? d.points.front().tangential.stator_surface_speed_peak_m_s : NAN);
@@ -192,7 +217,7 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       catch (const std::exception &)
       {
         for (const char *k : {"modal/f_free_hz", "modal/f_full_contact_hz", "modal/f_full_contact_flexible_hz"})
-          if (family[k].size() < (level > 0 ? 3u : 1u)) // this member not yet added
+          if (family[k].size() < (m > 0 ? 3u : 1u)) // this member not yet added
             add(k, NAN);
       }
     }

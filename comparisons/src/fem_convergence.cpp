@@ -6,6 +6,7 @@
 #include <usm/results.hpp>
 
 #ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/independent_solves.hpp>
 #include <usm/fem/planar.hpp>
 #endif
 #ifdef USM_HAVE_FEM_MODAL
@@ -18,6 +19,7 @@
 #include <functional>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <map>
 
 namespace usm::compare
@@ -50,52 +52,153 @@ struct Run
   std::map<std::string, double> v;
 };
 #ifdef USM_HAVE_FEM_PLANAR
-/// One member of the study: the normal-contact study, the stick/slip probe at probe_speed and the
-/// periodic cell's two frequencies on the scene's mesh s.
-Run run_level(const Scene &s, const int p, const int level, const double probe_speed, const fem::SolveOptions &options,
-              const bool frequencies = true)
+/// A member to run: its scene (mesh and degree set) and its place in the study.
+struct Member
 {
-  Run r;
-  r.degree = p, r.level = level, r.cells = s.fem->cells_per_wavelength, r.stator_cells = s.fem->stator_cells_through_height;
-  fem::SolveOptions o = options;
-  o.verbose           = false;
-  o.vtu_file.clear();
-  const auto t0 = Clock::now();
-  const auto n  = fem::normal_contact_study(s, o);
-  r.time      = seconds_since(t0);
-  r.dofs      = n.n_dofs;
-  r.converged = n.converged;
-  r.failure   = n.failure;
-  if (n.converged)
-    r.v = {{"alpha", n.alpha}, {"b_m", n.b_m}, {"c_m", n.c_m}, {"moment_amplitude_n", n.moment_amplitude_n},
-           {"stator_peak_m", n.stator_peak_m}, {"entry_normal_force_n_m", n.entry_normal_force_n_m}};
-  if (n.converged && std::isfinite(probe_speed))
+  Scene scene;
+  int   degree = 0, level = 0;
+};
+
+/// The study's members: per member the normal-contact study and the stick/slip probe at
+/// probe_speed (unless NaN), then (frequencies) the periodic cell's two frequencies on its mesh.
+/// The planar solves are independent (each builds its own model); with `concurrent` they run at
+/// once where the program runs as one process (fem::run_independent_solves). A member's values are
+/// those of the solves run one after the other (the probe is used only where the normal solve
+/// converged); its wall times are not its cost then (two large solves beside each other slow each
+/// other: measured 1.5-1.7 x on p3 128 x 32, memory-bound), so the study's own members, whose
+/// times are the work-precision plot's axis, run one after the other. The
+/// periodic cells (SLEPc) follow in this thread. A member whose solve throws: with
+/// keep_failures a failed Run naming the exception (unless it ends the run), else rethrown.
+/// `done(i)` is called once member i's planar solves have ended (one call at a time).
+std::vector<Run> run_members(const std::vector<Member> &members, const double probe_speed, const fem::SolveOptions &options,
+                             const bool concurrent, const bool frequencies, const bool keep_failures,
+                             const std::function<void(const Run &)> &done)
+{
+  const std::size_t n      = members.size();
+  const bool        probes = std::isfinite(probe_speed);
+  struct Solve
   {
-    Scene st                           = s;
-    st.operating_point.rotor_speed_m_s = probe_speed;
-    const auto t1                      = Clock::now();
-    const auto t                       = fem::operating_point_study(st, o);
-    if (t.converged)
-      r.v["motor_force_n"] = t.tangential.motor_force_n, r.time_tangential = seconds_since(t1);
+    fem::NormalContactResult result;
+    double                   time = NAN;
+    std::exception_ptr       failure;
+  };
+  std::vector<Solve>              normal(n), probe(n);
+  std::vector<fem::IndependentSolve> tasks;
+  std::vector<std::size_t>        member_of;
+  auto quiet = [](fem::SolveOptions o) {
+    o.verbose = false;
+    o.vtu_file.clear();
+    return o;
+  };
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    tasks.push_back([&, i](const fem::SolveOptions &o) {
+      const auto t0 = Clock::now();
+      try
+      {
+        normal[i].result = fem::normal_contact_study(members[i].scene, quiet(o));
+      }
+      catch (...)
+      {
+        normal[i].failure = std::current_exception();
+      }
+      normal[i].time = seconds_since(t0);
+    });
+    member_of.push_back(i);
+    if (!probes)
+      continue;
+    tasks.push_back([&, i](const fem::SolveOptions &o) {
+      Scene st                           = members[i].scene;
+      st.operating_point.rotor_speed_m_s = probe_speed;
+      const auto t0                      = Clock::now();
+      try
+      {
+        probe[i].result = fem::operating_point_study(st, quiet(o));
+      }
+      catch (...)
+      {
+        probe[i].failure = std::current_exception();
+      }
+      probe[i].time = seconds_since(t0);
+    });
+    member_of.push_back(i);
   }
+  std::vector<Run> runs(n);
+  // member i's Run from its solves (the probe's only where the normal solve converged, as a run
+  // one after the other would have started it)
+  auto assemble = [&](const std::size_t i) {
+    Run &r = runs[i];
+    const Scene &s = members[i].scene;
+    r.degree = members[i].degree, r.level = members[i].level, r.cells = s.fem->cells_per_wavelength;
+    r.stator_cells = s.fem->stator_cells_through_height;
+    auto failed = [&](const std::exception_ptr &e) {
+      try
+      {
+        std::rethrow_exception(e);
+      }
+      catch (const std::exception &x)
+      {
+        if (!keep_failures || ends_the_run(x))
+          throw;
+        r.converged = false, r.failure = x.what(), r.v.clear();
+      }
+    };
+    if (normal[i].failure)
+      return failed(normal[i].failure);
+    const auto &nc = normal[i].result;
+    r.time      = normal[i].time;
+    r.dofs      = nc.n_dofs;
+    r.converged = nc.converged;
+    r.failure   = nc.failure;
+    if (!nc.converged)
+      return;
+    r.v = {{"alpha", nc.alpha}, {"b_m", nc.b_m}, {"c_m", nc.c_m}, {"moment_amplitude_n", nc.moment_amplitude_n},
+           {"stator_peak_m", nc.stator_peak_m}, {"entry_normal_force_n_m", nc.entry_normal_force_n_m}};
+    if (!probes)
+      return;
+    if (probe[i].failure)
+      return failed(probe[i].failure);
+    if (probe[i].result.converged)
+      r.v["motor_force_n"] = probe[i].result.tangential.motor_force_n, r.time_tangential = probe[i].time;
+  };
+  std::vector<int> parts_left(n, probes ? 2 : 1);
+  fem::run_independent_solves(tasks, options, concurrent, [&](const std::size_t t) {
+    const std::size_t i = member_of[t];
+    if (--parts_left[i] > 0 || !done)
+      return;
+    try
+    {
+      assemble(i);
+    }
+    catch (const std::exception &) // rethrown below, in member order
+    {
+      return;
+    }
+    done(runs[i]);
+  });
+  for (std::size_t i = 0; i < n; ++i)
+    assemble(i);
 #ifdef USM_HAVE_FEM_MODAL
-  try
-  {
-    if (!frequencies)
-      return r;
-    using Partner = fem::PeriodicCellProblem::Partner;
-    const auto t2 = Clock::now();
-    r.v["f_free_hz"] = fem::solve_periodic_cell(fem::periodic_cell_problem(s, Partner::none)).frequency_symmetric_hz();
-    r.v["f_full_contact_hz"] =
-      fem::solve_periodic_cell(fem::periodic_cell_problem(s, s.motor.rotor.rigid ? Partner::rigid : Partner::flexible))
-        .frequency_symmetric_hz();
-    r.time_modal = seconds_since(t2);
-  }
-  catch (const std::exception &)
-  {
-  }
+  if (frequencies)
+    for (std::size_t i = 0; i < n; ++i)
+      try
+      {
+        using Partner = fem::PeriodicCellProblem::Partner;
+        const Scene &s  = members[i].scene;
+        const auto   t2 = Clock::now();
+        runs[i].v["f_free_hz"] = fem::solve_periodic_cell(fem::periodic_cell_problem(s, Partner::none)).frequency_symmetric_hz();
+        runs[i].v["f_full_contact_hz"] =
+          fem::solve_periodic_cell(fem::periodic_cell_problem(s, s.motor.rotor.rigid ? Partner::rigid : Partner::flexible))
+            .frequency_symmetric_hz();
+        runs[i].time_modal = seconds_since(t2);
+      }
+      catch (const std::exception &)
+      {
+      }
+#else
+  (void)frequencies;
 #endif
-  return r;
+  return runs;
 }
 #endif
 
@@ -167,28 +270,20 @@ json one_change_family(const Scene &scene, const StudySettings::FemConvergence &
   const auto t0 = Clock::now();
   std::vector<Run> changed;
 #ifdef USM_HAVE_FEM_PLANAR
+  std::vector<Member> members;
   for (const Run *d : unchanged)
   {
     Scene s = convergence_level_scene(scene, q, p, d->level);
     change(s);
-    try
-    {
-      changed.push_back(run_level(s, p, d->level, probe_speed, options, false));
-    }
-    catch (const std::exception &e) // a member the change makes impossible (a mesh too coarse to grade)
-    {
-      if (ends_the_run(e))
-        throw;
-      Run failed;
-      failed.degree = p, failed.level = d->level, failed.cells = s.fem->cells_per_wavelength;
-      failed.stator_cells = s.fem->stator_cells_through_height, failed.failure = e.what();
-      changed.push_back(failed);
-    }
-    if (progress)
-      progress(fmt::format("  FE p = {}, {} x {} cells, {}: b = {:.6f} mm, F_motor = {:.6f} N", p, changed.back().cells,
-                           changed.back().stator_cells, changed_label, 1e3 * value(changed.back(), "b_m"),
-                           value(changed.back(), "motor_force_n")));
+    members.push_back({s, p, d->level});
   }
+  // a member the change makes impossible (a mesh too coarse to grade) is kept as a failed run
+  // at once: the family's wall time is reported, not its members' (they are not the plot's)
+  changed = run_members(members, probe_speed, options, true, false, true, [&](const Run &r) {
+    if (progress)
+      progress(fmt::format("  FE p = {}, {} x {} cells, {}: b = {:.6f} mm, F_motor = {:.6f} N", p, r.cells, r.stator_cells,
+                           changed_label, 1e3 * value(r, "b_m"), value(r, "motor_force_n")));
+  });
 #else
   (void)q, (void)change, (void)probe_speed, (void)progress;
 #endif
@@ -351,6 +446,7 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
   const auto       t_start = Clock::now();
   std::vector<Run> runs;
 #ifdef USM_HAVE_FEM_PLANAR
+  std::vector<Member> members;
   for (int p : q.degrees)
     for (int level = 0; level < q.levels; ++level)
     {
@@ -360,13 +456,15 @@ json fem_convergence_study(const Scene &scene, const StudySettings::FemConvergen
       const double stator_dofs = 2.0 * (p * s.fem->cells_per_wavelength) * (p * s.fem->stator_cells_through_height + 1);
       if (stator_dofs > q.max_dofs)
         break;
-      const Run r = run_level(s, p, level, probe_speed, options);
-      if (progress)
-        progress(fmt::format("  FE p = {}, {} x {} cells: alpha = {:.7f}, c = {:.6f} mm ({:.2f} s), F_motor = {:.6f} N ({:.2f} s)", p,
-                             r.cells, r.stator_cells, value(r, "alpha"), 1e3 * value(r, "c_m"), r.time,
-                             value(r, "motor_force_n"), r.time_tangential));
-      runs.push_back(r);
+      members.push_back({s, p, level});
     }
+  // one after the other: each member's wall times are its cost (the work-precision plot)
+  runs = run_members(members, probe_speed, options, false, true, false, [&](const Run &r) {
+    if (progress)
+      progress(fmt::format("  FE p = {}, {} x {} cells: alpha = {:.7f}, c = {:.6f} mm ({:.2f} s), F_motor = {:.6f} N ({:.2f} s)",
+                           r.degree, r.cells, r.stator_cells, value(r, "alpha"), 1e3 * value(r, "c_m"), r.time,
+                           value(r, "motor_force_n"), r.time_tangential));
+  });
 #else
   (void)probe_speed;
   (void)progress;

@@ -16,6 +16,9 @@
 #ifdef USM_HAVE_FEM_MODAL
 #include <usm/fem/modal.hpp>
 #endif
+#ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/independent_solves.hpp>
+#endif
 
 #include <string>
 
@@ -169,7 +172,12 @@ json run_scene(rooms::SceneRunState &st)
   {
     // contracts.md: `decomposition` is the array of rows; the study's other facts beside it.
     // Before the audit: its assumption 1 is split by these rows.
-    json d                 = run_decomposition(st.scene, [&st](const std::string &m) { st.say(m); });
+#ifdef USM_HAVE_FEM_PLANAR
+    const bool concurrent = fem::solves_may_run_concurrently(st.fem_options());
+#else
+    const bool concurrent = true;
+#endif
+    json d                 = run_decomposition(st.scene, [&st](const std::string &m) { st.say(m); }, concurrent);
     out["decomposition"]   = d["rows"];
     st.decomposition_rows = d["rows"];
     d.erase("rows");

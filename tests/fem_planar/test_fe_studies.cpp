@@ -1,16 +1,24 @@
 // The one FE driver (fem/planar/src/study_runs.cpp) and the three defects issue 13 found in the two
 // drivers it replaces: the model's unknowns named differently (n_dofs / n_unknowns), the App. B
 // reference state defined differently, and w_s_at_c_m documented as the stator top but computed on
-// the mid-plane. Also: the solver settings are recorded, and a settings struct reaches the solver.
+// the mid-plane. Also: the solver settings are recorded, and a settings struct reaches the solver;
+// independent solves at once (run_independent_solves) give the solves' own results.
 #define BOOST_TEST_MODULE fem_studies
 #include <usm/derived.hpp>
+#include <usm/fem/independent_solves.hpp>
 #include <usm/fem/planar.hpp>
 
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <fstream>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
 
 using nlohmann::json;
 
@@ -171,4 +179,118 @@ BOOST_AUTO_TEST_CASE(resonance_trace_ends_where_a_higher_harmonic_diverges)
                                       << start[3] << ")");
   // the folds come from the downward part and the sweeps: still found
   BOOST_TEST(rr.folds.size() >= 2u);
+}
+
+// Independent solves at once (the harness's mesh families, error bars and decomposition rows, the
+// resonance's traces): each builds its own model, so the results must be those of the same solves
+// one after the other, bit for bit, and the solves must in fact have run in more than one thread
+// where the machine has more than one core.
+BOOST_AUTO_TEST_CASE(independent_solves_at_once_equal_the_solves_one_after_the_other)
+{
+  std::vector<usm::Scene> scenes;
+  for (const int cells : {32, 48, 64})
+  {
+    json j = small_json();
+    j["models"]["fem"]["cells_per_wavelength"] = cells;
+    scenes.push_back(scene_from(j));
+  }
+  struct Values
+  {
+    double alpha = NAN, c = NAN, b = NAN, moment = NAN, motor_force = NAN;
+    bool   converged = false; // checked in the test's thread (Boost.Test's checks are not thread-safe)
+  };
+  auto run = [&](const bool concurrent, std::set<std::thread::id> &threads, std::vector<MPI_Comm> &communicators) {
+    std::vector<Values>                      v(scenes.size() + 1);
+    std::mutex                               m;
+    std::vector<usm::fem::IndependentSolve> tasks;
+    for (std::size_t i = 0; i < scenes.size(); ++i)
+      tasks.push_back([&, i](const usm::fem::SolveOptions &o) {
+        {
+          const std::lock_guard<std::mutex> lock(m);
+          threads.insert(std::this_thread::get_id());
+          communicators.push_back(o.communicator);
+        }
+        const auto r = usm::fem::normal_contact_study(scenes[i], o);
+        v[i] = {r.alpha, r.c_m, r.b_m, r.moment_amplitude_n, NAN, r.converged};
+      });
+    tasks.push_back([&](const usm::fem::SolveOptions &o) { // stick/slip at the scene's rotor speed
+      {
+        const std::lock_guard<std::mutex> lock(m);
+        threads.insert(std::this_thread::get_id());
+      }
+      const auto r = usm::fem::operating_point_study(scenes[0], o);
+      v.back().motor_force = r.tangential.motor_force_n;
+      v.back().converged   = r.converged;
+    });
+    std::vector<std::size_t> finished;
+    usm::fem::SolveOptions   o = quiet();
+    o.communicator             = MPI_COMM_WORLD; // MPI not initialised: one process, so at once is allowed
+    usm::fem::run_independent_solves(tasks, o, concurrent, [&](const std::size_t i) { finished.push_back(i); });
+    BOOST_TEST(finished.size() == tasks.size()); // once per task
+    return v;
+  };
+  std::set<std::thread::id> serial_threads, concurrent_threads;
+  std::vector<MPI_Comm>     serial_comms, concurrent_comms;
+  const auto one_after_the_other = run(false, serial_threads, serial_comms);
+  const auto at_once             = run(true, concurrent_threads, concurrent_comms);
+  for (std::size_t i = 0; i < at_once.size(); ++i)
+  {
+    BOOST_TEST_CONTEXT("task " << i)
+    {
+      BOOST_TEST(at_once[i].converged);
+      BOOST_TEST(one_after_the_other[i].converged);
+      auto same = [](double x, double y) { return (std::isnan(x) && std::isnan(y)) || x == y; };
+      BOOST_TEST(same(at_once[i].alpha, one_after_the_other[i].alpha));
+      BOOST_TEST(same(at_once[i].c, one_after_the_other[i].c));
+      BOOST_TEST(same(at_once[i].b, one_after_the_other[i].b));
+      BOOST_TEST(same(at_once[i].moment, one_after_the_other[i].moment));
+      BOOST_TEST(same(at_once[i].motor_force, one_after_the_other[i].motor_force));
+    }
+  }
+  BOOST_TEST(serial_threads.size() == 1u);
+  BOOST_TEST(*serial_threads.begin() == std::this_thread::get_id());
+  if (std::thread::hardware_concurrency() > 1)
+    BOOST_TEST(concurrent_threads.size() > 1u);
+  // at once, each solve on MPI_COMM_SELF (no MPI call leaves a thread); one after the other, the
+  // caller's communicator
+  for (const MPI_Comm c : concurrent_comms)
+    BOOST_TEST((c == MPI_COMM_SELF));
+  for (const MPI_Comm c : serial_comms)
+    BOOST_TEST((c == MPI_COMM_WORLD));
+}
+
+// A failing task: one after the other, the run ends at the first failure; at once, every task
+// runs and the first failure in task order is rethrown (the same exception as the loop's).
+BOOST_AUTO_TEST_CASE(independent_solves_rethrow_the_first_failure_in_task_order)
+{
+  for (const bool concurrent : {false, true})
+  {
+    BOOST_TEST_CONTEXT("concurrent " << concurrent)
+    {
+      std::atomic<int>                         ran{0};
+      std::vector<usm::fem::IndependentSolve> tasks{
+        [&](const usm::fem::SolveOptions &) { ++ran; },
+        [&](const usm::fem::SolveOptions &) {
+          ++ran;
+          std::this_thread::sleep_for(std::chrono::milliseconds(50)); // the later failure ends first
+          throw std::runtime_error("first");
+        },
+        [&](const usm::fem::SolveOptions &) {
+          ++ran;
+          throw std::logic_error("second");
+        },
+        [&](const usm::fem::SolveOptions &) { ++ran; }};
+      std::string what;
+      try
+      {
+        usm::fem::run_independent_solves(tasks, quiet(), concurrent);
+      }
+      catch (const std::runtime_error &e)
+      {
+        what = e.what();
+      }
+      BOOST_TEST(what == "first");
+      BOOST_TEST(ran.load() == (concurrent && std::thread::hardware_concurrency() > 1 ? 4 : 2));
+    }
+  }
 }

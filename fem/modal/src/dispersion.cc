@@ -16,6 +16,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 namespace usm::fem
 {
@@ -75,21 +77,36 @@ StripBranch nearest_strip_branch(PeriodicCellProblem p, const double omega_n, co
 }
 } // namespace
 
-ElasticWaveSpeeds elastic_wave_speeds(const BodyMaterial &m, const bool plane_stress)
+namespace
+{
+/// The body-wave speeds c_1 (P: plane stress the plate's, plane strain the bulk one) and c_2
+/// (shear) of a material, checked.
+std::pair<double, double> body_wave_speeds(const BodyMaterial &m, const bool plane_stress)
 {
   const double E = m.youngs_modulus_pa, nu = m.poisson_ratio, rho = m.density_kg_m3;
   if (!(E > 0 && rho > 0 && nu > -1 && nu < 0.5))
     throw std::invalid_argument("elastic wave speeds: E > 0, rho > 0, -1 < nu < 1/2");
+  const double c2 = std::sqrt(E / (2 * (1 + nu)) / rho);
+  const double c1 = plane_stress ? std::sqrt(E / (rho * (1 - nu * nu))) : std::sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu)));
+  return {c1, c2};
+}
+
+/// Rayleigh's function R(v) = 4 alpha_1 alpha_2 - (1 + alpha_2^2)^2, alpha_i = sqrt(1 - v^2 / c_i^2),
+/// for |v| < c_2: R(0) = 0, R < 0 as v -> c_2, one root (the Rayleigh speed) in (0.5 c_2, c_2) for
+/// every nu (c_R / c_2 lies in 0.87 ... 0.96).
+double rayleigh_function(const double v, const double c1, const double c2)
+{
+  const double a1 = std::sqrt(1 - v * v / (c1 * c1)), a2 = std::sqrt(1 - v * v / (c2 * c2));
+  return 4 * a1 * a2 - (1 + a2 * a2) * (1 + a2 * a2);
+}
+} // namespace
+
+ElasticWaveSpeeds elastic_wave_speeds(const BodyMaterial &m, const bool plane_stress)
+{
   ElasticWaveSpeeds w;
-  w.shear_m_s = std::sqrt(E / (2 * (1 + nu)) / rho);
-  w.p_m_s     = plane_stress ? std::sqrt(E / (rho * (1 - nu * nu))) : std::sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu)));
+  std::tie(w.p_m_s, w.shear_m_s) = body_wave_speeds(m, plane_stress);
   const double c1 = w.p_m_s, c2 = w.shear_m_s;
-  // R(v) = 4 alpha_1 alpha_2 - (1 + alpha_2^2)^2: R(0) = 0, R < 0 as v -> c_2, one root in (0.5 c_2,
-  // c_2) for every nu (c_R / c_2 lies in 0.87 ... 0.96)
-  auto R = [&](const double v) {
-    const double a1 = std::sqrt(1 - v * v / (c1 * c1)), a2 = std::sqrt(1 - v * v / (c2 * c2));
-    return 4 * a1 * a2 - (1 + a2 * a2) * (1 + a2 * a2);
-  };
+  auto         R  = [&](const double v) { return rayleigh_function(v, c1, c2); };
   const double a = 0.5 * c2, b = c2;
   w.rayleigh_m_s = bracketed_root(R, a, R(a), b, R(b), 1e-14 * c2);
   return w;
@@ -97,17 +114,14 @@ ElasticWaveSpeeds elastic_wave_speeds(const BodyMaterial &m, const bool plane_st
 
 double moving_load_compliance_factor(const BodyMaterial &m, const bool plane_stress, const double v)
 {
-  const ElasticWaveSpeeds w = elastic_wave_speeds(m, plane_stress);
-  const double c1 = w.p_m_s, c2 = w.shear_m_s;
+  const auto [c1, c2] = body_wave_speeds(m, plane_stress);
   if (!(std::abs(v) < c2))
     return std::numeric_limits<double>::quiet_NaN();
-  const double r2 = c2 * c2 / (c1 * c1), K0 = 1 / (2 * (1 - r2)); // times 1/G, as K(v)
+  const double K0 = 1 / (2 * (1 - c2 * c2 / (c1 * c1))); // times 1/G, as K(v)
   const double m2 = v * v / (c2 * c2);
   if (m2 < 1e-8) // R ~ 2 v^2 (1/c_2^2 - 1/c_1^2): the series' first term is the static value
     return 1.0;
-  const double a1 = std::sqrt(1 - m2 * r2), a2 = std::sqrt(1 - m2);
-  const double R = 4 * a1 * a2 - (1 + a2 * a2) * (1 + a2 * a2);
-  return m2 * a1 / R / K0;
+  return m2 * std::sqrt(1 - v * v / (c1 * c1)) / rayleigh_function(v, c1, c2) / K0;
 }
 
 PeriodicCellProblem dispersion_cell_problem(const usm::Scene &scene, const unsigned int n,

@@ -1,12 +1,12 @@
 // Resonance (fem/planar): pseudo-arclength continuation of the normal contact problem in the
 // excitation frequency at fixed M^ through the turning points; the resonance curve and its folds.
 #include "planar_model.h"
+#include <usm/fem/independent_solves.hpp>
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <functional>
-#include <future>
 #include <iostream>
 
 namespace usm::fem
@@ -230,7 +230,7 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
   o.vtu_file.clear();
   // each trace on its own model, so that they can run at once; in one process the threads' models
   // solve alone (MPI_COMM_SELF: no MPI call leaves a thread)
-  const bool concurrent = options.solver.resonance.concurrent_traces && planar::n_processes(options.communicator) == 1;
+  const bool concurrent = options.solver.resonance.concurrent_traces && solves_may_run_concurrently(options);
   if (concurrent)
     o.communicator = MPI_COMM_SELF;
   try
@@ -293,17 +293,12 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
          from_operating_point(model, +1, jobs[1]);
        },
        [&] { sweep(+1, jobs[2]); }, [&] { sweep(-1, jobs[3]); }}};
-    if (concurrent)
-    {
-      std::vector<std::future<void>> running;
-      for (auto &w : work)
-        running.push_back(std::async(std::launch::async, w));
-      for (auto &r : running)
-        r.get(); // a trace's exception comes out here, after every trace has ended
-    }
-    else
-      for (auto &w : work)
-        w();
+    // the traces' models are built with o (its communicator chosen above), so the options the
+    // helper hands each task are not needed
+    std::vector<IndependentSolve> traces;
+    for (auto &w : work)
+      traces.push_back([&w](const SolveOptions &) { w(); });
+    run_independent_solves(traces, o, concurrent);
     for (const auto &j : jobs)
       out.steps += j.steps;
     out.low_end  = jobs[0].trace.end;

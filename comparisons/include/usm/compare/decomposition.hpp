@@ -73,7 +73,11 @@ std::vector<DecompositionStep> decomposition_chain(const Scene &scene, const Mod
 /// Reduced rows as the reduced model's normal_contact and speed_force studies compute them; FE rows
 /// by the FE drivers the harness's FE studies use (fem::normal_contact_study and
 /// fem::speed_force_study, each checked for admissibility). A value not computed is null, never 0.
-nlohmann::json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress);
+/// The rows' solves are independent and, with `concurrent` (the harness: where it runs as one
+/// process), run at once (fem::run_independent_solves); the rows are those solved one after the
+/// other, their cpu_time_s each row's own thread's.
+nlohmann::json run_decomposition(const Scene &scene, const std::function<void(const std::string &)> &progress,
+                                 bool concurrent = true);
 
 /// The change of each quantity `names` of `row` against `previous` (absent where either is
 /// absent): delta, delta_relative, and the bar of the change delta_error_estimate, the sum of the
