@@ -6,6 +6,9 @@
 #include <usm/compare/radial_variation.hpp>
 #include <usm/compare/decomposition.hpp>
 #include <usm/reduced/studies.hpp>
+#ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/independent_solves.hpp>
+#endif
 
 #include <fmt/format.h>
 
@@ -76,7 +79,11 @@ void point_vs_continuum_speed_force(const AuditContext &a, Scene pt, Scene ct, R
   pt.fem->tangential_coupling = ct.fem->tangential_coupling = false;
   const fem::SolveOptions o = st.fem_options();
   st.say("FE planar model: decoupled speed-force, point layer vs continuum layer (elastic)");
-  const auto sa = fem::speed_force_study(pt, o, 2, 1.0), sb = fem::speed_force_study(ct, o, 2, 1.0);
+  // each pair of solves below is independent: at once where the program runs as one process
+  fem::SpeedForceResult sa, sb;
+  fem::run_independent_solves({[&](const fem::SolveOptions &x) { sa = fem::speed_force_study(pt, x, 2, 1.0); },
+                               [&](const fem::SolveOptions &x) { sb = fem::speed_force_study(ct, x, 2, 1.0); }},
+                              o);
   if (!(sa.converged && sb.converged && sa.drives_at_stall && sb.drives_at_stall))
   {
     note += "; decoupled speed-force did not converge: " + sa.failure + " " + sb.failure;
@@ -93,7 +100,10 @@ void point_vs_continuum_speed_force(const AuditContext &a, Scene pt, Scene ct, R
   for (Scene *sc : {&pt, &ct})
     sc->fem->tangential_coupling = true, sc->operating_point.rotor_speed_m_s = v_op;
   st.say(fmt::format("FE planar model: stick/slip with F_T fed back at v_r = {:.4f} m/s, point vs continuum layer", v_op));
-  const auto ca = fem::operating_point_study(pt, o), cb = fem::operating_point_study(ct, o);
+  fem::NormalContactResult ca, cb;
+  fem::run_independent_solves({[&](const fem::SolveOptions &x) { ca = fem::operating_point_study(pt, x); },
+                               [&](const fem::SolveOptions &x) { cb = fem::operating_point_study(ct, x); }},
+                              o);
   if (ca.converged && cb.converged)
     note += fmt::format("; F_T fed back, v_r = {:.4f} m/s: F_motor {:.3f} / {:.3f} N (point / continuum)", v_op,
                         ca.tangential.motor_force_n, cb.tangential.motor_force_n);
@@ -119,7 +129,10 @@ json audit_item_point_layer(const AuditContext &a)
     ct.fem->layer_model = "continuum";
     try
     {
-      const auto ra = fem::normal_contact_study(pt, st.fem_options()), rb = fem::normal_contact_study(ct, st.fem_options());
+      fem::NormalContactResult ra, rb; // independent: at once where the program runs as one process
+      fem::run_independent_solves({[&](const fem::SolveOptions &x) { ra = fem::normal_contact_study(pt, x); },
+                                   [&](const fem::SolveOptions &x) { rb = fem::normal_contact_study(ct, x); }},
+                                  st.fem_options());
       if (ra.converged && rb.converged)
       {
         v.alpha = a.base.alpha * (1 + rel(ra.alpha, rb.alpha));

@@ -126,9 +126,10 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   std::vector<std::string> names;
   const std::array<Scene, 2> member{{coarsened_fem_mesh(scene, 1), refined_fem_mesh(scene, 1)}};
 #ifdef USM_HAVE_FEM_PLANAR
-  // the planar solves of both members are independent (each builds its own model): at once where
-  // the program runs as one process (fem::run_independent_solves), the values those of the solves
-  // run one after the other
+  // the planar solves of both members are independent (each builds its own model), but they run
+  // one after the other: at once this phase took longer (92-120 s against 83 s in four runs of the
+  // reference report), since the fine member's speed-force curve is three quarters of its work and
+  // two 128 x 32 solves beside each other slow each other 1.5-1.7 times (memory-bound)
   std::array<fem::NormalContactResult, 2> normal_result, reference_result;
   std::array<fem::SpeedForceResult, 2>    speed_result;
   {
@@ -150,7 +151,7 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
     if (progress)
       progress(fmt::format("error estimate: FE on the mesh coarsened and refined by 2 in every direction ({}, {})", mesh_name(member[0]),
                            mesh_name(member[1])));
-    fem::run_independent_solves(solves, options);
+    fem::run_independent_solves(solves, options, false);
   }
 #endif
   for (std::size_t m = 0; m < 2; ++m)

@@ -90,9 +90,8 @@ std::vector<Run> run_members(const std::vector<Member> &members, const double pr
     o.vtu_file.clear();
     return o;
   };
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    tasks.push_back([&, i](const fem::SolveOptions &o) {
+  auto normal_solve = [&](const std::size_t i) -> fem::IndependentSolve {
+    return [&, i](const fem::SolveOptions &o) {
       const auto t0 = Clock::now();
       try
       {
@@ -103,11 +102,10 @@ std::vector<Run> run_members(const std::vector<Member> &members, const double pr
         normal[i].failure = std::current_exception();
       }
       normal[i].time = seconds_since(t0);
-    });
-    member_of.push_back(i);
-    if (!probes)
-      continue;
-    tasks.push_back([&, i](const fem::SolveOptions &o) {
+    };
+  };
+  auto probe_solve = [&](const std::size_t i) -> fem::IndependentSolve {
+    return [&, i](const fem::SolveOptions &o) {
       Scene st                           = members[i].scene;
       st.operating_point.rotor_speed_m_s = probe_speed;
       const auto t0                      = Clock::now();
@@ -120,8 +118,20 @@ std::vector<Run> run_members(const std::vector<Member> &members, const double pr
         probe[i].failure = std::current_exception();
       }
       probe[i].time = seconds_since(t0);
-    });
-    member_of.push_back(i);
+    };
+  };
+  // one after the other: coarsest first (progress as a convergence study reads); at once: the
+  // finest member first and its probe before its normal solve, so that the longest solves start
+  // first and the short ones fill the other core (the order changes no value)
+  const bool at_once = fem::independent_solve_workers(options, concurrent, 2 * n) > 1;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const std::size_t i = at_once ? n - 1 - k : k;
+    if (at_once && probes)
+      tasks.push_back(probe_solve(i)), member_of.push_back(i);
+    tasks.push_back(normal_solve(i)), member_of.push_back(i);
+    if (!at_once && probes)
+      tasks.push_back(probe_solve(i)), member_of.push_back(i);
   }
   std::vector<Run> runs(n);
   // member i's Run from its solves (the probe's only where the normal solve converged, as a run
