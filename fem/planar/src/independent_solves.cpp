@@ -29,15 +29,15 @@ void run_independent_solves(const std::vector<IndependentSolve> &tasks, const So
     try
     {
       tasks[i](o);
+      if (finished)
+      {
+        const std::lock_guard<std::mutex> lock(finished_mutex);
+        finished(i);
+      }
     }
-    catch (...)
+    catch (...) // the task's failure, or its progress line's: the task's, rethrown in task order
     {
       failures[i] = std::current_exception();
-    }
-    if (finished)
-    {
-      const std::lock_guard<std::mutex> lock(finished_mutex);
-      finished(i);
     }
   };
   const std::size_t workers = independent_solve_workers(options, concurrent, tasks.size());

@@ -27,8 +27,8 @@ using IndependentSolve = std::function<void(const SolveOptions &)>;
 /// dealii::MultithreadInfo::n_cores() at once (the machine's cores: the programs set deal.II's own
 /// thread limit to 1, so n_threads() would be 1), taken
 /// in order, each given `options` with communicator MPI_COMM_SELF; otherwise one after the other
-/// with `options`. `finished(i)`, if given, is called after task i ends, one call at a time (for
-/// progress lines). A task's exception is rethrown as a loop over the tasks would throw it: one
+/// with `options`. `finished(i)`, if given, is called after task i ends without an exception, one
+/// call at a time (for progress lines; an exception it throws is task i's). A task's exception is rethrown as a loop over the tasks would throw it: one
 /// after the other, the first failure ends the run; at once, every task ends first, then the
 /// exception of the first task (in task order) that threw is rethrown.
 void run_independent_solves(const std::vector<IndependentSolve> &tasks, const SolveOptions &options, bool concurrent = true,
