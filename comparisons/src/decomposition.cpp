@@ -330,9 +330,6 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
       to_solve.push_back(i);
   say(fmt::format("decomposition: {} rows to solve{}", to_solve.size(), concurrent ? ", independent rows at once" : ""));
   {
-    std::vector<std::function<void()>> solves;
-    for (const std::size_t i : to_solve)
-      solves.push_back([&, i] { solved_rows[i] = solve_decomposition_row(chain[i], scene.studies.decomposition_error_bars); });
     // a row's progress line when it ends (one at a time)
     auto finished = [&](const std::size_t k) {
       const DecompositionStep &st = chain[to_solve[k]];
@@ -346,13 +343,18 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
 #ifdef USM_HAVE_FEM_PLANAR
     // the rows' FE solves are on MPI_COMM_SELF (fem_row's options): the helper's options unused
     std::vector<fem::IndependentSolve> tasks;
-    for (auto &f : solves)
-      tasks.push_back([&f](const fem::SolveOptions &) { f(); });
+    for (const std::size_t i : to_solve)
+      tasks.push_back([&, i](const fem::SolveOptions &) {
+        solved_rows[i] = solve_decomposition_row(chain[i], scene.studies.decomposition_error_bars);
+      });
     rows_at_once = fem::independent_solve_workers(fem::SolveOptions{}, concurrent, tasks.size());
     fem::run_independent_solves(tasks, fem::SolveOptions{}, concurrent, finished);
 #else
-    for (std::size_t k = 0; k < solves.size(); ++k)
-      solves[k](), finished(k);
+    for (std::size_t k = 0; k < to_solve.size(); ++k)
+    {
+      solved_rows[to_solve[k]] = solve_decomposition_row(chain[to_solve[k]], scene.studies.decomposition_error_bars);
+      finished(k);
+    }
 #endif
   }
 

@@ -236,8 +236,8 @@ std::string decomposition_markdown(const json &d)
     md += fmt::format("; the longest row is {} ({:.1f} s)", (*slowest)["step"].get<std::string>(), slowest->value("wall_time_s", 0.0));
   const std::size_t at_once = d.value("rows_solved_at_once", std::size_t(1));
   if (at_once > 1)
-    md += fmt::format(". The rows were solved {} at a time, each in its own thread: a row's times include what the rows beside "
-                      "it took from it (shared memory bandwidth), and its CPU time is its thread's",
+    md += fmt::format(". The rows were solved {} at a time, each in its own thread: a row's times include the slowdown by the rows "
+                      "beside it (measured, cause not isolated), and its CPU time is its thread's",
                       at_once);
   md += ".\n\n";
   return md;

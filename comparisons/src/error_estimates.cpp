@@ -9,7 +9,6 @@
 #include <usm/reduced/studies.hpp>
 
 #ifdef USM_HAVE_FEM_PLANAR
-#include <usm/fem/independent_solves.hpp>
 #include <usm/fem/planar.hpp>
 #endif
 #ifdef USM_HAVE_FEM_MODAL
@@ -22,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 
 namespace usm::compare
 {
@@ -123,35 +123,43 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   auto take_scene_value = [&](const std::string &key) { add(key, value_at(fem, "/" + key)); };
   const bool normal = fem.contains("normal_contact"), speed = fem.contains("speed_force"),
              reference = fem.contains("reference_state"), modal = fem.contains("modal");
+  // the paper's decoupled no-load speed, where the scene's run computed it (runs.cpp)
+  const bool decoupled = speed && fem["speed_force"].contains("decoupled");
   std::vector<std::string> names;
   const std::array<Scene, 2> member{{coarsened_fem_mesh(scene, 1), refined_fem_mesh(scene, 1)}};
 #ifdef USM_HAVE_FEM_PLANAR
-  // the planar solves of both members are independent (each builds its own model), but they run
-  // one after the other: at once this phase took longer (92-120 s against 83 s in four runs of the
-  // reference report), since the fine member's speed-force curve is three quarters of its work and
-  // two 128 x 32 solves beside each other slow each other 1.5-1.7 times (memory-bound)
+  // The members' planar solves, one after the other. They are independent (each builds its own
+  // model), but at once this phase took longer (88-121 s against 83 s in four runs of the
+  // reference report): the fine member's speed-force curve is three quarters of its work, and two
+  // 128 x 32 solves beside each other slow each other 1.5-1.7 times (measured; shared memory
+  // bandwidth is the likely cause, not isolated).
   std::array<fem::NormalContactResult, 2> normal_result, reference_result;
-  std::array<fem::SpeedForceResult, 2>    speed_result;
+  std::array<fem::SpeedForceResult, 2>    speed_result, decoupled_result;
+  double                                  decoupled_time = 0;
+  if (progress)
+    progress(fmt::format("error estimate: FE on the mesh coarsened and refined by 2 in every direction ({}, {})", mesh_name(member[0]),
+                         mesh_name(member[1])));
+  fem::SolveOptions quiet = options;
+  quiet.verbose           = false;
+  quiet.vtu_file.clear();
+  for (std::size_t m = 0; m < 2; ++m)
   {
-    std::vector<fem::IndependentSolve> solves;
-    auto quiet = [](fem::SolveOptions o) {
-      o.verbose = false;
-      o.vtu_file.clear();
-      return o;
-    };
-    for (std::size_t m = 0; m < 2; ++m)
+    if (normal)
+      normal_result[m] = fem::normal_contact_study(member[m], quiet);
+    if (reference)
+      reference_result[m] = fem::reference_state_study(member[m], quiet);
+    if (speed)
+      speed_result[m] = fem::speed_force_study(member[m], quiet, 2, 1.0);
+    if (decoupled)
     {
-      if (normal)
-        solves.push_back([&, m](const fem::SolveOptions &o) { normal_result[m] = fem::normal_contact_study(member[m], quiet(o)); });
-      if (reference)
-        solves.push_back([&, m](const fem::SolveOptions &o) { reference_result[m] = fem::reference_state_study(member[m], quiet(o)); });
-      if (speed)
-        solves.push_back([&, m](const fem::SolveOptions &o) { speed_result[m] = fem::speed_force_study(member[m], quiet(o), 2, 1.0); });
+      // the paper's decoupling as runs.cpp computes it: F_T not fed back to the stator (on the
+      // fine member about as costly as the coupled curve: 26 solves, 86 s at p2 128 x 32)
+      const auto t1              = Clock::now();
+      Scene      d               = member[m];
+      d.fem->tangential_coupling = false;
+      decoupled_result[m]        = fem::speed_force_study(d, quiet, 2, 1.0);
+      decoupled_time += seconds_since(t1);
     }
-    if (progress)
-      progress(fmt::format("error estimate: FE on the mesh coarsened and refined by 2 in every direction ({}, {})", mesh_name(member[0]),
-                           mesh_name(member[1])));
-    fem::run_independent_solves(solves, options, false);
   }
 #endif
   for (std::size_t m = 0; m < 2; ++m)
@@ -168,6 +176,8 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       for (const char *k : {"speed_force/stall_force_n", "speed_force/no_load_speed_m_s", "speed_force/stator_surface_speed_peak_m_s"})
         if (speed)
           take_scene_value(k);
+      if (decoupled)
+        take_scene_value("speed_force/decoupled/no_load_speed_m_s");
       for (const char *k : {"reference_state/c_star_m", "reference_state/w_s_at_c_star_m"})
         if (reference)
           take_scene_value(k);
@@ -199,6 +209,11 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       add("speed_force/stall_force_n", ok ? d.stall_force_n : NAN);
       add("speed_force/no_load_speed_m_s", ok && d.drives_at_stall ? d.no_load_speed_m_s : NAN);
       add("speed_force/stator_surface_speed_peak_m_s", ok ? d.points.front().tangential.stator_surface_speed_peak_m_s : NAN);
+    }
+    if (decoupled)
+    {
+      const auto &d = decoupled_result[m];
+      add("speed_force/decoupled/no_load_speed_m_s", d.converged && d.drives_at_stall ? d.no_load_speed_m_s : NAN);
     }
 #endif
 #ifdef USM_HAVE_FEM_MODAL
@@ -254,7 +269,12 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
     quantities["modal/f_axisymmetric_hz"] = estimate_json(f, "axisymmetric mesh, 0, 1, 2 global refinements", 0, axisymmetric);
   }
 #endif
-  return json{{"quantities", quantities}, {"meshes", meshes}, {"wall_time_s", seconds_since(t0)}};
+  json out{{"quantities", quantities}, {"meshes", meshes}, {"wall_time_s", seconds_since(t0)}};
+#ifdef USM_HAVE_FEM_PLANAR
+  if (decoupled)
+    out["decoupled_wall_time_s"] = decoupled_time; // the members' decoupled curves, part of wall_time_s
+#endif
+  return out;
 }
 
 json reduced_error_estimates(const Scene &scene, const json &reduced, const ProgressFn &progress)
@@ -266,7 +286,8 @@ json reduced_error_estimates(const Scene &scene, const json &reduced, const Prog
   const int  N = scene.reduced->harmonics;
   std::map<std::string, std::vector<double>> family;
   const bool normal = reduced.contains("normal_contact"), speed = reduced.contains("speed_force"),
-             reference = reduced.contains("reference_state");
+             reference = reduced.contains("reference_state"),
+             resonance = reduced.contains("resonance") && scene.studies.resonance.has_value();
   for (const char *k : {"normal_contact/c_m", "normal_contact/b_m", "normal_contact/alpha", "normal_contact/moment_amplitude_n",
                         "normal_contact/stator_peak_m"})
     if (normal)
@@ -279,6 +300,22 @@ json reduced_error_estimates(const Scene &scene, const json &reduced, const Prog
                         "reference_state/v_r_pure_stick_m_s", "reference_state/stall_force_n"})
     if (reference)
       family[k].push_back(value_at(reduced, std::string("/") + k));
+  // The jump frequencies: a branch's jump is a truncation-dependent value only where the branch
+  // ends at a turning point (refined to a parabola's vertex on a fine fixed step); a branch that
+  // ends otherwise (range, tension, full contact) ends at its last continuation step, whose place
+  // is the step's, not N's, so that member reads NaN (no bar).
+  auto jump = [](const std::optional<double> &hz, const std::string &end) {
+    return hz && end == "turning point" ? *hz : NAN;
+  };
+  if (resonance)
+  {
+    const json &q = reduced["resonance"];
+    auto scene_jump = [&](const char *key, const char *end) {
+      return q[key].is_number() ? jump(q[key].get<double>(), q.value(end, std::string())) : NAN;
+    };
+    family["resonance/sweep_down_jump_hz"].push_back(scene_jump("sweep_down_jump_hz", "sweep_down_end"));
+    family["resonance/sweep_up_jump_hz"].push_back(scene_jump("sweep_up_jump_hz", "sweep_up_end"));
+  }
   for (int level = 1; level <= 2; ++level)
   {
     const int n = N << level;
@@ -310,6 +347,13 @@ json reduced_error_estimates(const Scene &scene, const json &reduced, const Prog
         const auto c = reduced::speed_force_curve(scene, n, 5, 1.0);
         family["speed_force/stall_force_n"].push_back(c.stall_force_n);
         family["speed_force/no_load_speed_m_s"].push_back(c.drives_at_stall ? c.no_load_speed_m_s : NAN);
+      }
+      if (resonance)
+      {
+        const auto &q = *scene.studies.resonance;
+        const auto  c = reduced::resonance_curve(scene, n, q.frequency_min_hz, q.frequency_max_hz, q.max_steps, q.step, false);
+        family["resonance/sweep_down_jump_hz"].push_back(jump(c.sweep_down_jump_hz, c.sweep_down_end));
+        family["resonance/sweep_up_jump_hz"].push_back(jump(c.sweep_up_jump_hz, c.sweep_up_end));
       }
     }
     catch (const std::exception &)

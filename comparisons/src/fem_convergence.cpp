@@ -65,7 +65,8 @@ struct Member
 /// once where the program runs as one process (fem::run_independent_solves). A member's values are
 /// those of the solves run one after the other (the probe is used only where the normal solve
 /// converged); its wall times are not its cost then (two large solves beside each other slow each
-/// other: measured 1.5-1.7 x on p3 128 x 32, memory-bound), so the study's own members, whose
+/// other: measured 1.5-1.7 x on p3 128 x 32; shared memory bandwidth is the likely cause, not
+/// isolated), so the study's own members, whose
 /// times are the work-precision plot's axis, run one after the other. The
 /// periodic cells (SLEPc) follow in this thread. A member whose solve throws: with
 /// keep_failures a failed Run naming the exception (unless it ends the run), else rethrown.
@@ -171,7 +172,8 @@ std::vector<Run> run_members(const std::vector<Member> &members, const double pr
     if (probe[i].result.converged)
       r.v["motor_force_n"] = probe[i].result.tangential.motor_force_n, r.time_tangential = probe[i].time;
   };
-  std::vector<int> parts_left(n, probes ? 2 : 1);
+  std::vector<int>  parts_left(n, probes ? 2 : 1);
+  std::vector<bool> assembled(n, false); // by the progress callback, once the member's solves ended
   fem::run_independent_solves(tasks, options, concurrent, [&](const std::size_t t) {
     const std::size_t i = member_of[t];
     if (--parts_left[i] > 0 || !done)
@@ -184,10 +186,12 @@ std::vector<Run> run_members(const std::vector<Member> &members, const double pr
     {
       return;
     }
+    assembled[i] = true;
     done(runs[i]);
   });
   for (std::size_t i = 0; i < n; ++i)
-    assemble(i);
+    if (!assembled[i])
+      assemble(i);
 #ifdef USM_HAVE_FEM_MODAL
   if (frequencies)
     for (std::size_t i = 0; i < n; ++i)

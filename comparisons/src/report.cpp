@@ -402,9 +402,11 @@ std::string summary_table(const json &r)
   std::string md;
   md += "### Summary: paper, reduced model, FE model\n\n"
         "Each model value with its estimated discretisation error (± , see *Error bars* below; none shown: no "
-        "estimate). The reduced linear frequencies are closed forms of the beam (no truncation in N); the jump "
-        "frequencies (both models) and the decoupled FE no-load speed have no family (each would "
-        "repeat a continuation or a curve per member).\n\n"
+        "estimate). The reduced linear frequencies are closed forms of the beam (no truncation in N); the reduced jump "
+        "frequencies carry the bar of their N family where the sweep ends at a turning point in every member (a sweep "
+        "that ends otherwise ends at its last continuation step, whose place is the step's); the decoupled FE no-load "
+        "speed carries the bar of its own mesh family (a decoupled curve per member); the FE jump frequencies have no "
+        "family (each member would repeat the four traces' continuation).\n\n"
         "| quantity | unit | paper | reduced | FE | reduced vs paper | FE vs reduced | verdict | note |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto &row : r["comparison"])

@@ -62,8 +62,11 @@ endforeach()
 # scripts/bootstrap.sh with this build folder (so that a broken quick start fails CI).
 add_test(NAME readme_main_command COMMAND ${CMAKE_SOURCE_DIR}/tests/readme_quickstart.sh
   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${out}/readme_report)
-# the longest test (the full report): started first so that the others run beside it
-set_tests_properties(readme_main_command PROPERTIES LABELS regression TIMEOUT 1500 COST 10000 ENVIRONMENT "${mpi_env}")
+# the longest test (the full report): started first so that the others run beside it. Its
+# timeout is a safety net, not a speed target (that is the report's own timing): the report took
+# 891 s alone on one machine whose FE solves were 1.6-1.8 x slower than another's for the same
+# code, and about 1.4 x its alone time beside the other tests.
+set_tests_properties(readme_main_command PROPERTIES LABELS regression TIMEOUT 2400 COST 10000 ENVIRONMENT "${mpi_env}")
 
 # The harness study "decomposition" (issue 11 §2) on a coarse scene: the chain of scenes, its
 # first and last rows against the plain reduced and FE runs, "no change" rows not solved again.

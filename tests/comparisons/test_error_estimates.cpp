@@ -18,6 +18,8 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <tuple>
 
 using nlohmann::json;
 
@@ -154,6 +156,58 @@ BOOST_AUTO_TEST_CASE(fem_estimates_are_written_beside_the_values)
              boost::test_tools::tolerance(1e-9));
 }
 
+// The paper's decoupled FE no-load speed (F_T not fed back) carries the bar of its own mesh family:
+// its members are the decoupled curves on the coarsened and the refined mesh, and the bar of 32 x 8
+// covers its error against 128 x 32 (a mesh outside the family). The bar is wide here (measured:
+// 0.024 m/s against an error of 1.0e-3 m/s): the 16 x 4 member is not yet asymptotic, the family
+// reads as "monotone_above_formal" and its bar is bounded by the family's range.
+BOOST_AUTO_TEST_CASE(decoupled_no_load_speed_estimate_covers_the_error_against_a_much_finer_mesh)
+{
+  auto scene = [](int cells, int stator_cells) {
+    std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
+    json          j;
+    in >> j;
+    j["models"].erase("reduced");
+    j["models"]["fem"] = {{"degree", 2}, {"cells_per_wavelength", cells}, {"stator_cells_through_height", stator_cells},
+                          {"plane_condition", "stress"}, {"layer_model", "foundation"}};
+    j["studies"]       = {{"speed_force", {{"points", 2}}}, {"coupling", json::object()}};
+    return usm::parse_scene(j.dump(), "test-scene.json");
+  };
+  usm::fem::SolveOptions o;
+  o.verbose = false;
+  auto decoupled = [&](const usm::Scene &s) {
+    usm::Scene d                = s;
+    d.fem->tangential_coupling = false;
+    const auto r                = usm::fem::speed_force_study(d, o, 2, 1.0);
+    BOOST_REQUIRE_MESSAGE(r.converged && r.drives_at_stall, r.failure);
+    return r.no_load_speed_m_s;
+  };
+  const usm::Scene s  = scene(32, 8);
+  const auto       sf = usm::fem::speed_force_study(s, o, 2, 1.0);
+  BOOST_REQUIRE_MESSAGE(sf.converged && sf.drives_at_stall, sf.failure);
+  const double v = decoupled(s);
+  json         fem{{"speed_force",
+                    {{"converged", true}, {"stall_force_n", sf.stall_force_n}, {"no_load_speed_m_s", sf.no_load_speed_m_s},
+                     {"stator_surface_speed_peak_m_s", sf.points.front().tangential.stator_surface_speed_peak_m_s},
+                     {"decoupled", {{"converged", true}, {"no_load_speed_m_s", v}}}}}};
+  const json est = usm::compare::fem_error_estimates(s, fem, nullptr, o)["quantities"];
+  BOOST_TEST_REQUIRE(est.contains("speed_force/decoupled/no_load_speed_m_s"));
+  const json &e = est["speed_force/decoupled/no_load_speed_m_s"];
+  BOOST_TEST(e["values"][0].get<double>() == decoupled(scene(16, 4)));
+  BOOST_TEST(e["values"][1].get<double>() == v);
+  const double bar = e["error_estimate"].get<double>(), truth = decoupled(scene(128, 32));
+  BOOST_TEST_MESSAGE("decoupled no-load speed " << e["values"].dump() << " (" << e["behaviour"] << "), bar " << bar
+                                                << "; 128 x 32: " << truth << ", difference " << std::abs(v - truth));
+  BOOST_TEST(std::abs(v - truth) <= bar);
+  // the refined member lies between the reported value and the much finer mesh's (monotone)
+  const double refined = e["values"][2].get<double>();
+  BOOST_TEST((refined - v) * (truth - refined) > 0);
+  // written beside the value, in the decoupled section
+  json summary = fem;
+  usm::compare::attach_error_estimates(summary, json{{"quantities", est}});
+  BOOST_TEST(summary["speed_force"]["decoupled"]["no_load_speed_m_s_error_estimate"].get<double>() == bar);
+}
+
 // The reduced model's App. B reference state and the stator's peak carry the bar of the N family
 // (N, 2N, 4N), and that bar covers the error of N against 16 N (an answer the estimate did not use).
 BOOST_AUTO_TEST_CASE(reduced_reference_state_estimate_covers_the_error_against_16_n)
@@ -194,6 +248,61 @@ BOOST_AUTO_TEST_CASE(reduced_reference_state_estimate_covers_the_error_against_1
   }
   BOOST_TEST(est["reference_state/c_star_m"]["values"][1].get<double>() == at(2 * N).c_star_m);
   BOOST_TEST(est["normal_contact/stator_peak_m"]["values"][2].get<double>() == peak(4 * N));
+}
+
+// The reduced jump frequencies carry the bar of the N family (N, 2N, 4N) where the sweep ends at a
+// turning point, and that bar covers the error of N against 8 N (a curve the estimate did not
+// use); a sweep that ends otherwise (its last step's place is the step's, not N's) has no bar.
+BOOST_AUTO_TEST_CASE(reduced_jump_frequency_estimate_covers_the_error_against_8_n)
+{
+  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
+  BOOST_REQUIRE(in.good());
+  json j;
+  in >> j;
+  const usm::Scene scene = usm::parse_scene(j.dump(), "reference.json");
+  BOOST_REQUIRE(scene.studies.resonance);
+  const auto &q     = *scene.studies.resonance;
+  const int   N     = scene.reduced->harmonics;
+  const auto  curve = [&](int n) {
+    return usm::reduced::resonance_curve(scene, n, q.frequency_min_hz, q.frequency_max_hz, q.max_steps, q.step, false);
+  };
+  const auto c    = curve(N);
+  auto       hz   = [](const std::optional<double> &f) { return f ? json(*f) : json(nullptr); };
+  json reduced{{"resonance", {{"sweep_down_jump_hz", hz(c.sweep_down_jump_hz)}, {"sweep_down_end", c.sweep_down_end},
+                              {"sweep_up_jump_hz", hz(c.sweep_up_jump_hz)}, {"sweep_up_end", c.sweep_up_end}}}};
+  const json est = usm::compare::reduced_error_estimates(scene, reduced, nullptr)["quantities"];
+  BOOST_TEST(est.size() == 2u); // only what the summary holds is estimated
+  const auto fine = curve(8 * N), twice = curve(2 * N);
+  int        turning_points = 0;
+  for (const auto &[key, end, end_2n, at_n, at_2n, at_8n] :
+       {std::tuple{"resonance/sweep_down_jump_hz", c.sweep_down_end, twice.sweep_down_end, c.sweep_down_jump_hz,
+                   twice.sweep_down_jump_hz, fine.sweep_down_jump_hz},
+        std::tuple{"resonance/sweep_up_jump_hz", c.sweep_up_end, twice.sweep_up_end, c.sweep_up_jump_hz, twice.sweep_up_jump_hz,
+                   fine.sweep_up_jump_hz}})
+  {
+    BOOST_TEST_REQUIRE(est.contains(key), key);
+    const json &e = est[key];
+    BOOST_TEST_MESSAGE(key << " (" << end << "): " << e["values"].dump() << " bar " << e["error_estimate"].dump() << ", 8 N "
+                           << (at_8n ? *at_8n : NAN));
+    BOOST_TEST(e["values"].size() == 3u);
+    if (end != "turning point")
+    {
+      BOOST_TEST(e["values"][0].is_null(), key << ": a sweep that does not end at a turning point has no member value");
+      BOOST_TEST(e["error_estimate"].is_null());
+      continue;
+    }
+    ++turning_points;
+    BOOST_REQUIRE(at_n && at_8n);
+    BOOST_TEST(e["values"][0].get<double>() == *at_n);
+    if (end_2n == "turning point") // the member is the reduced model's own curve at 2 N
+      BOOST_TEST(e["values"][1].get<double>() == *at_2n);
+    else
+      BOOST_TEST(e["values"][1].is_null());
+    const double bar = e["error_estimate"].get<double>();
+    BOOST_TEST(std::isfinite(bar));
+    BOOST_TEST(std::abs(*at_n - *at_8n) <= bar, key << ": error " << std::abs(*at_n - *at_8n) << " > bar " << bar);
+  }
+  BOOST_TEST(turning_points >= 1); // the reference scene's sweeps jump at a turning point: the check has teeth
 }
 
 BOOST_AUTO_TEST_CASE(order_cause_changes_only_the_normal_damping)

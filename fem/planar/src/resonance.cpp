@@ -283,21 +283,18 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
       model.trace_frequency(dir, model.stator_harmonic(), f_min * (1 - m), f_max * (1 + m), max_steps, step,
                             job.trace.points, job.trace.end, job.steps);
     };
-    std::array<std::function<void()>, 4> work{
-      {[&] { from_operating_point(first, -1, jobs[0]); },
-       [&] {
-         PlanarModel model(scene, o);
-         const NormalContactResult again = model.run();
-         if (!again.converged)
-           throw std::runtime_error("resonance: the operating point did not converge a second time: " + again.failure);
-         from_operating_point(model, +1, jobs[1]);
-       },
-       [&] { sweep(+1, jobs[2]); }, [&] { sweep(-1, jobs[3]); }}};
     // the traces' models are built with o (its communicator chosen above), so the options the
     // helper hands each task are not needed
-    std::vector<IndependentSolve> traces;
-    for (auto &w : work)
-      traces.push_back([&w](const SolveOptions &) { w(); });
+    const std::vector<IndependentSolve> traces{
+      [&](const SolveOptions &) { from_operating_point(first, -1, jobs[0]); },
+      [&](const SolveOptions &) {
+        PlanarModel model(scene, o);
+        const NormalContactResult again = model.run();
+        if (!again.converged)
+          throw std::runtime_error("resonance: the operating point did not converge a second time: " + again.failure);
+        from_operating_point(model, +1, jobs[1]);
+      },
+      [&](const SolveOptions &) { sweep(+1, jobs[2]); }, [&](const SolveOptions &) { sweep(-1, jobs[3]); }};
     run_independent_solves(traces, o, concurrent);
     for (const auto &j : jobs)
       out.steps += j.steps;

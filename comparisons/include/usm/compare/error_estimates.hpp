@@ -35,8 +35,11 @@ nlohmann::json estimate_json(const std::vector<double> &values, const std::strin
                              const ConvergenceEstimateSettings &settings = {});
 
 /// FE: `fem` is the harness's FE summary of the scene (models.fem); its values are the middle
-/// members. Returns {quantities: {"<section>/<key>": estimate_json}, wall_time_s}. `options`: the
-/// program's settings of the FE planar solves (communicator, solver settings; run quiet).
+/// members (the paper's decoupled no-load speed, speed_force/decoupled, too, where `fem` holds
+/// it: each member computes its own decoupled curve). Returns {quantities: {"<section>/<key>":
+/// estimate_json}, wall_time_s}. `options`: the program's settings of the FE planar solves
+/// (communicator, solver settings; run quiet). The FE jump frequencies have no family (a
+/// resonance continuation per member).
 nlohmann::json fem_error_estimates(const Scene &scene, const nlohmann::json &fem, const ProgressFn &progress
 #ifdef USM_HAVE_FEM_PLANAR
                                    ,
@@ -45,7 +48,8 @@ nlohmann::json fem_error_estimates(const Scene &scene, const nlohmann::json &fem
 );
 
 /// Reduced model: `reduced` is models.reduced; its values (N = models.reduced.harmonics) are the
-/// coarsest members of N, 2N, 4N.
+/// coarsest members of N, 2N, 4N. The jump frequencies (resonance/sweep_*_jump_hz) from the
+/// resonance curve of each member: a member whose sweep does not end at a turning point reads NaN.
 nlohmann::json reduced_error_estimates(const Scene &scene, const nlohmann::json &reduced, const ProgressFn &progress);
 
 /// Writes "<key>_error_estimate" beside every estimated value of a model summary.
