@@ -309,9 +309,12 @@ json reduced_error_estimates(const Scene &scene, const json &reduced, const Prog
   };
   if (resonance)
   {
+    // NaN where the scene's resonance study did not converge (its section then holds only the
+    // failure); a converged section must hold the jump (null where there is none)
     const json &q = reduced["resonance"];
     auto scene_jump = [&](const char *key, const char *end) {
-      return q[key].is_number() ? jump(q[key].get<double>(), q.value(end, std::string())) : NAN;
+      const double hz = value_at(reduced, std::string("/resonance/") + key);
+      return std::isfinite(hz) ? jump(hz, q.value(end, std::string())) : NAN;
     };
     family["resonance/sweep_down_jump_hz"].push_back(scene_jump("sweep_down_jump_hz", "sweep_down_end"));
     family["resonance/sweep_up_jump_hz"].push_back(scene_jump("sweep_up_jump_hz", "sweep_up_end"));

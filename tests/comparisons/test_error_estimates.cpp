@@ -303,6 +303,15 @@ BOOST_AUTO_TEST_CASE(reduced_jump_frequency_estimate_covers_the_error_against_8_
     BOOST_TEST(std::abs(*at_n - *at_8n) <= bar, key << ": error " << std::abs(*at_n - *at_8n) << " > bar " << bar);
   }
   BOOST_TEST(turning_points >= 1); // the reference scene's sweeps jump at a turning point: the check has teeth
+  // a resonance study that did not converge holds only its failure: its jumps read as NaN, no bar
+  const json failed{{"resonance", {{"converged", false}, {"error", "test: not converged"}}}};
+  const json none = usm::compare::reduced_error_estimates(scene, failed, nullptr)["quantities"];
+  for (const char *key : {"resonance/sweep_down_jump_hz", "resonance/sweep_up_jump_hz"})
+  {
+    BOOST_TEST_REQUIRE(none.contains(key), key);
+    BOOST_TEST(none[key]["values"][0].is_null());
+    BOOST_TEST(none[key]["error_estimate"].is_null());
+  }
 }
 
 BOOST_AUTO_TEST_CASE(order_cause_changes_only_the_normal_damping)
