@@ -123,15 +123,24 @@ json comparison_rows(const SceneRunState &st)
   add("no-load speed, F_T not fed back (paper's decoupling)", "m/s", NAN, NAN,
       st.scene.studies.coupling ? value(f, "/speed_force/decoupled/no_load_speed_m_s") : Value{},
       "FE with tangential_coupling = false");
-  add("sweep-down jump frequency", "kHz", 42.0, value(r, "/resonance/sweep_down_jump_hz", 1e-3),
-      value(f, "/resonance/sweep_down_jump_hz", 1e-3),
-      (r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_down_end", std::string()) : std::string()) +
-        (f.contains("resonance") && f["resonance"].contains("traces")
-           ? "; FE traces end: " + trace_ends(f["resonance"]["traces"]) + " (FE range from models.fem)"
-           : std::string()));
-  add("sweep-up jump frequency", "kHz", NAN, value(r, "/resonance/sweep_up_jump_hz", 1e-3),
-      value(f, "/resonance/sweep_up_jump_hz", 1e-3),
-      r.contains("resonance") ? "reduced branch end: " + r["resonance"].value("sweep_up_end", std::string()) : "");
+  // The jump rows. The FE's jump is a turning point of its sweep by definition (NaN where there is
+  // none); the reduced sweep's "jump" is its branch end, a turning point or not. A turning point and
+  // a branch end that is none (the amplitude diverging, the range's end) are not the same event, so
+  // the FE-reduced verdict then says so instead of measuring the difference.
+  auto jump_row = [&](const std::string &quantity, const double paper, const std::string &sweep, const std::string &note) {
+    const std::string reduced_end = r.contains("resonance") ? r["resonance"].value(sweep + "_end", std::string()) : "";
+    add(quantity, "kHz", paper, value(r, "/resonance/" + sweep + "_jump_hz", 1e-3),
+        value(f, "/resonance/" + sweep + "_jump_hz", 1e-3),
+        (r.contains("resonance") ? "reduced branch end: " + reduced_end : std::string()) + note);
+    json &x = rows.back();
+    if (x["verdict_fem_vs_reduced"].is_string() && reduced_end != "turning point")
+      x["verdict_fem_vs_reduced"] = "not comparable (the FE value is a turning point, the reduced branch end is none)";
+  };
+  jump_row("sweep-down jump frequency", 42.0, "sweep_down",
+           f.contains("resonance") && f["resonance"].contains("traces")
+             ? "; FE traces end: " + trace_ends(f["resonance"]["traces"]) + " (FE range from models.fem)"
+             : std::string());
+  jump_row("sweep-up jump frequency", NAN, "sweep_up", "");
   // drop rows that no model filled
   json kept = json::array();
   for (const auto &x : rows)

@@ -9,6 +9,7 @@
 #include <usm/reduced/studies.hpp>
 
 #ifdef USM_HAVE_FEM_PLANAR
+#include <usm/fem/jump_frequencies.hpp>
 #include <usm/fem/planar.hpp>
 #endif
 #ifdef USM_HAVE_FEM_MODAL
@@ -58,6 +59,9 @@ Scene scaled_fem_mesh(const Scene &scene, int level, bool refine)
     f.layer_cells_through_height = scaled_count(scene, "layer_cells_through_height", f.layer_cells_through_height, level, refine);
   if (!s.motor.rotor.rigid)
     f.rotor_cells_through_height = scaled_count(scene, "rotor_cells_through_height", f.rotor_cells_through_height, level, refine);
+  if (f.resonance_cells_per_wavelength) // the resonance's own mesh along x
+    f.resonance_cells_per_wavelength =
+      scaled_count(scene, "resonance_cells_per_wavelength", *f.resonance_cells_per_wavelength, level, refine);
   if (f.cells_per_wavelength < 4)
     throw SceneError(fmt::format("{}: key 'models.fem.cells_per_wavelength' = {} is too coarse to be coarsened {} times",
                                  scene.source_file, scene.fem->cells_per_wavelength, level));
@@ -125,6 +129,12 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
              reference = fem.contains("reference_state"), modal = fem.contains("modal");
   // the paper's decoupled no-load speed, where the scene's run computed it (runs.cpp)
   const bool decoupled = speed && fem["speed_force"].contains("decoupled");
+  // the resonance's jump frequencies, each where the scene's sweep found one: a member sweeps only
+  // to its first turning point (fem::jump_frequencies_study), and not at all where the scene's
+  // sweep has no jump (no bar could follow)
+  const double scene_up_jump = value_at(fem, "/resonance/sweep_up_jump_hz"),
+               scene_down_jump = value_at(fem, "/resonance/sweep_down_jump_hz");
+  const bool   up_jump = std::isfinite(scene_up_jump), down_jump = std::isfinite(scene_down_jump);
   std::vector<std::string> names;
   const std::array<Scene, 2> member{{coarsened_fem_mesh(scene, 1), refined_fem_mesh(scene, 1)}};
 #ifdef USM_HAVE_FEM_PLANAR
@@ -135,7 +145,8 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   // bandwidth is the likely cause, not isolated).
   std::array<fem::NormalContactResult, 2> normal_result, reference_result;
   std::array<fem::SpeedForceResult, 2>    speed_result, decoupled_result;
-  double                                  decoupled_time = 0;
+  std::array<fem::JumpFrequencyResult, 2> jump_result;
+  double                                  decoupled_time = 0, jump_time = 0;
   if (progress)
     progress(fmt::format("error estimate: FE on the mesh coarsened and refined by 2 in every direction ({}, {})", mesh_name(member[0]),
                          mesh_name(member[1])));
@@ -160,6 +171,12 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       decoupled_result[m]        = fem::speed_force_study(d, quiet, 2, 1.0);
       decoupled_time += seconds_since(t1);
     }
+    if (up_jump || down_jump)
+    {
+      const auto t1  = Clock::now();
+      jump_result[m] = fem::jump_frequencies_study(member[m], up_jump, down_jump, quiet);
+      jump_time += seconds_since(t1);
+    }
   }
 #endif
   for (std::size_t m = 0; m < 2; ++m)
@@ -181,6 +198,10 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       for (const char *k : {"reference_state/c_star_m", "reference_state/w_s_at_c_star_m"})
         if (reference)
           take_scene_value(k);
+      if (up_jump)
+        add("resonance/sweep_up_jump_hz", scene_up_jump);
+      if (down_jump)
+        add("resonance/sweep_down_jump_hz", scene_down_jump);
       for (const char *k : {"modal/f_free_hz", "modal/f_full_contact_hz", "modal/f_full_contact_flexible_hz"})
         if (modal)
           take_scene_value(k);
@@ -215,6 +236,11 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       const auto &d = decoupled_result[m];
       add("speed_force/decoupled/no_load_speed_m_s", d.converged && d.drives_at_stall ? d.no_load_speed_m_s : NAN);
     }
+    // NaN where the member's sweep met no turning point (its jump is then not defined)
+    if (up_jump)
+      add("resonance/sweep_up_jump_hz", jump_result[m].converged ? jump_result[m].sweep_up_jump_hz : NAN);
+    if (down_jump)
+      add("resonance/sweep_down_jump_hz", jump_result[m].converged ? jump_result[m].sweep_down_jump_hz : NAN);
 #endif
 #ifdef USM_HAVE_FEM_MODAL
     if (modal)
@@ -273,6 +299,8 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
 #ifdef USM_HAVE_FEM_PLANAR
   if (decoupled)
     out["decoupled_wall_time_s"] = decoupled_time; // the members' decoupled curves, part of wall_time_s
+  if (up_jump || down_jump)
+    out["jump_frequencies_wall_time_s"] = jump_time; // the members' sweeps, part of wall_time_s
 #endif
   return out;
 }

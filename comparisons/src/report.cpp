@@ -405,8 +405,10 @@ std::string summary_table(const json &r)
         "estimate). The reduced linear frequencies are closed forms of the beam (no truncation in N); the reduced jump "
         "frequencies carry the bar of their N family where the sweep ends at a turning point in every member (a sweep "
         "that ends otherwise ends at its last continuation step, whose place is the step's); the decoupled FE no-load "
-        "speed carries the bar of its own mesh family (a decoupled curve per member); the FE jump frequencies have no "
-        "family (each member would repeat the four traces' continuation).\n\n"
+        "speed carries the bar of its own mesh family (a decoupled curve per member); the FE jump frequencies carry "
+        "the bar of the mesh family (the resonance's mesh coarsened and refined by 2 in every direction), each "
+        "member's sweep traced to its first turning point, where the scene's sweep has one. A FE turning point "
+        "is not compared with a reduced branch end that is none (\"not comparable\").\n\n"
         "| quantity | unit | paper | reduced | FE | reduced vs paper | FE vs reduced | verdict | note |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto &row : r["comparison"])

@@ -26,13 +26,20 @@ using nlohmann::json;
 namespace
 {
 
-/// The reference scene, first-harmonic excitation, point layer, rigid rotor, plane stress.
-usm::Scene cheap_scene(int cells, int stator_cells, int degree = 2)
+/// The reference scene's JSON (comparisons/scenes/reference.json), to be changed by a test.
+json reference_json()
 {
   std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
   BOOST_REQUIRE(in.good());
   json j;
   in >> j;
+  return j;
+}
+
+/// The reference scene, first-harmonic excitation, point layer, rigid rotor, plane stress.
+usm::Scene cheap_scene(int cells, int stator_cells, int degree = 2)
+{
+  json j = reference_json();
   j["models"].erase("reduced");
   j["models"]["fem"] = {{"degree", degree},
                         {"cells_per_wavelength", cells},
@@ -107,10 +114,7 @@ BOOST_AUTO_TEST_CASE(motor_force_estimate_covers_the_error_against_a_mesh_refine
   // the reference scene at a mid-curve speed) against a mesh refined at the entry instead: 64 x 16
   // with its x-vertices graded towards x = c (x_focus_m, power 2) and the stator's top cell 1/50
   // of its bottom one (docs/x_damping.md section 6: within 1e-4 of the same grading on 128 x 32).
-  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
-  BOOST_REQUIRE(in.good());
-  json j;
-  in >> j;
+  json j = reference_json();
   j["models"].erase("reduced");
   j["models"]["fem"]["degree"]              = 3;
   j["operating_point"]["rotor_speed_m_s"]   = -0.3011066301769623;
@@ -164,9 +168,7 @@ BOOST_AUTO_TEST_CASE(fem_estimates_are_written_beside_the_values)
 BOOST_AUTO_TEST_CASE(decoupled_no_load_speed_estimate_covers_the_error_against_a_much_finer_mesh)
 {
   auto scene = [](int cells, int stator_cells) {
-    std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
-    json          j;
-    in >> j;
+    json j = reference_json();
     j["models"].erase("reduced");
     j["models"]["fem"] = {{"degree", 2}, {"cells_per_wavelength", cells}, {"stator_cells_through_height", stator_cells},
                           {"plane_condition", "stress"}, {"layer_model", "foundation"}};
@@ -212,10 +214,7 @@ BOOST_AUTO_TEST_CASE(decoupled_no_load_speed_estimate_covers_the_error_against_a
 // (N, 2N, 4N), and that bar covers the error of N against 16 N (an answer the estimate did not use).
 BOOST_AUTO_TEST_CASE(reduced_reference_state_estimate_covers_the_error_against_16_n)
 {
-  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
-  BOOST_REQUIRE(in.good());
-  json j;
-  in >> j;
+  json j = reference_json();
   const usm::Scene scene = usm::parse_scene(j.dump(), "reference.json");
   const int        N     = scene.reduced->harmonics;
   const auto       at    = [&](int n) { return usm::reduced::reference_state(scene, n); };
@@ -255,10 +254,7 @@ BOOST_AUTO_TEST_CASE(reduced_reference_state_estimate_covers_the_error_against_1
 // use); a sweep that ends otherwise (its last step's place is the step's, not N's) has no bar.
 BOOST_AUTO_TEST_CASE(reduced_jump_frequency_estimate_covers_the_error_against_8_n)
 {
-  std::ifstream in(std::string(USM_SCENE_DIR) + "/reference.json");
-  BOOST_REQUIRE(in.good());
-  json j;
-  in >> j;
+  json j = reference_json();
   const usm::Scene scene = usm::parse_scene(j.dump(), "reference.json");
   BOOST_REQUIRE(scene.studies.resonance);
   const auto &q     = *scene.studies.resonance;

@@ -2,6 +2,7 @@
 // by pseudo-arclength continuation through the turning points.
 #define BOOST_TEST_MODULE fem_planar_continuation
 #include "planar_fixtures.hpp"
+#include <usm/fem/jump_frequencies.hpp>
 
 using namespace planar_test;
 
@@ -79,4 +80,26 @@ BOOST_AUTO_TEST_CASE(resonance_folds_are_level_set_extrema)
   for (std::size_t i = 0; i + 1 < up_narrow.size(); ++i) // the last one left the narrow range
     for (int k = 0; k < 4; ++k)
       BOOST_TEST(up_narrow[i][k] == up[i][k], boost::test_tools::tolerance(1e-10));
+
+  // the jump frequencies alone (the error bars' members): the sweeps ended at their first turning
+  // point give the whole sweeps' jumps bit for bit, in fewer steps; a sweep not asked for is not run
+  const auto jumps = usm::fem::solve_jump_frequencies(s, 40000, 46000, 400, 0.02, true, true, quiet());
+  BOOST_REQUIRE_MESSAGE(jumps.converged, jumps.failure);
+  BOOST_TEST_MESSAGE("jumps alone: up " << jumps.sweep_up_jump_hz << " Hz (" << jumps.sweep_up_end << "), down "
+                                        << jumps.sweep_down_jump_hz << " Hz (" << jumps.sweep_down_end << "), "
+                                        << jumps.steps << " steps against the sweeps' "
+                                        << rr.traces[2].points.size() + rr.traces[3].points.size() - 2);
+  BOOST_TEST(jumps.moment_amplitude_n == rr.moment_amplitude_n);
+  BOOST_TEST(jumps.sweep_up_jump_hz == rr.sweep_up_jump_hz);
+  BOOST_TEST(jumps.sweep_up_end == "first turning point");
+  BOOST_TEST(std::isnan(jumps.sweep_down_jump_hz) == std::isnan(rr.sweep_down_jump_hz));
+  if (!std::isnan(rr.sweep_down_jump_hz))
+    BOOST_TEST(jumps.sweep_down_jump_hz == rr.sweep_down_jump_hz);
+  else
+    BOOST_TEST(jumps.sweep_down_end == rr.traces[3].end); // no turning point: the whole sweep, ended as it was
+  BOOST_TEST(jumps.steps < int(rr.traces[2].points.size() + rr.traces[3].points.size() - 2));
+  const auto up_only = usm::fem::solve_jump_frequencies(s, 40000, 46000, 400, 0.02, true, false, quiet());
+  BOOST_TEST(up_only.sweep_up_jump_hz == rr.sweep_up_jump_hz);
+  BOOST_TEST(std::isnan(up_only.sweep_down_jump_hz));
+  BOOST_TEST(up_only.sweep_down_end.empty());
 }

@@ -324,10 +324,12 @@ public:
   /// One direction of the pseudo-arclength trace of R(U, f) = 0 at fixed M^ (secant predictor,
   /// Keller's bordered corrector). Appends {f, amplitude, alpha, peak} per step. The arclength
   /// norm scales the unknowns with the stator harmonic `scale` (the operating point's: a trace
-  /// must not depend on where another trace stopped).
+  /// must not depend on where another trace stopped). `stop_at_first_fold`: the trace ends at its
+  /// first turning point (f, having moved in `direction`, reverses), its points up to there
+  /// those of the whole trace.
   void trace_frequency(int direction, const StatorHarmonic &scale, double f_min, double f_max,
                        int max_steps, double step, std::vector<std::array<double, 4>> &points, std::string &end,
-                       int &steps);
+                       int &steps, bool stop_at_first_fold = false);
   void hold_moment() { now.fixed_moment = solution(i_M); }
   double frequency_hz() const { return now.v_w * d.k / (2 * M_PI); }
   StatorHarmonic stator_harmonic() const { return stator_harmonic_rows().harmonic; } ///< of the solution

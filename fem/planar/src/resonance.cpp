@@ -2,9 +2,12 @@
 // excitation frequency at fixed M^ through the turning points; the resonance curve and its folds.
 #include "planar_model.h"
 #include <usm/fem/independent_solves.hpp>
+#include <usm/fem/jump_frequencies.hpp>
 
 #include <fmt/format.h>
 
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -72,7 +75,8 @@ bool PlanarModel::correct_on_arclength(const ArclengthNorm &norm, const Vector<d
 
 void PlanarModel::trace_frequency(const int direction, const StatorHarmonic &scale, const double f_min,
                                   const double f_max, const int max_steps, const double step,
-                                  std::vector<std::array<double, 4>> &points, std::string &end, int &steps)
+                                  std::vector<std::array<double, 4>> &points, std::string &end, int &steps,
+                                  const bool stop_at_first_fold)
 {
   // weighted norm: the unknowns relative to the start's stator amplitude (the mean shift -p/k_s
   // does not move with f; M^ is held), the frequency relative to the start frequency
@@ -172,6 +176,18 @@ void PlanarModel::trace_frequency(const int direction, const StatorHarmonic &sca
       end = "peak deflection diverges while the first harmonic does not (a higher harmonic at resonance; undamped stator)";
       break;
     }
+    // the first turning point: f moved in `direction` and now reverses (the test find_turning_points
+    // applies to the last three points)
+    if (stop_at_first_fold && points.size() >= 3)
+    {
+      const std::size_t n = points.size();
+      const double      a = points[n - 2][0] - points[n - 3][0], b = points[n - 1][0] - points[n - 2][0];
+      if (a * b < 0 && a * direction > 0)
+      {
+        end = "first turning point";
+        break;
+      }
+    }
     ds = std::min(rs.max_step * step, rs.step_growth * ds);
   }
 }
@@ -211,6 +227,31 @@ void find_turning_points(ResonanceResult &out)
         out.sweep_down_jump_hz = f_star;
     }
   }
+}
+
+/// A sweep at fixed M^ from an end of the range (up from f_min: direction +1; down from f_max: -1),
+/// on a model of its own: the jump frequencies' trace (the branch through the operating point need
+/// not be the one a sweep follows). Its first point is the start.
+void sweep_from_range_end(const Scene &scene, const SolveOptions &o, const double moment_amplitude_n, const int direction,
+                          const double f_min, const double f_max, const int max_steps, const double step,
+                          const bool stop_at_first_fold, ResonanceResult::Trace &trace, int &steps)
+{
+  Scene s                              = scene;
+  s.operating_point.frequency_hz       = direction > 0 ? f_min : f_max;
+  s.operating_point.stator_amplitude_m = std::nullopt;
+  s.operating_point.moment_amplitude_n = moment_amplitude_n;
+  PlanarModel               model(s, o);
+  const NormalContactResult sweep_start = model.run();
+  if (!sweep_start.converged)
+  {
+    trace.end = "no converged start: " + sweep_start.failure;
+    return;
+  }
+  model.hold_moment();
+  trace.points.push_back(model.branch_point());
+  const double m = o.solver.resonance.range_margin;
+  model.trace_frequency(direction, model.stator_harmonic(), f_min * (1 - m), f_max * (1 + m), max_steps, step,
+                        trace.points, trace.end, steps, stop_at_first_fold);
 }
 } // namespace planar
 
@@ -263,25 +304,10 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
       model.trace_frequency(dir, model.stator_harmonic(), f_min, f_max, max_steps, step, job.trace.points, job.trace.end,
                             job.steps);
     };
-    // the jump frequencies: sweeps at fixed M^ from the ends of the range (the branch through
-    // the operating point need not be the one a sweep follows)
+    // the jump frequencies: sweeps at fixed M^ from the ends of the range
     auto sweep = [&](const int dir, Job &job) {
-      Scene s = scene;
-      s.operating_point.frequency_hz       = dir > 0 ? f_min : f_max;
-      s.operating_point.stator_amplitude_m = std::nullopt;
-      s.operating_point.moment_amplitude_n = out.moment_amplitude_n;
-      PlanarModel model(s, o);
-      const NormalContactResult sweep_start = model.run();
-      if (!sweep_start.converged)
-      {
-        job.trace.end = "no converged start: " + sweep_start.failure;
-        return;
-      }
-      model.hold_moment();
-      job.trace.points.push_back(model.branch_point());
-      const double m = options.solver.resonance.range_margin;
-      model.trace_frequency(dir, model.stator_harmonic(), f_min * (1 - m), f_max * (1 + m), max_steps, step,
-                            job.trace.points, job.trace.end, job.steps);
+      planar::sweep_from_range_end(scene, o, out.moment_amplitude_n, dir, f_min, f_max, max_steps, step, false,
+                                   job.trace, job.steps);
     };
     // the traces' models are built with o (its communicator chosen above), so the options the
     // helper hands each task are not needed
@@ -307,6 +333,60 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
       out.traces.push_back(std::move(j.trace));
     planar::find_turning_points(out);
     out.converged = true;
+  }
+  catch (const dealii::ExceptionBase &e)
+  {
+    throw std::runtime_error(e.what());
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+JumpFrequencyResult solve_jump_frequencies(const Scene &scene, const double f_min, const double f_max, const int max_steps,
+                                           const double step, const bool sweep_up, const bool sweep_down,
+                                           const SolveOptions &options)
+{
+  if (!scene.fem)
+    throw std::runtime_error(scene.source_file + ": the scene has no models.fem section");
+  const auto          t0 = std::chrono::steady_clock::now();
+  JumpFrequencyResult out;
+  SolveOptions        o = options;
+  o.tangential          = false;
+  o.vtu_file.clear();
+  const bool concurrent = options.solver.resonance.concurrent_traces && solves_may_run_concurrently(options);
+  if (concurrent)
+    o.communicator = MPI_COMM_SELF;
+  try
+  {
+    // M^ of the operating point, as solve_resonance holds it
+    const NormalContactResult start = planar::PlanarModel(scene, o).run();
+    if (!start.converged)
+    {
+      out.failure = "operating point: " + start.failure;
+      return out;
+    }
+    out.moment_amplitude_n = start.moment_amplitude_n;
+    // solve_resonance's trace slots (2: sweep up, 3: sweep down), so that its turning-point
+    // search reads them as it reads the whole sweeps
+    ResonanceResult r;
+    r.traces.resize(4);
+    std::array<int, 4>            steps{};
+    std::vector<IndependentSolve> sweeps;
+    for (const int dir : {+1, -1})
+      if (dir > 0 ? sweep_up : sweep_down)
+        sweeps.push_back([&, dir](const SolveOptions &) {
+          const std::size_t slot = dir > 0 ? 2 : 3;
+          planar::sweep_from_range_end(scene, o, out.moment_amplitude_n, dir, f_min, f_max, max_steps, step, true,
+                                       r.traces[slot], steps[slot]);
+        });
+    run_independent_solves(sweeps, o, concurrent);
+    planar::find_turning_points(r);
+    out.sweep_up_jump_hz   = r.sweep_up_jump_hz;
+    out.sweep_down_jump_hz = r.sweep_down_jump_hz;
+    out.sweep_up_end       = r.traces[2].end;
+    out.sweep_down_end     = r.traces[3].end;
+    out.steps              = steps[2] + steps[3];
+    out.converged          = true;
   }
   catch (const dealii::ExceptionBase &e)
   {

@@ -2,6 +2,7 @@
 // admissibility, typed results. usm-fem (studies.cpp, run_planar_studies) and usm-compare (the
 // harness, its error estimates and convergence study) call these and format the results themselves.
 #include <usm/derived.hpp>
+#include <usm/fem/jump_frequencies.hpp>
 #include <usm/fem/planar.hpp>
 
 #include <stdexcept>
@@ -59,15 +60,39 @@ SpeedForceResult speed_force_study(const Scene &scene, const SolveOptions &optio
   return r;
 }
 
-ResonanceResult resonance_study(const Scene &scene, const SolveOptions &options)
+namespace
+{
+/// The resonance study's trace: the scene on its own mesh (models.fem.resonance_cells_per_wavelength)
+/// and its range (models.fem's, else the study's)
+struct ResonanceTrace
+{
+  Scene  scene;
+  double f_min, f_max;
+};
+ResonanceTrace resonance_trace(const Scene &scene)
 {
   if (!with_fem(scene).studies.resonance)
     throw std::runtime_error(scene.source_file + ": the scene has no studies.resonance section");
-  const auto  &q     = *scene.studies.resonance;
-  const double f_min = scene.fem->resonance_frequency_min_hz.value_or(q.frequency_min_hz);
-  const double f_max = scene.fem->resonance_frequency_max_hz.value_or(q.frequency_max_hz);
-  Scene        rs    = scene; // the trace's own mesh
-  rs.fem->cells_per_wavelength = scene.fem->resonance_cells_per_wavelength.value_or(scene.fem->cells_per_wavelength);
-  return solve_resonance(rs, f_min, f_max, q.max_steps, q.step, options);
+  const auto    &q = *scene.studies.resonance;
+  ResonanceTrace t{scene, scene.fem->resonance_frequency_min_hz.value_or(q.frequency_min_hz),
+                   scene.fem->resonance_frequency_max_hz.value_or(q.frequency_max_hz)};
+  t.scene.fem->cells_per_wavelength = scene.fem->resonance_cells_per_wavelength.value_or(scene.fem->cells_per_wavelength);
+  return t;
+}
+} // namespace
+
+ResonanceResult resonance_study(const Scene &scene, const SolveOptions &options)
+{
+  const auto  t = resonance_trace(scene);
+  const auto &q = *scene.studies.resonance;
+  return solve_resonance(t.scene, t.f_min, t.f_max, q.max_steps, q.step, options);
+}
+
+JumpFrequencyResult jump_frequencies_study(const Scene &scene, const bool sweep_up, const bool sweep_down,
+                                           const SolveOptions &options)
+{
+  const auto  t = resonance_trace(scene);
+  const auto &q = *scene.studies.resonance;
+  return solve_jump_frequencies(t.scene, t.f_min, t.f_max, q.max_steps, q.step, sweep_up, sweep_down, options);
 }
 } // namespace usm::fem
