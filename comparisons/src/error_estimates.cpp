@@ -136,7 +136,24 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
                scene_down_jump = value_at(fem, "/resonance/sweep_down_jump_hz");
   const bool   up_jump = std::isfinite(scene_up_jump), down_jump = std::isfinite(scene_down_jump);
   std::vector<std::string> names;
-  const std::array<Scene, 2> member{{coarsened_fem_mesh(scene, 1), refined_fem_mesh(scene, 1)}};
+  std::array<Scene, 2>     member{{coarsened_fem_mesh(scene, 1), refined_fem_mesh(scene, 1)}};
+  json                     member_factors = json::array();
+#ifdef USM_HAVE_FEM_MODAL
+  // models.fem.modulus_calibration = free_frequency: the FE model is the strip whose free k-mode
+  // lies on the beam's free frequency, so each member calibrates the factor on its own mesh (as
+  // the scene's run did on the scene's: its values are the middle member); a factor held from the
+  // scene's mesh would leave the calibration's own mesh error out of the bar (calibrated scene:
+  // the 32 x 8 factor is 2.9e-4 below the 64 x 16 one, which moves the sweep-up jump by 20 Hz)
+  if (scene.fem->modulus_calibration == "free_frequency")
+  {
+    const double target_hz = fem::beam_free_frequency_hz(scene); // the scene's (the beam's) factor
+    for (auto &s : member)
+    {
+      s = fem::with_calibrated_modulus(s, target_hz);
+      member_factors.push_back(s.motor.stator.modulus_factor);
+    }
+  }
+#endif
 #ifdef USM_HAVE_FEM_PLANAR
   // The members' planar solves, one after the other. They are independent (each builds its own
   // model), but at once this phase took longer (88-121 s against 83 s in four runs of the
@@ -296,6 +313,8 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   }
 #endif
   json out{{"quantities", quantities}, {"meshes", meshes}, {"wall_time_s", seconds_since(t0)}};
+  if (!member_factors.empty())
+    out["member_modulus_factors"] = member_factors; // the coarse and the fine member's calibrated factor
 #ifdef USM_HAVE_FEM_PLANAR
   if (decoupled)
     out["decoupled_wall_time_s"] = decoupled_time; // the members' decoupled curves, part of wall_time_s

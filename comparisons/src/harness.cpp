@@ -110,7 +110,7 @@ json error_estimates(rooms::SceneRunState &st, json &models)
     st.say("error estimates: FE, the scene's mesh coarsened and refined by 2 in every direction");
     try
     {
-      est["fem"] = fem_error_estimates(st.fem_scene, st.fem, [&](const std::string &m) { st.say(m); }
+      est["fem"] = fem_error_estimates(st.scene, st.fem, [&](const std::string &m) { st.say(m); }
 #ifdef USM_HAVE_FEM_PLANAR
                                        ,
                                        st.fem_options()

@@ -6,6 +6,7 @@
 #include <usm/compare/fem_convergence.hpp>
 #include <usm/convergence.hpp>
 #include <usm/fem/modal.hpp>
+#include <usm/fem/jump_frequencies.hpp>
 #include <usm/fem/planar.hpp>
 #include <usm/reduced/normal_contact.hpp>
 #include <usm/reduced/studies.hpp>
@@ -22,6 +23,7 @@
 #include <tuple>
 
 using nlohmann::json;
+
 
 namespace
 {
@@ -208,6 +210,76 @@ BOOST_AUTO_TEST_CASE(decoupled_no_load_speed_estimate_covers_the_error_against_a
   json summary = fem;
   usm::compare::attach_error_estimates(summary, json{{"quantities", est}});
   BOOST_TEST(summary["speed_force"]["decoupled"]["no_load_speed_m_s_error_estimate"].get<double>() == bar);
+}
+
+// The FE jump frequencies carry the bar of the mesh family (the resonance's mesh coarsened and
+// refined by 2 in every direction), each member's sweep traced only to its first turning point, and
+// only where the scene's sweep has a jump. On the calibrated scene (modulus calibrated to the beam's
+// free frequency: the sweep up jumps at a fold near 42.5 kHz, the sweep down has no turning point)
+// the bar of a coarse mesh covers its error against a much finer one (a sweep the estimate did not use).
+BOOST_AUTO_TEST_CASE(fem_jump_frequency_estimate_covers_the_error_against_a_much_finer_mesh)
+{
+  std::ifstream in(std::string(USM_SCENE_DIR) + "/calibrated.json");
+  BOOST_REQUIRE(in.good());
+  json j;
+  in >> j;
+  j["models"].erase("reduced");
+  j["studies"] = {{"resonance", j["studies"]["resonance"]}};
+  // the scene as given (models.fem.modulus_calibration = free_frequency) on an n x n/4 mesh
+  auto given = [&](int cells) {
+    json q                                              = j;
+    q["models"]["fem"]["cells_per_wavelength"]           = cells;
+    q["models"]["fem"]["resonance_cells_per_wavelength"] = cells;
+    q["models"]["fem"]["stator_cells_through_height"]    = cells / 4;
+    return usm::parse_scene(q.dump(), "calibrated-test-scene.json");
+  };
+  // as the programs run it: the factor calibrated on the scene's own mesh
+  auto calibrated = [](const usm::Scene &s) { return usm::fem::with_calibrated_modulus(s, usm::fem::beam_free_frequency_hz(s)); };
+  usm::fem::SolveOptions o;
+  o.verbose = false;
+  // the scene n x n/4, its members n/2 x n/8 and 2n x n/2, the finer mesh 4n x n. Measured: 45880,
+  // 42823, 42514 Hz on 8 x 2, 16 x 4, 32 x 8 (factors 0.5629, 0.5818 and 0.5820 on 64 x 16), bar
+  // 4208 Hz against an error of 329 Hz: the 8 x 2 member is not yet asymptotic, the family reads
+  // "monotone_above_formal" and its bar is bounded by its range. A 32 x 8 scene would be the
+  // sharper check, but its 128 x 32 sweep costs minutes; the report's own family is measured
+  // against 256 x 64 in the README.
+  const int        n = 16;
+  const usm::Scene s = given(n);
+  // the scene's resonance as runs.cpp computes it (the four traces)
+  const auto rr = usm::fem::resonance_study(calibrated(s), o);
+  BOOST_REQUIRE_MESSAGE(rr.converged, rr.failure);
+  BOOST_REQUIRE(std::isfinite(rr.sweep_up_jump_hz)); // the check has teeth: there is a jump
+  BOOST_TEST(std::isnan(rr.sweep_down_jump_hz));
+  json fem{{"resonance", {{"converged", true}, {"sweep_up_jump_hz", rr.sweep_up_jump_hz}, {"sweep_down_jump_hz", nullptr}}}};
+  const json  out = usm::compare::fem_error_estimates(s, fem, nullptr, o);
+  const json &est = out["quantities"];
+  BOOST_TEST(!est.contains("resonance/sweep_down_jump_hz")); // no jump in the scene: no member swept down
+  BOOST_TEST_REQUIRE(est.contains("resonance/sweep_up_jump_hz"));
+  const json &e = est["resonance/sweep_up_jump_hz"];
+  // each member calibrated on its own mesh; the coarse member is the whole resonance study's jump
+  // on that mesh (four traces, not the sweep alone)
+  const usm::Scene coarse_scene = calibrated(given(n / 2)), fine_scene = calibrated(given(4 * n));
+  BOOST_TEST_REQUIRE(out["member_modulus_factors"].size() == 2u);
+  BOOST_TEST(out["member_modulus_factors"][0].get<double>() == coarse_scene.motor.stator.modulus_factor);
+  BOOST_TEST(out["member_modulus_factors"][1].get<double>() == calibrated(given(2 * n)).motor.stator.modulus_factor);
+  const auto coarse = usm::fem::resonance_study(coarse_scene, o);
+  BOOST_REQUIRE(coarse.converged);
+  BOOST_TEST(e["values"][0].get<double>() == coarse.sweep_up_jump_hz);
+  BOOST_TEST(e["values"][1].get<double>() == rr.sweep_up_jump_hz);
+  const auto fine = usm::fem::jump_frequencies_study(fine_scene, true, false, o);
+  BOOST_REQUIRE(fine.converged);
+  const double bar = e["error_estimate"].get<double>(), truth = fine.sweep_up_jump_hz;
+  BOOST_TEST_MESSAGE("FE sweep-up jump " << e["values"].dump() << " Hz (" << e["behaviour"] << ", order " << e["observed_order"]
+                                         << "), bar " << bar << " Hz; " << 4 * n << " x " << n << ": " << truth
+                                         << " Hz, difference " << std::abs(rr.sweep_up_jump_hz - truth) << " Hz; factors "
+                                         << out["member_modulus_factors"].dump() << ", " << fine_scene.motor.stator.modulus_factor
+                                         << " on the finer mesh; members' sweeps " << out["jump_frequencies_wall_time_s"] << " s");
+  BOOST_TEST(std::isfinite(bar));
+  BOOST_TEST(std::abs(rr.sweep_up_jump_hz - truth) <= bar);
+  // written beside the value
+  json summary = fem;
+  usm::compare::attach_error_estimates(summary, out);
+  BOOST_TEST(summary["resonance"]["sweep_up_jump_hz_error_estimate"].get<double>() == bar);
 }
 
 // The reduced model's App. B reference state and the stator's peak carry the bar of the N family

@@ -38,8 +38,10 @@ nlohmann::json estimate_json(const std::vector<double> &values, const std::strin
 /// members (the paper's decoupled no-load speed, speed_force/decoupled, too, where `fem` holds
 /// it: each member computes its own decoupled curve). Returns {quantities: {"<section>/<key>":
 /// estimate_json}, wall_time_s}. `options`: the program's settings of the FE planar solves
-/// (communicator, solver settings; run quiet). The FE jump frequencies have no family (a
-/// resonance continuation per member).
+/// (communicator, solver settings; run quiet). The FE jump frequencies (resonance/sweep_*_jump_hz,
+/// where `fem` has one) from each member's sweep traced to its first turning point. `scene` is the
+/// scene as given: with models.fem.modulus_calibration = free_frequency each member calibrates the
+/// stator's modulus on its own mesh (member_modulus_factors in the result).
 nlohmann::json fem_error_estimates(const Scene &scene, const nlohmann::json &fem, const ProgressFn &progress
 #ifdef USM_HAVE_FEM_PLANAR
                                    ,
