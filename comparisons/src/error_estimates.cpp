@@ -319,7 +319,16 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   if (decoupled)
     out["decoupled_wall_time_s"] = decoupled_time; // the members' decoupled curves, part of wall_time_s
   if (up_jump || down_jump)
+  {
     out["jump_frequencies_wall_time_s"] = jump_time; // the members' sweeps, part of wall_time_s
+    // why each member's sweep ended ("first turning point"; otherwise the member has no jump)
+    json ends = json::array();
+    for (std::size_t m = 0; m < 2; ++m)
+      ends.push_back({{"mesh", names[m]},
+                      {"sweep_up_end", jump_result[m].converged ? jump_result[m].sweep_up_end : jump_result[m].failure},
+                      {"sweep_down_end", jump_result[m].converged ? jump_result[m].sweep_down_end : jump_result[m].failure}});
+    out["jump_sweep_ends"] = ends;
+  }
 #endif
   return out;
 }

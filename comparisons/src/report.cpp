@@ -93,6 +93,17 @@ std::string error_bars_section(const json &r)
                         std::isfinite(rel_err) ? fmt::format("{:.1e}", rel_err) : std::string("—"));
     }
   }
+  // a member's jump is "—" where its sweep met no turning point: say how each sweep ended
+  if (r["error_estimates"].contains("fem") && r["error_estimates"]["fem"].contains("jump_sweep_ends"))
+  {
+    std::string ends;
+    for (const auto &m : r["error_estimates"]["fem"]["jump_sweep_ends"])
+      for (const char *k : {"sweep_up_end", "sweep_down_end"})
+        if (!m.value(k, std::string()).empty())
+          ends += fmt::format("{}{} {}: {}", ends.empty() ? "" : "; ", m.value("mesh", std::string()),
+                              std::string(k) == "sweep_up_end" ? "sweep up" : "sweep down", m.value(k, std::string()));
+    md += "\nThe FE jump members' sweeps (each traced to its first turning point) ended: " + ends + ".\n";
+  }
   return md + "\n";
 }
 

@@ -1,8 +1,11 @@
 // Measurement driver of docs/x_grading.md (not a test, not a product program): on a scene with
 // dotted overrides key=value (numbers), the FE normal contact, the stick/slip operating point at
 // --probe V (m/s) and, with --no-load, the no-load speed (speed_force_study with 2 points up to the
-// no-load speed); one JSON line on stdout with the values and the wall times.
-//   x_grading_probe SCENE [--probe V] [--no-load] key=value...
+// no-load speed); with --jumps, the resonance's jump frequencies (jump_frequencies_study: the sweeps
+// to their first turning point); one JSON line on stdout with the values and the wall times. A
+// scene with models.fem.modulus_calibration = free_frequency is calibrated on its own mesh first.
+//   x_grading_probe SCENE [--probe V] [--no-load] [--jumps up|down|both] key=value...
+#include <usm/fem/jump_frequencies.hpp>
 #include <usm/fem/modal.hpp>
 #include <usm/fem/planar.hpp>
 #include <usm/scene.hpp>
@@ -25,7 +28,7 @@ int main(int argc, char **argv)
   json          j;
   in >> j;
   double probe   = NAN;
-  bool   no_load = false;
+  bool   no_load = false, jumps = false, jump_up = false, jump_down = false;
   std::string samples_file; // --samples FILE: the operating point's F_N, F_T, u, v_rel, state per sample
   for (int a = 2; a < argc; ++a)
   {
@@ -34,6 +37,11 @@ int main(int argc, char **argv)
       probe = std::stod(argv[++a]);
     else if (s == "--no-load")
       no_load = true;
+    else if (s == "--jumps") // up, down or both
+    {
+      const std::string w = argv[++a];
+      jump_up = w != "down", jump_down = w != "up", jumps = true;
+    }
     else if (s == "--samples")
       samples_file = argv[++a];
     else
@@ -47,10 +55,14 @@ int main(int argc, char **argv)
     }
   }
   j["models"].erase("reduced");
-  const usm::Scene       scene = usm::parse_scene(j.dump(), argv[1]);
+  const usm::Scene given = usm::parse_scene(j.dump(), argv[1]);
+  const usm::Scene scene = given.fem->modulus_calibration == "free_frequency"
+                             ? usm::fem::with_calibrated_modulus(given, usm::fem::beam_free_frequency_hz(given))
+                             : given;
   usm::fem::SolveOptions o;
   o.verbose = false;
   json out  = {{"degree", scene.fem->degree},
+               {"modulus_factor", scene.motor.stator.modulus_factor},
                {"cells", scene.fem->cells_per_wavelength},
                {"stator_cells", scene.fem->stator_cells_through_height},
                {"fraction", scene.fem->contact_half_cell_fraction},
@@ -94,6 +106,16 @@ int main(int argc, char **argv)
     out["t_no_load_s"] = since(t0);
     if (sf.converged && sf.drives_at_stall)
       out["no_load_speed_m_s"] = sf.no_load_speed_m_s;
+  }
+  if (jumps)
+  {
+    t0            = Clock::now();
+    const auto jf = usm::fem::jump_frequencies_study(scene, jump_up, jump_down, o);
+    out["t_jumps_s"] = since(t0);
+    out["jumps_converged"] = jf.converged;
+    out["sweep_up_jump_hz"] = std::isfinite(jf.sweep_up_jump_hz) ? json(jf.sweep_up_jump_hz) : json(nullptr);
+    out["sweep_down_jump_hz"] = std::isfinite(jf.sweep_down_jump_hz) ? json(jf.sweep_down_jump_hz) : json(nullptr);
+    out["sweep_up_end"] = jf.sweep_up_end, out["sweep_down_end"] = jf.sweep_down_end, out["jump_steps"] = jf.steps;
   }
   std::cout << out.dump() << std::endl;
   return 0;

@@ -78,5 +78,9 @@ endif()
 usm_add_test(test_harness_support SOURCES test_harness_support.cpp LIBS nlohmann_json::nlohmann_json LABEL unit TIMEOUT 60)
 target_include_directories(test_harness_support PRIVATE ${CMAKE_SOURCE_DIR}/comparisons/src)
 
+# the summary table's verdicts: error bars, grading, turning point against branch end
+usm_add_test(test_comparison_table SOURCES test_comparison_table.cpp LIBS usm_compare LABEL unit TIMEOUT 60)
+target_include_directories(test_comparison_table PRIVATE ${CMAKE_SOURCE_DIR}/comparisons/src)
+
 # assumption 7 measured (issue 14): the planar scene at a radius, audit items and report from rows
 usm_add_test(test_radial_variation SOURCES test_radial_variation.cpp LIBS usm_compare LABEL unit TIMEOUT 60)

@@ -241,8 +241,8 @@ BOOST_AUTO_TEST_CASE(fem_jump_frequency_estimate_covers_the_error_against_a_much
   // 42823, 42514 Hz on 8 x 2, 16 x 4, 32 x 8 (factors 0.5629, 0.5818 and 0.5820 on 64 x 16), bar
   // 4208 Hz against an error of 329 Hz: the 8 x 2 member is not yet asymptotic, the family reads
   // "monotone_above_formal" and its bar is bounded by its range. A 32 x 8 scene would be the
-  // sharper check, but its 128 x 32 sweep costs minutes; the report's own family is measured
-  // against 256 x 64 in the README.
+  // sharper check, but its 128 x 32 sweep costs minutes (the calibrated scene's own family,
+  // 32 x 8 ... 128 x 32, is in the README).
   const int        n = 16;
   const usm::Scene s = given(n);
   // the scene's resonance as runs.cpp computes it (the four traces)

@@ -1,0 +1,86 @@
+// The summary table's verdicts (comparisons/src/comparison_table.cpp): a FE-reduced difference
+// within the two error bars agrees within discretisation error, beyond them it is graded and marked
+// so, without bars it says so; a FE turning point is not compared with a reduced branch end that is
+// none. The model summaries here are written by hand: the rule, not a run, is under test.
+#define BOOST_TEST_MODULE comparison_table
+#include "harness_rooms.h"
+
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+using nlohmann::json;
+
+namespace
+{
+/// The summary table of hand-written model summaries on the reference scene.
+json rows(const json &reduced, const json &fem)
+{
+  const usm::Scene                     scene = usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json");
+  usm::compare::rooms::SceneRunState st(scene, usm::compare::Options{});
+  st.reduced = reduced;
+  st.fem     = fem;
+  return usm::compare::rooms::comparison_rows(st);
+}
+
+const json &row(const json &table, const std::string &quantity)
+{
+  for (const auto &r : table)
+    if (r["quantity"] == quantity)
+      return r;
+  BOOST_FAIL("no row '" + quantity + "'");
+  return table; // not reached
+}
+
+std::string verdict(const json &r) { return r["verdict_fem_vs_reduced"].is_string() ? r["verdict_fem_vs_reduced"].get<std::string>() : ""; }
+} // namespace
+
+BOOST_AUTO_TEST_CASE(a_difference_within_the_bars_agrees_and_beyond_them_is_graded)
+{
+  const json reduced{{"normal_contact",
+                      {{"converged", true}, {"alpha", 0.25}, {"alpha_error_estimate", 0.01}, {"b_m", 3.3e-3},
+                       {"b_m_error_estimate", 1e-6}, {"c_m", 2.7e-3}, {"stator_peak_m", 2e-6}, {"stator_amplitude_m", 2e-6},
+                       {"moment_amplitude_n", -0.05}}}};
+  const json fem{{"normal_contact",
+                  {{"converged", true}, {"alpha", 0.255}, {"alpha_error_estimate", 0.001}, {"b_m", 3.4e-3},
+                   {"b_m_error_estimate", 1e-6}, {"c_m", 2.0e-3}, {"stator_peak_m", 3e-6}, {"stator_amplitude_m", 2e-6},
+                   {"moment_amplitude_n", 1.4}}}};
+  const json t = rows(reduced, fem);
+  // |0.255 - 0.25| = 0.005 <= 0.01 + 0.001
+  BOOST_TEST(verdict(row(t, "contact fraction alpha (operating point)")) == "agrees within discretisation error");
+  BOOST_TEST(row(t, "contact fraction alpha (operating point)")["combined_error_estimate"].get<double>() == 0.011,
+             boost::test_tools::tolerance(1e-12));
+  // 3 % apart, bars of 1e-6 m: graded, beyond the bars
+  BOOST_TEST(verdict(row(t, "contact end b")) == "close (beyond the error bars)");
+  // no bar on either side: graded, and it says there is none
+  BOOST_TEST(verdict(row(t, "contact begin c")) == "differs (no error bar)");
+}
+
+BOOST_AUTO_TEST_CASE(a_turning_point_is_not_compared_with_a_branch_end_that_is_none)
+{
+  const json reduced{{"resonance",
+                      {{"converged", true}, {"sweep_down_jump_hz", 41995.0}, {"sweep_down_end", "amplitude diverges"},
+                       {"sweep_up_jump_hz", 42489.6}, {"sweep_up_jump_hz_error_estimate", 0.03}, {"sweep_up_end", "turning point"}}}};
+  json fem{{"resonance",
+            {{"converged", true}, {"sweep_down_jump_hz", 51998.6}, {"sweep_down_jump_hz_error_estimate", 1.0},
+             {"sweep_up_jump_hz", 42494.7}, {"sweep_up_jump_hz_error_estimate", 1.9}}}};
+  json t = rows(reduced, fem);
+  BOOST_TEST(verdict(row(t, "sweep-down jump frequency")).rfind("not comparable", 0) == 0u);
+  // both turning points: compared with the bars (5.1 Hz apart, bars 1.93 Hz)
+  BOOST_TEST(verdict(row(t, "sweep-up jump frequency")) == "agrees (beyond the error bars)");
+  fem["resonance"]["sweep_up_jump_hz_error_estimate"] = 6.0;
+  t = rows(reduced, fem);
+  BOOST_TEST(verdict(row(t, "sweep-up jump frequency")) == "agrees within discretisation error");
+  // the reduced sweep down ends at a turning point too (a stator with loss): compared
+  json turning                                 = reduced;
+  turning["resonance"]["sweep_down_end"]       = "turning point";
+  t                                            = rows(turning, fem);
+  BOOST_TEST(verdict(row(t, "sweep-down jump frequency")) == "differs (beyond the error bars)");
+  // no FE jump: nothing to compare, the row keeps the reduced-vs-paper verdict only
+  fem["resonance"]["sweep_down_jump_hz"] = nullptr;
+  t                                      = rows(reduced, fem);
+  BOOST_TEST(row(t, "sweep-down jump frequency")["verdict_fem_vs_reduced"].is_null());
+  BOOST_TEST(row(t, "sweep-down jump frequency")["verdict_reduced_vs_paper"] == "agrees");
+}
