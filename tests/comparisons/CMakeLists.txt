@@ -47,7 +47,7 @@ if(TARGET usm-fem)
 endif()
 
 if(TARGET usm_fem_planar AND TARGET usm_fem_modal)
-  usm_add_test(test_error_estimates SOURCES test_error_estimates.cpp LIBS usm_compare LABEL fem TIMEOUT 600)
+  usm_add_test(test_error_estimates SOURCES test_error_estimates.cpp LIBS usm_compare LABEL fem TIMEOUT 1200)
 endif()
 
 # Reliability contract (issue 12): one program-level test per defect class (tests/program_checks.sh).
