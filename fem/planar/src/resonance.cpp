@@ -253,6 +253,21 @@ void sweep_from_range_end(const Scene &scene, const SolveOptions &o, const doubl
   model.trace_frequency(direction, model.stator_harmonic(), f_min * (1 - m), f_max * (1 + m), max_steps, step,
                         trace.points, trace.end, steps, stop_at_first_fold);
 }
+
+/// The options of the traces' models: normal contact, no VTU; `concurrent` (the scene's
+/// resonance settings allow it and the solves' communicator has one process): each trace on its
+/// own model in a thread of its own, the models solving alone (MPI_COMM_SELF: no MPI call leaves
+/// a thread).
+SolveOptions trace_options(const SolveOptions &options, bool &concurrent)
+{
+  SolveOptions o = options;
+  o.tangential   = false;
+  o.vtu_file.clear();
+  concurrent = options.solver.resonance.concurrent_traces && solves_may_run_concurrently(options);
+  if (concurrent)
+    o.communicator = MPI_COMM_SELF;
+  return o;
+}
 } // namespace planar
 
 ResonanceResult solve_resonance(const Scene &scene, const double f_min, const double f_max, const int max_steps,
@@ -266,14 +281,9 @@ ResonanceResult solve_resonance(const Scene &scene, const double f_min, const do
   out.frequency_min_hz     = f_min;
   out.frequency_max_hz     = f_max;
   out.cells_per_wavelength = scene.fem->cells_per_wavelength;
-  SolveOptions    o = options;
-  o.tangential      = false;
-  o.vtu_file.clear();
-  // each trace on its own model, so that they can run at once; in one process the threads' models
-  // solve alone (MPI_COMM_SELF: no MPI call leaves a thread)
-  const bool concurrent = options.solver.resonance.concurrent_traces && solves_may_run_concurrently(options);
-  if (concurrent)
-    o.communicator = MPI_COMM_SELF;
+  // each trace on its own model, so that they can run at once
+  bool               concurrent = false;
+  const SolveOptions o          = planar::trace_options(options, concurrent);
   try
   {
     // the operating point: M^ for the sweeps and the start of the traces through it
@@ -350,12 +360,8 @@ JumpFrequencyResult solve_jump_frequencies(const Scene &scene, const double f_mi
     throw std::runtime_error(scene.source_file + ": the scene has no models.fem section");
   const auto          t0 = std::chrono::steady_clock::now();
   JumpFrequencyResult out;
-  SolveOptions        o = options;
-  o.tangential          = false;
-  o.vtu_file.clear();
-  const bool concurrent = options.solver.resonance.concurrent_traces && solves_may_run_concurrently(options);
-  if (concurrent)
-    o.communicator = MPI_COMM_SELF;
+  bool                concurrent = false;
+  const SolveOptions  o          = planar::trace_options(options, concurrent);
   try
   {
     // M^ of the operating point, as solve_resonance holds it
