@@ -15,9 +15,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  # paths below the source tree hashed relative to it, so that a fresh clone elsewhere (the CI's)
-  # reuses the objects of an earlier build with the same layout
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} ${CCACHE_PROGRAM})
+  # paths below the source tree hashed relative to it, and the working directory not hashed
+  # (deal.II's flags carry -g), so that a fresh clone elsewhere (the CI's) reuses the objects of an
+  # earlier build with the same layout
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
+      ${CCACHE_PROGRAM})
 endif()
 
 option(USM_WITH_FEM "Build the deal.II finite-element models" ON)
