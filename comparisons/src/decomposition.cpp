@@ -3,6 +3,7 @@
 #include <usm/compare/decomposition.hpp>
 #include "decomposition_rows.h"
 #include "harness_support.h"
+#include <usm/compare/error_estimates.hpp>
 
 #ifdef USM_HAVE_FEM_PLANAR
 #include <usm/fem/independent_solves.hpp>
@@ -112,7 +113,7 @@ void add_reduced_rows(const Scene &scene, std::vector<DecompositionStep> &chain)
 /// The FE rows' scenes: the scene with one FE configuration, the modulus calibrated where the
 /// configuration asks. The free stator's periodic cell sees the stator, its discretisation and the
 /// plane condition; of the settings the chain moves only the plane condition, so one calibration
-/// per condition (cached).
+/// per condition and mesh (cached): the rows' mesh and their error-bar families' members.
 class FeRowMaker
 {
 public:
@@ -136,6 +137,11 @@ public:
       s.unavailable = "this build cannot calibrate the modulus (no FE modal model)";
     else if (c.calibrated_modulus && !std::isfinite(s.scene.motor.stator.modulus_factor))
       s.unavailable = calibration_failure.empty() ? "modulus calibration failed (see the row that calibrated it)" : calibration_failure;
+    if (s.unavailable.empty() && c.calibrated_modulus && calibrate) // the bar's members calibrated on their own meshes
+      calibrate_row_family(s, scene.studies.decomposition_error_bars, [&](Scene member) {
+        member.motor.stator.modulus_factor = scene.motor.stator.modulus_factor; // from where the row's calibration started
+        return factor_on(member);
+      });
     return s;
   }
 
@@ -153,28 +159,38 @@ private:
     s.fem->modulus_calibration   = "none"; // the row itself says whether the factor is calibrated
     if (c.calibrated_modulus && calibrate)
     {
-      if (!calibrated_factor.count(c.plane_condition))
+      try
       {
-        try
-        {
-          calibrated_factor[c.plane_condition] = calibrate(s).motor.stator.modulus_factor;
-        }
-        catch (const std::exception &e)
-        {
-          if (ends_the_decomposition(e))
-            throw;
-          calibration_failure = std::string("modulus calibration: ") + e.what();
-          calibrated_factor[c.plane_condition] = NAN;
-        }
+        s.motor.stator.modulus_factor = factor_on(s);
       }
-      s.motor.stator.modulus_factor = calibrated_factor[c.plane_condition];
+      catch (const std::exception &e)
+      {
+        if (ends_the_decomposition(e))
+          throw;
+        calibration_failure = std::string("modulus calibration: ") + e.what();
+        s.motor.stator.modulus_factor = NAN;
+      }
     }
     return s;
   }
 
+  /// The calibrated factor of a scene's plane condition and mesh, calibrated once: the first call
+  /// throws what the calibration throws, later ones return NaN for it
+  double factor_on(const Scene &s)
+  {
+    const std::string k = key(s);
+    if (!calibrated_factor.count(k))
+    {
+      calibrated_factor[k] = NAN; // a failure is not tried again
+      calibrated_factor[k] = calibrate(s).motor.stator.modulus_factor;
+    }
+    return calibrated_factor[k];
+  }
+  static std::string key(const Scene &s) { return s.fem->plane_condition + " " + fem_mesh_name(s); }
+
   const Scene                  &scene;
   const ModulusCalibrator      &calibrate;
-  std::map<std::string, double> calibrated_factor;
+  std::map<std::string, double> calibrated_factor; ///< by plane condition and mesh
   std::string                   calibration_failure;
 };
 
@@ -302,12 +318,12 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
 #if defined(USM_HAVE_FEM_PLANAR) && defined(USM_HAVE_FEM_MODAL)
   calibrate = [&](const Scene &s) {
     const double target = fem::beam_free_frequency_hz(s);
-    say(fmt::format("decomposition: FE stator modulus calibrated to the beam's free frequency {:.2f} kHz (plane {})",
-                    1e-3 * target, s.fem->plane_condition));
+    say(fmt::format("decomposition: FE stator modulus calibrated to the beam's free frequency {:.2f} kHz (plane {}, {})",
+                    1e-3 * target, s.fem->plane_condition, fem_mesh_name(s)));
     const auto              tc = Clock::now();
     fem::ModulusCalibration c{};
     Scene                   calibrated = fem::with_calibrated_modulus(s, target, &c);
-    calibrations.push_back({{"plane_condition", s.fem->plane_condition}, {"modulus_factor", c.factor}, {"target_hz", c.target_hz},
+    calibrations.push_back({{"plane_condition", s.fem->plane_condition}, {"mesh", fem_mesh_name(s)}, {"modulus_factor", c.factor}, {"target_hz", c.target_hz},
                             {"achieved_hz", c.achieved_hz}, {"cell_solves", c.iterations}, {"wall_time_s", seconds_since(tc)}});
     return calibrated;
   };

@@ -46,6 +46,75 @@ bool ends_the_decomposition(const std::exception &e)
 {
   return dynamic_cast<const std::bad_alloc *>(&e) || dynamic_cast<const IOError *>(&e);
 }
+
+RowFamily row_family(const DecompositionStep &st, const std::string &kind)
+{
+  RowFamily f;
+  const Scene &s = st.scene;
+  if (st.model == "reduced")
+  {
+    // Fourier truncation, as reduced_error_estimates: N, 2N, 4N, the row being N
+    const int n = s.reduced->harmonics;
+    for (int level = 0; level < 3; ++level)
+    {
+      f.members.push_back(s);
+      f.members.back().reduced->harmonics = n << level;
+    }
+    f.description = fmt::format("N = {}, {}, {}", n, 2 * n, 4 * n);
+    return f;
+  }
+  // The coarsened family is trusted only where its coarsest member is no coarser than the FE
+  // convergence study's coarsest level (16 cells per wavelength, 4 through the stator), where
+  // the estimates were checked against much finer meshes. Below that it was seen to fail: on 32 x
+  // 16 its c bar (observed order 8.4 from a pre-asymptotic 8 x 4 member) was half the difference
+  // to 64 x 32. Such a row takes the bracketing family instead.
+  const bool coarse_enough = s.fem->cells_per_wavelength >= 4 * 16 && s.fem->stator_cells_through_height >= 4 * 4;
+  try
+  {
+    if (kind == "bracketing" || !coarse_enough)
+      f.members = {coarsened_fem_mesh(s, 1), s, refined_fem_mesh(s, 1)}, f.reported = 1;
+    else
+      f.members = {coarsened_fem_mesh(s, 2), coarsened_fem_mesh(s, 1), s}, f.reported = 2;
+  }
+  catch (const SceneError &e)
+  {
+    f.unavailable = e.what();
+    f.members.clear();
+    return f;
+  }
+  for (std::size_t i = 0; i < f.members.size(); ++i)
+    f.description += fmt::format("{}{}x{}{}", i ? ", " : "", f.members[i].fem->cells_per_wavelength,
+                                 f.members[i].fem->stator_cells_through_height, i == f.reported ? " (the row)" : "");
+  f.description = fmt::format("p{} ", s.fem->degree) + f.description +
+                  (kind != "bracketing" && !coarse_enough ? " (bracketing: coarsened by 4 would leave fewer than 16 x 4 cells)" : "");
+  return f;
+}
+
+void calibrate_row_family(DecompositionStep &step, const std::string &kind, const std::function<double(const Scene &)> &factor_on_mesh)
+{
+  step.family_modulus_factors.clear();
+  if (step.model != "fem" || !step.calibrated_modulus || kind == "none" || !std::isfinite(step.scene.motor.stator.modulus_factor))
+    return;
+  const RowFamily f = row_family(step, kind);
+  if (!f.unavailable.empty())
+    return; // no family, no bar (add_error_bars says why)
+  for (std::size_t i = 0; i < f.members.size(); ++i)
+  {
+    double factor = step.scene.motor.stator.modulus_factor;
+    if (i != f.reported)
+      try
+      {
+        factor = factor_on_mesh(f.members[i]);
+      }
+      catch (const std::exception &e)
+      {
+        if (ends_the_decomposition(e))
+          throw;
+        factor = NAN;
+      }
+    step.family_modulus_factors.push_back(factor);
+  }
+}
 } // namespace decomposition_rows
 
 namespace
@@ -156,56 +225,6 @@ json fem_row(const Scene &s)
 #endif
 
 
-/// The family a row's error bar comes from (coarsest first) and which member the row itself is.
-struct RowFamily
-{
-  std::vector<Scene> members;
-  std::size_t        reported = 0;
-  std::string        description, unavailable;
-};
-
-RowFamily row_family(const DecompositionStep &st, const std::string &kind)
-{
-  RowFamily f;
-  const Scene &s = st.scene;
-  if (st.model == "reduced")
-  {
-    // Fourier truncation, as reduced_error_estimates: N, 2N, 4N, the row being N
-    const int n = s.reduced->harmonics;
-    for (int level = 0; level < 3; ++level)
-    {
-      f.members.push_back(s);
-      f.members.back().reduced->harmonics = n << level;
-    }
-    f.description = fmt::format("N = {}, {}, {}", n, 2 * n, 4 * n);
-    return f;
-  }
-  // The coarsened family is trusted only where its coarsest member is no coarser than the FE
-  // convergence study's coarsest level (16 cells per wavelength, 4 through the stator), where
-  // the estimates were checked against much finer meshes. Below that it was seen to fail: on 32 x
-  // 16 its c bar (observed order 8.4 from a pre-asymptotic 8 x 4 member) was half the difference
-  // to 64 x 32. Such a row takes the bracketing family instead.
-  const bool coarse_enough = s.fem->cells_per_wavelength >= 4 * 16 && s.fem->stator_cells_through_height >= 4 * 4;
-  try
-  {
-    if (kind == "bracketing" || !coarse_enough)
-      f.members = {coarsened_fem_mesh(s, 1), s, refined_fem_mesh(s, 1)}, f.reported = 1;
-    else
-      f.members = {coarsened_fem_mesh(s, 2), coarsened_fem_mesh(s, 1), s}, f.reported = 2;
-  }
-  catch (const SceneError &e)
-  {
-    f.unavailable = e.what();
-    f.members.clear();
-    return f;
-  }
-  for (std::size_t i = 0; i < f.members.size(); ++i)
-    f.description += fmt::format("{}{}x{}{}", i ? ", " : "", f.members[i].fem->cells_per_wavelength,
-                                 f.members[i].fem->stator_cells_through_height, i == f.reported ? " (the row)" : "");
-  f.description = fmt::format("p{} ", s.fem->degree) + f.description +
-                  (kind != "bracketing" && !coarse_enough ? " (bracketing: coarsened by 4 would leave fewer than 16 x 4 cells)" : "");
-  return f;
-}
 /// Solves the other members of the row's family and writes "<q>_error_estimate" (absolute, as
 /// studies.error_estimates) beside every value of the row, with the family in `error_estimates`.
 void add_error_bars(json &row, const DecompositionStep &st, const std::string &kind)
@@ -220,17 +239,35 @@ void add_error_bars(json &row, const DecompositionStep &st, const std::string &k
     row["error_estimates_failure"] = f.unavailable;
     return;
   }
+  // a calibrated row's members, each with the factor calibrated on its own mesh
+  // (calibrate_row_family); a member whose calibration failed is not solved
+  std::vector<Scene> scenes = f.members;
+  const bool own_factors = st.family_modulus_factors.size() == scenes.size();
+  if (own_factors)
+    for (std::size_t i = 0; i < scenes.size(); ++i)
+      scenes[i].motor.stator.modulus_factor = st.family_modulus_factors[i];
   std::vector<json> members;
-  for (std::size_t i = 0; i < f.members.size(); ++i)
+  for (std::size_t i = 0; i < scenes.size(); ++i)
   {
     if (i == f.reported)
       members.push_back(row);
+    else if (!std::isfinite(scenes[i].motor.stator.modulus_factor))
+    {
+      members.push_back(blank_row());
+      members.back()["failure"] = "the modulus calibration on this mesh failed";
+    }
     else if (st.model == "reduced")
-      members.push_back(reduced_row(f.members[i]));
+      members.push_back(reduced_row(scenes[i]));
 #ifdef USM_HAVE_FEM_PLANAR
     else
-      members.push_back(fem_row(f.members[i]));
+      members.push_back(fem_row(scenes[i]));
 #endif
+  }
+  if (own_factors)
+  {
+    row["member_modulus_factors"] = json::array();
+    for (const double x : st.family_modulus_factors)
+      row["member_modulus_factors"].push_back(std::isfinite(x) ? json(x) : json(nullptr));
   }
   json estimates = json::object();
   for (const auto &q : quantities())

@@ -8,6 +8,7 @@
 
 #include <ctime>
 #include <exception>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,25 @@ const std::vector<std::string> &quantities();
 
 /// A row that could not be computed, or the start of one: every value absent (null), never 0.
 nlohmann::json blank_row();
+
+/// The family a row's error bar comes from (coarsest first) and which member the row itself is:
+/// reduced rows N, 2N, 4N; FE rows the mesh coarsened by 4 and 2 (`kind` coarsened, where its
+/// coarsest member keeps 16 x 4 cells) or coarsened and refined by 2 (bracketing). `unavailable`:
+/// why there is none (a mesh that cannot be coarsened).
+struct RowFamily
+{
+  std::vector<Scene> members;
+  std::size_t        reported = 0;
+  std::string        description, unavailable;
+};
+RowFamily row_family(const DecompositionStep &step, const std::string &kind);
+
+/// Fills step.family_modulus_factors for a calibrated FE row (step.calibrated_modulus, a finite
+/// factor, `kind` not none): `factor_on_mesh` of every member of row_family(step, kind) but the
+/// row's own, which keeps its factor. A calibration that throws gives NaN for that member, unless
+/// ends_the_decomposition says the run ends. Called before the rows are solved (the calibrations
+/// are SLEPc solves, not to be run from the rows' threads).
+void calibrate_row_family(DecompositionStep &step, const std::string &kind, const std::function<double(const Scene &)> &factor_on_mesh);
 
 /// A failure inside a row is that row's (shown as not computed with the reason), except memory
 /// and I/O, which end the run as everywhere else.

@@ -68,11 +68,12 @@ Scene scaled_fem_mesh(const Scene &scene, int level, bool refine)
   return s;
 }
 
-std::string mesh_name(const Scene &s)
+} // namespace
+
+std::string fem_mesh_name(const Scene &s)
 {
   return fmt::format("p{} {}x{}", s.fem->degree, s.fem->cells_per_wavelength, s.fem->stator_cells_through_height);
 }
-} // namespace
 
 Scene coarsened_fem_mesh(const Scene &scene, const int level) { return scaled_fem_mesh(scene, level, false); }
 Scene refined_fem_mesh(const Scene &scene, const int level) { return scaled_fem_mesh(scene, level, true); }
@@ -165,8 +166,8 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   std::array<fem::JumpFrequencyResult, 2> jump_result;
   double                                  decoupled_time = 0, jump_time = 0;
   if (progress)
-    progress(fmt::format("error estimate: FE on the mesh coarsened and refined by 2 in every direction ({}, {})", mesh_name(member[0]),
-                         mesh_name(member[1])));
+    progress(fmt::format("error estimate: FE on the mesh coarsened and refined by 2 in every direction ({}, {})", fem_mesh_name(member[0]),
+                         fem_mesh_name(member[1])));
   fem::SolveOptions quiet = options;
   quiet.verbose           = false;
   quiet.vtu_file.clear();
@@ -199,7 +200,7 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   for (std::size_t m = 0; m < 2; ++m)
   {
     const Scene &s = member[m];
-    names.push_back(mesh_name(s));
+    names.push_back(fem_mesh_name(s));
     // the scene's own values go between the coarse and the fine member
     if (m > 0)
     {
@@ -282,7 +283,7 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
     }
 #endif
   }
-  meshes = fmt::format("{}, {} (reported), {}", names[0], mesh_name(scene), names[1]);
+  meshes = fmt::format("{}, {} (reported), {}", names[0], fem_mesh_name(scene), names[1]);
   // formal orders (fe_estimate_settings): 2 for the contact values, 2p for the frequencies
   const unsigned int degree = scene.fem->degree;
   for (const auto &[key, values] : family)

@@ -2,6 +2,8 @@
 // change at a time (radial_variation.hpp).
 #include <usm/compare/decomposition.hpp>
 #include <usm/compare/radial_variation.hpp>
+#include <usm/compare/error_estimates.hpp>
+#include "decomposition_rows.h"
 #include <usm/results.hpp>
 
 #ifdef USM_HAVE_FEM_MODAL
@@ -55,16 +57,27 @@ json annular_row(const json &source, const bool outer, const double n_waves, con
 
 /// A planar row at radius r: the decomposition's row (studies normal_contact and speed_force with
 /// its error bars), force and speed turned into torque -F_motor r and angular speed v / r.
-json planar_row(const Scene &s, const std::string &model, const double radius, const std::string &error_bars)
+/// `calibrate_member`: the row's modulus is calibrated, and each member of its error-bar family
+/// calibrates it on its own mesh (returns the factor), so that the bar includes the calibration's
+/// mesh error.
+json planar_row(const Scene &s, const std::string &model, const double radius, const std::string &error_bars,
+                const std::function<double(const Scene &)> &calibrate_member = {})
 {
   DecompositionStep st;
   st.model = model;
   st.scene = s;
+  if (calibrate_member)
+  {
+    st.calibrated_modulus = true;
+    decomposition_rows::calibrate_row_family(st, error_bars, calibrate_member);
+  }
   json row = solve_decomposition_row(st, error_bars);
   json r{{"model", model}, {"radius_m", radius}, {"converged", row.value("converged", false)},
          {"failure", row.value("failure", std::string())}, {"wall_time_s", row.value("wall_time_s", 0.0)},
          {"error_estimates_wall_time_s", row.value("error_estimates_wall_time_s", 0.0)},
          {"modulus_factor", s.motor.stator.modulus_factor}, {"wavelength_m", s.motor.wavelength_m}};
+  if (row.contains("member_modulus_factors"))
+    r["member_modulus_factors"] = row["member_modulus_factors"];
   for (const std::string q : {"alpha", "b_m", "c_m"})
     r[q] = row.value(q, json()), r[q + "_error_estimate"] = row.value(q + "_error_estimate", json());
   const auto scaled = [&](const std::string &from, const std::string &to, const double factor) {
@@ -134,23 +147,38 @@ json run_radial_variation(const Scene &scene, const json &annular, const std::fu
                r_a = annular.at("outer_radius_m").get<double>();
   const std::string bars = scene.studies.decomposition_error_bars;
   json calibrations = json::array();
-  // the strip at radius r with its modulus calibrated to the annulus's free frequency (order n_w)
+  // the strip at radius r (on the scene's mesh or a member's) with its modulus calibrated to the
+  // annulus's free frequency (order n_w), from the material's factor 1
+  auto calibrated_factor = [&](Scene s, const double r) {
+#ifdef USM_HAVE_FEM_MODAL
+    s.motor.stator.modulus_factor = 1.0;
+    const double target = annular.at("f_free_hz").get<double>();
+    fem::ModulusCalibration c{};
+    fem::with_calibrated_modulus(s, target, &c);
+    calibrations.push_back({{"radius_m", r}, {"mesh", fem_mesh_name(s)}, {"modulus_factor", c.factor}, {"target_hz", c.target_hz},
+                            {"achieved_hz", c.achieved_hz}});
+    return c.factor;
+#else
+    (void)r;
+    return s.motor.stator.modulus_factor;
+#endif
+  };
   auto calibrated = [&](const double r) -> std::pair<Scene, std::string> {
     Scene s = planar_scene_at_radius(scene, r, 1.0);
 #ifdef USM_HAVE_FEM_MODAL
-    const double target = annular.at("f_free_hz").get<double>();
-    fem::ModulusCalibration c{};
-    s = fem::with_calibrated_modulus(s, target, &c);
-    calibrations.push_back({{"radius_m", r}, {"modulus_factor", c.factor}, {"target_hz", c.target_hz}, {"achieved_hz", c.achieved_hz}});
+    s.motor.stator.modulus_factor = calibrated_factor(s, r);
     return {s, ""};
 #else
     return {s, "this build has no FE modal model (no calibration)"};
 #endif
   };
-  auto row_at = [&](const Scene &s, const std::string &model, const double r, const std::string &unavailable) {
+  auto row_at = [&](const Scene &s, const std::string &model, const double r, const std::string &unavailable,
+                    const bool calibrated_modulus = false) {
     say(fmt::format("radial variation: {} at r = {:.2f} mm, modulus factor {:.4g}", model, 1e3 * r, s.motor.stator.modulus_factor));
     if (!unavailable.empty())
       return json{{"model", model}, {"radius_m", r}, {"converged", false}, {"failure", unavailable}};
+    if (calibrated_modulus) // each member of the row's error-bar family calibrated on its own mesh
+      return planar_row(s, model, r, bars, [&](const Scene &member) { return calibrated_factor(member, r); });
     return planar_row(s, model, r, bars);
   };
   json rows = json::array();
@@ -166,7 +194,7 @@ json run_radial_variation(const Scene &scene, const json &annular, const std::fu
       {"annulus -> planar FE strip at the " + where + " (lambda = 2 pi r / n_w), modulus calibrated so that its free k-mode "
        "equals the annulus's free frequency; also changes: plane stress, the stator's support (foundation k_s instead of "
        "the clamp at r_i), the amplitude target (mid-plane instead of the top surface), the rotor speed omega_r r uniform",
-       row_at(sc, "fem", r, u)},
+       row_at(sc, "fem", r, u, true)},
       {"modulus: calibrated -> the annulus's material (factor 1)", row_at(planar_scene_at_radius(scene, r, 1.0), "fem", r, "")},
       {"planar FE strip -> reduced beam (same material, radius, excitation)", row_at(planar_scene_at_radius(scene, r, 1.0), "reduced", r, "")}};
     for (const auto &x : chain(outer ? "outer_radius" : "mean_radius", c))

@@ -128,8 +128,13 @@ std::set<std::string> keys_of(const DecompositionSetting s)
   }
 }
 
-/// A stand-in for the modulus calibration: a factor per plane condition, as the periodic cell's
-/// free frequency depends on it; counts its calls.
+/// A stand-in for the modulus calibration: a factor per plane condition and mesh, as the periodic
+/// cell's free frequency depends on both (0.58 / 0.55 on the cheap scene's 64 cells per
+/// wavelength, 1e-4 less per halving); counts its calls.
+double fake_factor(const std::string &plane_condition, const int cells_per_wavelength)
+{
+  return (plane_condition == "stress" ? 0.58 : 0.55) - 1e-4 * std::log2(64.0 / cells_per_wavelength);
+}
 struct FakeCalibration
 {
   int calls = 0;
@@ -137,7 +142,7 @@ struct FakeCalibration
   {
     ++calls;
     usm::Scene c = s;
-    c.motor.stator.modulus_factor = s.fem->plane_condition == "stress" ? 0.58 : 0.55;
+    c.motor.stator.modulus_factor = fake_factor(s.fem->plane_condition, s.fem->cells_per_wavelength);
     c.fem->modulus_calibration    = "none";
     return c;
   }
@@ -241,8 +246,25 @@ BOOST_AUTO_TEST_CASE(each_row_changes_exactly_the_named_setting)
       // the last row: the scene's own FE configuration (calibrated as usm-fem calibrates it)
       const usm::Scene own = scene.fem->modulus_calibration == "free_frequency" ? fake(scene) : scene;
       BOOST_TEST(differing(chain.back().scene, own).empty());
-      // one calibration per plane condition the calibrated rows use
-      BOOST_TEST(fake.calls == (scene.fem->modulus_calibration == "free_frequency" && scene.fem->plane_condition == "strain" ? 3 : 1));
+      // one calibration per plane condition the calibrated rows use and mesh: the rows' own and
+      // their error-bar family's (studies.decomposition.error_bars = coarsened: 16x4, 32x8, 64x16)
+      const bool calibrated_scene = scene.fem->modulus_calibration == "free_frequency";
+      const int  conditions       = calibrated_scene && scene.fem->plane_condition == "strain" ? 2 : 1;
+      BOOST_TEST(fake.calls == 3 * conditions + (calibrated_scene ? 1 : 0)); // + own above
+      for (const auto &s : chain)
+        BOOST_TEST_CONTEXT("row " << s.step)
+        {
+          if (!(s.model == "fem" && s.calibrated_modulus))
+          {
+            BOOST_TEST(s.family_modulus_factors.empty()); // nothing calibrated: the members hold the row's factor
+            continue;
+          }
+          // each member's factor is its own mesh's, the row's own is the row's
+          const std::string &plane = s.scene.fem->plane_condition;
+          BOOST_TEST(s.family_modulus_factors == std::vector<double>({fake_factor(plane, 16), fake_factor(plane, 32), s.scene.motor.stator.modulus_factor}),
+                     boost::test_tools::per_element());
+          BOOST_TEST(s.scene.motor.stator.modulus_factor == fake_factor(plane, 64));
+        }
     }
   }
   // the reference scene: square wave, plane stress, point layer, rigid rotor, F_T fed back
@@ -330,9 +352,34 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
   // each row's change against the row before is the difference of the two rows
   for (std::size_t i = 1; i < rows.size(); ++i)
     BOOST_TEST(rows[i]["delta"]["alpha"].get<double>() == rows[i]["alpha"].get<double>() - rows[i - 1]["alpha"].get<double>());
-  // the calibration is the one the chain used in row 1
-  BOOST_REQUIRE(d["modulus_calibrations"].size() == 1u);
-  BOOST_TEST(rows[2]["settings"]["modulus_factor"] == d["modulus_calibrations"][0]["modulus_factor"]);
+  // the calibration is the one the chain used in row 1; then its error-bar family's members, each
+  // calibrated on its own mesh
+  BOOST_REQUIRE(d["modulus_calibrations"].size() == 3u);
+  const json &cal = d["modulus_calibrations"];
+  BOOST_TEST(rows[2]["settings"]["modulus_factor"] == cal[0]["modulus_factor"]);
+  BOOST_TEST(cal[0]["mesh"] == "p2 64x16");
+  BOOST_TEST(cal[1]["mesh"] == "p2 16x4");
+  BOOST_TEST(cal[2]["mesh"] == "p2 32x8");
+  for (const std::size_t i : {2u, 3u}) // rows 1 and 2: calibrated
+    BOOST_TEST_CONTEXT("row " << rows[i]["step"])
+    {
+      BOOST_TEST(rows[i]["member_modulus_factors"] == json({cal[1]["modulus_factor"], cal[2]["modulus_factor"], cal[0]["modulus_factor"]}));
+      for (std::size_t k = 0; k < 3; ++k) // each mesh's calibration reaches the target
+        BOOST_TEST(std::abs(cal[k]["achieved_hz"].get<double>() / cal[k]["target_hz"].get<double>() - 1) < 1e-6);
+    }
+  BOOST_TEST(!rows[4].contains("member_modulus_factors")); // row 3: the scene's factor, no calibration
+  // the coarsest member of row 1's bar was solved with its own mesh's factor: the same mesh and
+  // factor solved here give its alpha, the held factor would not
+  {
+    usm::Scene coarse = usm::compare::coarsened_fem_mesh(usm::compare::decomposition_chain(scene, {}).at(2).scene, 2);
+    coarse.motor.stator.modulus_factor = cal[1]["modulus_factor"].get<double>();
+    usm::fem::SolveOptions o;
+    o.verbose = false;
+    const usm::fem::NormalContactResult n = usm::fem::normal_contact_study(coarse, o); // as the rows solve it
+    BOOST_REQUIRE(n.converged);
+    BOOST_TEST(rows[2]["error_estimates"]["alpha"]["values"][0].get<double>() == n.alpha);
+    BOOST_TEST(cal[1]["modulus_factor"].get<double>() != cal[0]["modulus_factor"].get<double>());
+  }
 
   // every value of a solved row carries its own error bar (studies.decomposition.error_bars =
   // coarsened by default: FE from the row's mesh coarsened by 4 and 2, reduced from N, 2N, 4N)

@@ -29,6 +29,10 @@ Scene coarsened_fem_mesh(const Scene &scene, int level);
 /// convergence study).
 Scene refined_fem_mesh(const Scene &scene, int level);
 
+/// "p<degree> <cells per wavelength>x<stator cells through the height>": an FE scene's mesh, as the
+/// error estimates name their members.
+std::string fem_mesh_name(const Scene &s);
+
 /// One estimated quantity: the values of the family (coarsest first), the estimate and which
 /// member of the family the summary reports.
 nlohmann::json estimate_json(const std::vector<double> &values, const std::string &family, std::size_t reported,
