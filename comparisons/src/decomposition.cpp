@@ -322,7 +322,16 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
                     1e-3 * target, s.fem->plane_condition, fem_mesh_name(s)));
     const auto              tc = Clock::now();
     fem::ModulusCalibration c{};
-    Scene                   calibrated = fem::with_calibrated_modulus(s, target, &c);
+    Scene                   calibrated;
+    try
+    {
+      calibrated = fem::with_calibrated_modulus(s, target, &c);
+    }
+    catch (const std::exception &e) // recorded, then the row's (or its member's) failure
+    {
+      calibrations.push_back({{"plane_condition", s.fem->plane_condition}, {"mesh", fem_mesh_name(s)}, {"failure", e.what()}});
+      throw;
+    }
     calibrations.push_back({{"plane_condition", s.fem->plane_condition}, {"mesh", fem_mesh_name(s)}, {"modulus_factor", c.factor}, {"target_hz", c.target_hz},
                             {"achieved_hz", c.achieved_hz}, {"cell_solves", c.iterations}, {"wall_time_s", seconds_since(tc)}});
     return calibrated;

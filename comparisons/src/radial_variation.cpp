@@ -154,7 +154,15 @@ json run_radial_variation(const Scene &scene, const json &annular, const std::fu
     s.motor.stator.modulus_factor = 1.0;
     const double target = annular.at("f_free_hz").get<double>();
     fem::ModulusCalibration c{};
-    fem::with_calibrated_modulus(s, target, &c);
+    try
+    {
+      fem::with_calibrated_modulus(s, target, &c);
+    }
+    catch (const std::exception &e) // recorded, then the row's (or its member's) failure
+    {
+      calibrations.push_back({{"radius_m", r}, {"mesh", fem_mesh_name(s)}, {"failure", e.what()}});
+      throw;
+    }
     calibrations.push_back({{"radius_m", r}, {"mesh", fem_mesh_name(s)}, {"modulus_factor", c.factor}, {"target_hz", c.target_hz},
                             {"achieved_hz", c.achieved_hz}});
     return c.factor;

@@ -137,6 +137,42 @@ BOOST_AUTO_TEST_CASE(free_strip_matches_rayleigh_lamb_a0)
   }
 }
 
+// A thick strip (k h = 2.64: the reference stator on the annular scene's mean-radius wavelength,
+// the radial variation's planar row): the Bernoulli-Euler shift is 3 times the bending branch's
+// omega^2 and the eigenpairs nearest it held no bending pair on some meshes. The cell then solves
+// again about the Timoshenko beam's omega^2; the pair found is the Rayleigh-Lamb A0 root.
+BOOST_AUTO_TEST_CASE(thick_strip_finds_its_bending_pair)
+{
+  int retried = 0;
+  for (const int cells : {16, 32, 64})
+  {
+    const double E = 1.1e11, nu = 0.34;
+    PeriodicCellProblem p  = free_strip(E, nu, true);
+    p.wavelength_m         = 2 * M_PI * 0.0272 / 11;
+    p.cells_per_wavelength = cells;
+    p.stator_cells         = cells / 4;
+    const PeriodicCellResult r = solve_periodic_cell(p);
+    const auto [lambda, mu]    = lame_2d(E, nu, true);
+    const double exact = rayleigh_lamb_a0(lambda, mu, p.stator.density_kg_m3, p.stator_height_m, 2 * M_PI / p.wavelength_m);
+    BOOST_TEST_MESSAGE(cells << " cells: FE " << r.frequency_symmetric_hz() << " Hz, Rayleigh-Lamb " << std::sqrt(exact) / (2 * M_PI)
+                             << " Hz, beam " << std::sqrt(r.beam_estimate_omega2) / (2 * M_PI) << " Hz, shift "
+                             << std::sqrt(r.target_omega2) / (2 * M_PI) << " Hz");
+    BOOST_TEST_CONTEXT(cells << " x " << cells / 4)
+    {
+      BOOST_TEST(r.modes[r.symmetric].omega2 / exact == 1.0, boost::test_tools::tolerance(2e-3));
+      BOOST_TEST(r.modes[r.antisymmetric].omega2 / exact == 1.0, boost::test_tools::tolerance(2e-3));
+      BOOST_TEST(exact < 0.4 * r.beam_estimate_omega2); // the beam's shift is far off
+      // the shift used: the beam's, or, where it found no pair, the Timoshenko beam's (1.6 % below the root)
+      if (r.target_omega2 != r.beam_estimate_omega2)
+      {
+        ++retried;
+        BOOST_TEST(r.target_omega2 / exact == 1.0, boost::test_tools::tolerance(0.05));
+      }
+    }
+  }
+  BOOST_TEST(retried > 0); // measured: the beam's shift finds no pair on 16 x 4 and 32 x 8
+}
+
 BOOST_AUTO_TEST_CASE(eigenvalues_converge_at_rate_2p)
 {
   const double E = 0.3 * 1.1e11, nu = 0.34;

@@ -4,6 +4,8 @@
 #define BOOST_TEST_MODULE fem_planar_normal_contact
 #include "planar_fixtures.hpp"
 
+#include <fmt/format.h>
+
 using namespace planar_test;
 
 // Stage 2: point Kelvin-Voigt layer (elastic), rigid rotor, slender and effectively rigid
@@ -158,10 +160,31 @@ BOOST_AUTO_TEST_CASE(non_convergence_is_reported)
   json j = reference_json();
   j["models"]["fem"]["max_iterations"] = 1;
   const usm::Scene s = scene_from(j);
+  // a quiet solve writes nothing to stderr (a continuation that recovers from a failed step would
+  // otherwise alarm its user); its failure names the last residuals instead
+  std::ostringstream     err;
+  std::streambuf *const  cerr_buffer = std::cerr.rdbuf(err.rdbuf());
   const auto r = usm::fem::solve_normal_contact(s, quiet());
+  std::cerr.rdbuf(cerr_buffer);
   BOOST_TEST(!r.converged);
   BOOST_TEST(!r.failure.empty());
   BOOST_TEST(!r.residual_history.empty());
+  BOOST_TEST(err.str().find("NOT CONVERGED") == std::string::npos);
+  BOOST_TEST(r.failure.find(fmt::format("last relative residuals {:.2e}", r.residual_history.size() >= 4
+                                          ? r.residual_history[r.residual_history.size() - 4] : r.residual_history.front())) != std::string::npos,
+             r.failure);
+  BOOST_TEST(r.failure.find(fmt::format(" {:.2e})", r.residual_history.back())) != std::string::npos, r.failure);
+  // a verbose one prints the whole history
+  {
+    usm::fem::SolveOptions loud = quiet();
+    loud.verbose                = true;
+    std::ostringstream verbose_err;
+    std::cerr.rdbuf(verbose_err.rdbuf());
+    const auto v = usm::fem::solve_normal_contact(s, loud);
+    std::cerr.rdbuf(cerr_buffer);
+    BOOST_TEST(!v.converged);
+    BOOST_TEST(verbose_err.str().find("NOT CONVERGED; residual history:") != std::string::npos);
+  }
   const std::string out = (std::filesystem::temp_directory_path() / "usm_fem_planar_fail").string();
   std::filesystem::remove_all(out);
   BOOST_CHECK_THROW(usm::fem::run_planar_studies(s, out), std::runtime_error);

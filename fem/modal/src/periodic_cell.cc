@@ -311,6 +311,23 @@ double PeriodicCell::beam_estimate_omega2() const
   return (EI * std::pow(k, 4) + p.stator_foundation_n_m2 + k_contact) / (s.density_kg_m3 * A);
 }
 
+/// The Timoshenko beam's lower omega^2 at k (shear with Cowper's coefficient and rotary inertia),
+/// with the beam estimate's foundation and contact terms: the shift tried again where the
+/// Bernoulli-Euler one finds no bending pair. For a thick strip (k h_s = 2.6: the planar strip of
+/// the annular scene at its mean radius) the Bernoulli-Euler omega^2 is 3 times the bending
+/// branch's, and the eigenpairs nearest it were other branches.
+double PeriodicCell::timoshenko_estimate_omega2() const
+{
+  const BodyMaterial &s = p.stator;
+  const double h = p.stator_height_m, nu = s.poisson_ratio, E = s.youngs_modulus_pa, rho = s.density_kg_m3;
+  const double A = s.width_m * h, I = s.width_m * std::pow(h, 3) / 12;
+  const double kappa_G = 10 * (1 + nu) / (12 + 11 * nu) * E / (2 * (1 + nu));
+  // (rho^2 I / kG) w^4 - (rho A + rho I k^2 + E I rho k^2 / kG) w^2 + (EI k^4 + k_s + k_contact) = 0
+  const double a = rho * rho * I / kappa_G, b = rho * A + rho * I * k * k + E * I * rho * k * k / kappa_G,
+               c = beam_estimate_omega2() * rho * A;
+  return 2 * c / (b + std::sqrt(std::max(b * b - 4 * a * c, 0.0))); // the lower root, without cancellation
+}
+
 /// Eigenpair m (phi with its constraints distributed) classified: first-harmonic content of u_z in
 /// the stator (uniform through the height: bending), times the stator's share of the kinetic energy.
 /// fe_values: one for all modes of the solve (its cell-similarity cache carries over from mode to
@@ -376,6 +393,14 @@ ModeInfo PeriodicCell::classify_mode(const Vector<double> &phi, const unsigned i
 /// The operational pair: the two best-scoring converged modes; the symmetric one has its crest at
 /// x = 0. (Shift-invert may return pairs far from the target whose residual in the original
 /// problem is poor; they take no part.) Their M-orthogonality is reported.
+bool PeriodicCell::has_operational_pair(const PeriodicCellResult &result) const
+{
+  unsigned int bending = 0;
+  for (const auto &m : result.modes)
+    bending += m.residual < 1e-4 && m.bending_score > 0.25;
+  return bending >= 2;
+}
+
 void PeriodicCell::choose_operational_pair(PeriodicCellResult &result) const
 {
   std::vector<unsigned int> order;
@@ -385,7 +410,7 @@ void PeriodicCell::choose_operational_pair(PeriodicCellResult &result) const
   std::sort(order.begin(), order.end(), [&](unsigned a, unsigned b) {
     return result.modes[a].bending_score > result.modes[b].bending_score;
   });
-  AssertThrow(order.size() >= 2 && result.modes[order[1]].bending_score > 0.25,
+  AssertThrow(has_operational_pair(result),
               ExcMessage(fmt::format("periodic cell: no bending pair with wave number k among the {} "
                                      "eigenpairs nearest omega^2 = {:.4g}",
                                      order.size(), result.target_omega2)));
@@ -406,14 +431,36 @@ PeriodicCellResult PeriodicCell::solve()
 {
   PeriodicCellResult result;
   result.beam_estimate_omega2 = beam_estimate_omega2();
-  result.target_omega2 = std::isfinite(p.solver.target_omega2) ? p.solver.target_omega2 : result.beam_estimate_omega2;
+  const bool own_shift = !std::isfinite(p.solver.target_omega2);
+  result.target_omega2 = own_shift ? result.beam_estimate_omega2 : p.solver.target_omega2;
   result.n_dofs = dof_handler.n_dofs();
 
   internal::isolate_constrained_dofs(constraints, stiffness_matrix, mass_matrix,
                                      1e4 * std::max(result.target_omega2, result.beam_estimate_omega2));
+  solve_eigenpairs_and_classify(result);
+  if (p.operational_pair && own_shift && !has_operational_pair(result))
+  {
+    // thick strip: no bending pair near the Bernoulli-Euler shift; once more about the Timoshenko
+    // beam's (where the first shift finds the pair, nothing changes)
+    const double first_solve_s = result.solve_time_s;
+    result.target_omega2       = timoshenko_estimate_omega2();
+    solve_eigenpairs_and_classify(result);
+    result.solve_time_s += first_solve_s;
+  }
+  if (p.operational_pair)
+    choose_operational_pair(result);
+  else
+    result.m_orthogonality = std::numeric_limits<double>::quiet_NaN();
+  return result;
+}
+
+/// The eigenpairs nearest result.target_omega2, each classified (result.modes, this->modes).
+void PeriodicCell::solve_eigenpairs_and_classify(PeriodicCellResult &result)
+{
   eigenpairs = internal::solve_generalized(stiffness_matrix, mass_matrix, p.solver, result.target_omega2);
   result.solve_time_s = eigenpairs.solve_time_s;
 
+  result.modes.clear();
   modes.clear();
   FEValues<2> fe_values(mapping, fe, QGauss<2>(p.degree + 2), update_values | update_quadrature_points | update_JxW_values);
   for (unsigned int m = 0; m < eigenpairs.omega2.size(); ++m)
@@ -425,11 +472,6 @@ PeriodicCellResult PeriodicCell::solve()
     result.modes.push_back(classify_mode(phi, m, fe_values));
     modes.push_back(std::move(phi));
   }
-  if (p.operational_pair)
-    choose_operational_pair(result);
-  else
-    result.m_orthogonality = std::numeric_limits<double>::quiet_NaN();
-  return result;
 }
 
 

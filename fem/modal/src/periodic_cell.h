@@ -70,6 +70,9 @@ private:
   void add_face_springs(DynamicSparsityPattern *dsp);
   PeriodicCellResult solve();
   double   beam_estimate_omega2() const;
+  double   timoshenko_estimate_omega2() const;
+  void     solve_eigenpairs_and_classify(PeriodicCellResult &result);
+  bool     has_operational_pair(const PeriodicCellResult &result) const;
   ModeInfo classify_mode(const Vector<double> &phi, unsigned int m, FEValues<2> &fe_values) const;
   void     choose_operational_pair(PeriodicCellResult &result) const;
   void compute_receptances(PeriodicCellResult &result) const;

@@ -196,13 +196,21 @@ void PlanarModel::finish(const bool ok)
   result.converged = ok;
   if (!ok)
   {
-    result.failure = fmt::format("Newton did not converge in {} iterations per stage (relative residual "
-                                 "history on stderr, tolerance {})",
-                                 scene.fem->max_iterations, scene.fem->tolerance);
-    if (is_writer())
+    // The failure names its last residuals; the whole history goes to stderr only in verbose runs:
+    // a continuation that cuts its step and then converges fails here on the way, and a quiet run
+    // (the harness's) would alarm its user for a solve it recovered from. A failure that stays is
+    // reported by the caller with this text.
+    const std::vector<double> &h = result.residual_history;
+    std::string last;
+    for (std::size_t i = h.size() > 4 ? h.size() - 4 : 0; i < h.size(); ++i)
+      last += fmt::format(" {:.2e}", h[i]);
+    result.failure = fmt::format("Newton did not converge in {} iterations per stage (tolerance {}; last relative "
+                                 "residuals{})",
+                                 scene.fem->max_iterations, scene.fem->tolerance, last.empty() ? " none" : last);
+    if (opts.verbose)
     {
       std::cerr << "usm-fem planar: NOT CONVERGED; residual history:";
-      for (double r : result.residual_history)
+      for (double r : h)
         std::cerr << fmt::format(" {:.2e}", r);
       std::cerr << "\n";
     }
