@@ -452,6 +452,39 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
   BOOST_TEST(md.find("The largest change of the no-load speed is at step ") != std::string::npos);
 }
 
+// A member of a calibrated row's bar family whose own calibration fails is not solved, and the
+// bars it would enter are absent: never a bar from the other members alone.
+BOOST_AUTO_TEST_CASE(a_member_whose_calibration_fails_leaves_the_bar_out)
+{
+  const usm::Scene scene = scene_from(cheap_json());
+  FakeCalibration  fake;
+  auto calibrate = [&](const usm::Scene &s) {
+    if (s.fem->cells_per_wavelength == 16)
+      throw std::runtime_error("no bending pair (stand-in)");
+    return fake(s);
+  };
+  const std::vector<DecompositionStep> chain = usm::compare::decomposition_chain(scene, calibrate);
+  const DecompositionStep &one = chain[2];
+  BOOST_TEST(one.unavailable.empty()); // the row's own mesh calibrated
+  BOOST_REQUIRE(one.family_modulus_factors.size() == 3u);
+  BOOST_TEST(std::isnan(one.family_modulus_factors[0]));
+  BOOST_TEST(one.family_modulus_factors[1] == fake_factor("stress", 32));
+  BOOST_TEST(one.family_modulus_factors[2] == one.scene.motor.stator.modulus_factor);
+  BOOST_TEST(std::isnan(chain[3].family_modulus_factors[0])); // row 2: the failure is not tried again
+  BOOST_TEST(fake.calls == 2);
+
+  const json row = usm::compare::solve_decomposition_row(one, "coarsened");
+  BOOST_REQUIRE(row["converged"].get<bool>());
+  BOOST_TEST(row["member_modulus_factors"] == json({nullptr, fake_factor("stress", 32), fake_factor("stress", 64)}));
+  for (const char *q : {"alpha", "c_m", "no_load_speed_m_s"})
+    BOOST_TEST_CONTEXT(q)
+    {
+      BOOST_TEST(row[q].is_number());
+      BOOST_TEST(row[std::string(q) + "_error_estimate"].is_null());
+      BOOST_TEST(row["error_estimates"][q]["values"][0].is_null());
+    }
+}
+
 // A row that fails is not computed, with its reason: never zeros.
 BOOST_AUTO_TEST_CASE(a_failed_row_is_null_with_its_reason)
 {
