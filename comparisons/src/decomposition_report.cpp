@@ -91,8 +91,9 @@ std::string error_bar_note(const json &d)
                      "solved in this run for that row: reduced rows from N, 2N, 4N harmonics (the row is N); FE rows from ") +
          (kind == "bracketing" ? "the row's mesh coarsened and refined by 2 in every direction (the row is the middle member)"
                                : "the row's mesh coarsened by 4 and by 2 in every direction (the row is the finest member)") +
-         "; a row with the calibrated modulus has each member calibrate it on its own mesh, so that its bar includes the "
-         "calibration's mesh error (`decomposition[i].member_modulus_factors`)"
+         "; a row with the calibrated modulus adds the calibration's own mesh error: the factor calibrated on each member's "
+         "mesh gives its bar (at the eigenvalue's order 2p), times the row's sensitivity to the factor "
+         "(`decomposition[i].calibration_error`)"
          ". A change marked \"(within bars)\" is not larger than the sum of the two rows' bars and supports no causal "
          "claim; the families of each row are in summary.json (`decomposition[i].error_estimates`).\n\n";
 }

@@ -225,6 +225,54 @@ json fem_row(const Scene &s)
 #endif
 
 
+#ifdef USM_HAVE_FEM_PLANAR
+/// A calibrated row's FE model is "the strip whose free k-mode lies on the target" on every mesh,
+/// so its error has two parts: the strip's at the row's factor (the family holding that factor, in
+/// `estimates`) and the calibration's own mesh error carried by the row's sensitivity to the
+/// factor, |dq/df| e_f. e_f is the bar of the factor family calibrated on the members' meshes
+/// (calibrate_row_family), estimated at the eigenvalue's formal order 2p (the factor matches a
+/// frequency; observed 3.7-4.1 on the reference stator); dq/df a one-sided difference of the row
+/// solved again at f (1 + 1e-4). A family calibrated on every member and estimated as one (stop
+/// 30's first version) gave bars 25-270 times the error against 256 x 64: its coarse member mixes
+/// the calibration's order 4 with the strip's lower one. Where a part is unknown (a member's
+/// calibration failed, the sensitivity solve failed) the bars are absent.
+void add_calibration_error(json &row, json &estimates, const DecompositionStep &st, const RowFamily &f)
+{
+  const std::vector<double> &factors = st.family_modulus_factors;
+  const double factor = st.scene.motor.stator.modulus_factor;
+  const json   e      = estimate_json(factors, f.description, f.reported, fe_estimate_settings(FeQuantity::eigenvalue, st.scene.fem->degree));
+  const double e_f    = e["error_estimate"].is_number() ? e["error_estimate"].get<double>() : NAN;
+  json calibration{{"member_modulus_factors", e["values"]}, {"factor_estimate", e}, {"factor_step", 1e-4 * factor}};
+  json moved = blank_row();
+  if (std::isfinite(e_f))
+  {
+    Scene s = st.scene;
+    s.motor.stator.modulus_factor = factor * (1 + 1e-4);
+    moved = fem_row(s);
+  }
+  else
+    calibration["failure"] = "the modulus calibration failed on a member's mesh";
+  if (std::isfinite(e_f) && !moved.value("converged", false))
+    calibration["failure"] = "the row at the moved factor: " + moved.value("failure", std::string());
+  calibration["sensitivity"] = json::object();
+  for (const auto &q : quantities())
+  {
+    if (!row[q].is_number())
+      continue;
+    const double held = estimates[q]["error_estimate"].is_number() ? estimates[q]["error_estimate"].get<double>() : NAN;
+    const double dq   = moved.value(q, json()).is_number() ? moved[q].get<double>() - row[q].get<double>() : NAN;
+    const double part = std::abs(dq / (1e-4 * factor)) * e_f;
+    calibration["sensitivity"][q]            = num(dq / (1e-4 * factor));
+    estimates[q]["held_factor_error_estimate"] = num(held);
+    estimates[q]["calibration_part"]         = num(part);
+    estimates[q]["error_estimate"]           = num(held + part);
+    row[q + "_error_estimate"]               = estimates[q]["error_estimate"];
+  }
+  row["member_modulus_factors"] = e["values"];
+  row["calibration_error"]      = calibration;
+}
+#endif
+
 /// Solves the other members of the row's family and writes "<q>_error_estimate" (absolute, as
 /// studies.error_estimates) beside every value of the row, with the family in `error_estimates`.
 void add_error_bars(json &row, const DecompositionStep &st, const std::string &kind)
@@ -239,35 +287,18 @@ void add_error_bars(json &row, const DecompositionStep &st, const std::string &k
     row["error_estimates_failure"] = f.unavailable;
     return;
   }
-  // a calibrated row's members, each with the factor calibrated on its own mesh
-  // (calibrate_row_family); a member whose calibration failed is not solved
-  std::vector<Scene> scenes = f.members;
-  const bool own_factors = st.family_modulus_factors.size() == scenes.size();
-  if (own_factors)
-    for (std::size_t i = 0; i < scenes.size(); ++i)
-      scenes[i].motor.stator.modulus_factor = st.family_modulus_factors[i];
+  // The members hold the row's factor: their family gives the bar of the strip at that factor.
   std::vector<json> members;
-  for (std::size_t i = 0; i < scenes.size(); ++i)
+  for (std::size_t i = 0; i < f.members.size(); ++i)
   {
     if (i == f.reported)
       members.push_back(row);
-    else if (!std::isfinite(scenes[i].motor.stator.modulus_factor))
-    {
-      members.push_back(blank_row());
-      members.back()["failure"] = "the modulus calibration on this mesh failed";
-    }
     else if (st.model == "reduced")
-      members.push_back(reduced_row(scenes[i]));
+      members.push_back(reduced_row(f.members[i]));
 #ifdef USM_HAVE_FEM_PLANAR
     else
-      members.push_back(fem_row(scenes[i]));
+      members.push_back(fem_row(f.members[i]));
 #endif
-  }
-  if (own_factors)
-  {
-    row["member_modulus_factors"] = json::array();
-    for (const double x : st.family_modulus_factors)
-      row["member_modulus_factors"].push_back(std::isfinite(x) ? json(x) : json(nullptr));
   }
   json estimates = json::object();
   for (const auto &q : quantities())
@@ -280,6 +311,10 @@ void add_error_bars(json &row, const DecompositionStep &st, const std::string &k
     estimates[q]                = estimate_json(values, f.description, f.reported);
     row[q + "_error_estimate"]  = estimates[q]["error_estimate"];
   }
+#ifdef USM_HAVE_FEM_PLANAR
+  if (st.family_modulus_factors.size() == f.members.size())
+    add_calibration_error(row, estimates, st, f);
+#endif
   row["error_estimates"]            = estimates;
   row["error_estimates_wall_time_s"] = seconds_since(t0);
   row["error_estimates_cpu_time_s"]  = thread_cpu_seconds() - c0;

@@ -368,17 +368,35 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
         BOOST_TEST(std::abs(cal[k]["achieved_hz"].get<double>() / cal[k]["target_hz"].get<double>() - 1) < 1e-6);
     }
   BOOST_TEST(!rows[4].contains("member_modulus_factors")); // row 3: the scene's factor, no calibration
-  // the coarsest member of row 1's bar was solved with its own mesh's factor: the same mesh and
-  // factor solved here give its alpha, the held factor would not
+  // a calibrated row's bar: the family holding the row's factor (its coarsest member is that mesh
+  // solved at the row's factor) plus the factor family's bar (formal order 2p) times the row's
+  // sensitivity to the factor
   {
     usm::Scene coarse = usm::compare::coarsened_fem_mesh(usm::compare::decomposition_chain(scene, {}).at(2).scene, 2);
-    coarse.motor.stator.modulus_factor = cal[1]["modulus_factor"].get<double>();
+    coarse.motor.stator.modulus_factor = cal[0]["modulus_factor"].get<double>();
     usm::fem::SolveOptions o;
     o.verbose = false;
     const usm::fem::NormalContactResult n = usm::fem::normal_contact_study(coarse, o); // as the rows solve it
     BOOST_REQUIRE(n.converged);
-    BOOST_TEST(rows[2]["error_estimates"]["alpha"]["values"][0].get<double>() == n.alpha);
-    BOOST_TEST(cal[1]["modulus_factor"].get<double>() != cal[0]["modulus_factor"].get<double>());
+    const json &r1 = rows[2];
+    BOOST_TEST(r1["error_estimates"]["alpha"]["values"][0].get<double>() == n.alpha);
+    const json &ce = r1["calibration_error"];
+    BOOST_TEST(!ce.contains("failure"));
+    const std::vector<double> factors{cal[1]["modulus_factor"].get<double>(), cal[2]["modulus_factor"].get<double>(),
+                                      cal[0]["modulus_factor"].get<double>()};
+    const double e_f = usm::compare::estimate_json(factors, "", 2, usm::fe_estimate_settings(usm::FeQuantity::eigenvalue, 2))["error_estimate"].get<double>();
+    BOOST_TEST(ce["factor_estimate"]["error_estimate"].get<double>() == e_f);
+    BOOST_TEST(e_f > 0);
+    BOOST_TEST(e_f < 1e-3 * factors[2]); // the 64 x 16 factor is close to its mesh limit
+    for (const char *q : {"alpha", "c_m", "moment_amplitude_n", "no_load_speed_m_s"})
+      BOOST_TEST_CONTEXT(q)
+      {
+        const json  &e    = r1["error_estimates"][q];
+        const double part = std::abs(ce["sensitivity"][q].get<double>()) * e_f;
+        BOOST_TEST(e["calibration_part"].get<double>() == part);
+        BOOST_TEST(r1[std::string(q) + "_error_estimate"].get<double>() == e["held_factor_error_estimate"].get<double>() + part);
+        BOOST_TEST(ce["sensitivity"][q].get<double>() != 0.0); // the row moves with its factor
+      }
   }
 
   // every value of a solved row carries its own error bar (studies.decomposition.error_bars =
@@ -452,8 +470,8 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
   BOOST_TEST(md.find("The largest change of the no-load speed is at step ") != std::string::npos);
 }
 
-// A member of a calibrated row's bar family whose own calibration fails is not solved, and the
-// bars it would enter are absent: never a bar from the other members alone.
+// A member of a calibrated row's bar family whose own calibration fails leaves the calibration's
+// part of the bar unknown, and the row's bars absent: never a bar without that part.
 BOOST_AUTO_TEST_CASE(a_member_whose_calibration_fails_leaves_the_bar_out)
 {
   const usm::Scene scene = scene_from(cheap_json());
@@ -476,12 +494,13 @@ BOOST_AUTO_TEST_CASE(a_member_whose_calibration_fails_leaves_the_bar_out)
   const json row = usm::compare::solve_decomposition_row(one, "coarsened");
   BOOST_REQUIRE(row["converged"].get<bool>());
   BOOST_TEST(row["member_modulus_factors"] == json({nullptr, fake_factor("stress", 32), fake_factor("stress", 64)}));
+  BOOST_TEST(row["calibration_error"]["failure"] == "the modulus calibration failed on a member's mesh");
   for (const char *q : {"alpha", "c_m", "no_load_speed_m_s"})
     BOOST_TEST_CONTEXT(q)
     {
       BOOST_TEST(row[q].is_number());
-      BOOST_TEST(row[std::string(q) + "_error_estimate"].is_null());
-      BOOST_TEST(row["error_estimates"][q]["values"][0].is_null());
+      BOOST_TEST(row["error_estimates"][q]["held_factor_error_estimate"].is_number()); // the strip's part is known
+      BOOST_TEST(row[std::string(q) + "_error_estimate"].is_null());                  // the whole bar is not
     }
 }
 

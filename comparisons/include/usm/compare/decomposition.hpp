@@ -42,10 +42,10 @@ struct DecompositionStep
   bool        calibrated_modulus = false;
   /// FE rows with calibrated_modulus: the factor calibrated on each mesh of the row's error-bar
   /// family (coarsest first, as the family's members; the row's own mesh holds the row's factor).
-  /// Such a row's FE model is "the strip whose free k-mode lies on the target" on every mesh, so a
-  /// member holding the row's factor would leave the calibration's own mesh error out of the bar.
-  /// Empty: the members hold the row's factor. NaN: that mesh's calibration failed (the member is
-  /// not solved; the bars it would enter are absent).
+  /// Such a row's FE model is "the strip whose free k-mode lies on the target" on every mesh: its
+  /// bar adds the calibration's own mesh error, this family's bar times the row's sensitivity to
+  /// the factor (solve_decomposition_row). Empty: no such part. NaN: that mesh's calibration
+  /// failed (the row's bars are then absent).
   std::vector<double> family_modulus_factors;
   std::string unavailable; ///< non-empty: why the row cannot be computed (no such model in the scene or build)
   Scene       scene;       ///< what the row solves
