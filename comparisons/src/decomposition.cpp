@@ -137,7 +137,7 @@ public:
       s.unavailable = "this build cannot calibrate the modulus (no FE modal model)";
     else if (c.calibrated_modulus && !std::isfinite(s.scene.motor.stator.modulus_factor))
       s.unavailable = calibration_failure.empty() ? "modulus calibration failed (see the row that calibrated it)" : calibration_failure;
-    if (s.unavailable.empty() && c.calibrated_modulus && calibrate) // the bar's members calibrated on their own meshes
+    if (s.unavailable.empty() && c.calibrated_modulus) // the bar's members calibrated on their own meshes
       calibrate_row_family(s, scene.studies.decomposition_error_bars, [&](Scene member) {
         member.motor.stator.modulus_factor = scene.motor.stator.modulus_factor; // from where the row's calibration started
         return factor_on(member);
@@ -320,21 +320,8 @@ json run_decomposition(const Scene &scene, const std::function<void(const std::s
     const double target = fem::beam_free_frequency_hz(s);
     say(fmt::format("decomposition: FE stator modulus calibrated to the beam's free frequency {:.2f} kHz (plane {}, {})",
                     1e-3 * target, s.fem->plane_condition, fem_mesh_name(s)));
-    const auto              tc = Clock::now();
-    fem::ModulusCalibration c{};
-    Scene                   calibrated;
-    try
-    {
-      calibrated = fem::with_calibrated_modulus(s, target, &c);
-    }
-    catch (const std::exception &e) // recorded, then the row's (or its member's) failure
-    {
-      calibrations.push_back({{"plane_condition", s.fem->plane_condition}, {"mesh", fem_mesh_name(s)}, {"failure", e.what()}});
-      throw;
-    }
-    calibrations.push_back({{"plane_condition", s.fem->plane_condition}, {"mesh", fem_mesh_name(s)}, {"modulus_factor", c.factor}, {"target_hz", c.target_hz},
-                            {"achieved_hz", c.achieved_hz}, {"cell_solves", c.iterations}, {"wall_time_s", seconds_since(tc)}});
-    return calibrated;
+    // a failure: recorded, then the row's (or its member's)
+    return recorded_calibration(s, target, {{"plane_condition", s.fem->plane_condition}}, calibrations);
   };
 #endif
   const std::vector<DecompositionStep> chain = decomposition_chain(scene, calibrate);

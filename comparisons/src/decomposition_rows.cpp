@@ -90,6 +90,29 @@ RowFamily row_family(const DecompositionStep &st, const std::string &kind)
   return f;
 }
 
+#ifdef USM_HAVE_FEM_MODAL
+Scene recorded_calibration(const Scene &s, const double target_hz, json entry, json &records)
+{
+  const auto              t0 = Clock::now();
+  fem::ModulusCalibration c{};
+  entry["mesh"] = fem_mesh_name(s);
+  try
+  {
+    Scene calibrated = fem::with_calibrated_modulus(s, target_hz, &c);
+    entry.update({{"modulus_factor", c.factor}, {"target_hz", c.target_hz}, {"achieved_hz", c.achieved_hz},
+                  {"cell_solves", c.iterations}, {"wall_time_s", seconds_since(t0)}});
+    records.push_back(entry);
+    return calibrated;
+  }
+  catch (const std::exception &e)
+  {
+    entry["failure"] = e.what();
+    records.push_back(entry);
+    throw;
+  }
+}
+#endif
+
 void calibrate_row_family(DecompositionStep &step, const std::string &kind, const std::function<double(const Scene &)> &factor_on_mesh)
 {
   step.family_modulus_factors.clear();
@@ -238,11 +261,11 @@ json fem_row(const Scene &s)
 /// calibration failed, the sensitivity solve failed) the bars are absent.
 void add_calibration_error(json &row, json &estimates, const DecompositionStep &st, const RowFamily &f)
 {
-  const std::vector<double> &factors = st.family_modulus_factors;
-  const double factor = st.scene.motor.stator.modulus_factor;
-  const json   e      = estimate_json(factors, f.description, f.reported, fe_estimate_settings(FeQuantity::eigenvalue, st.scene.fem->degree));
+  const double factor = st.scene.motor.stator.modulus_factor, step = 1e-4 * factor;
+  const json   e      = estimate_json(st.family_modulus_factors, f.description, f.reported,
+                                      fe_estimate_settings(FeQuantity::eigenvalue, st.scene.fem->degree));
   const double e_f    = e["error_estimate"].is_number() ? e["error_estimate"].get<double>() : NAN;
-  json calibration{{"member_modulus_factors", e["values"]}, {"factor_estimate", e}, {"factor_step", 1e-4 * factor}};
+  json calibration{{"factor_estimate", e}, {"factor_step", step}};
   json moved = blank_row();
   if (std::isfinite(e_f))
   {
@@ -261,8 +284,8 @@ void add_calibration_error(json &row, json &estimates, const DecompositionStep &
       continue;
     const double held = estimates[q]["error_estimate"].is_number() ? estimates[q]["error_estimate"].get<double>() : NAN;
     const double dq   = moved.value(q, json()).is_number() ? moved[q].get<double>() - row[q].get<double>() : NAN;
-    const double part = std::abs(dq / (1e-4 * factor)) * e_f;
-    calibration["sensitivity"][q]            = num(dq / (1e-4 * factor));
+    const double part = std::abs(dq / step) * e_f;
+    calibration["sensitivity"][q]            = num(dq / step);
     estimates[q]["held_factor_error_estimate"] = num(held);
     estimates[q]["calibration_part"]         = num(part);
     estimates[q]["error_estimate"]           = num(held + part);

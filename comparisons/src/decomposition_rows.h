@@ -52,6 +52,13 @@ RowFamily row_family(const DecompositionStep &step, const std::string &kind);
 /// are SLEPc solves, not to be run from the rows' threads).
 void calibrate_row_family(DecompositionStep &step, const std::string &kind, const std::function<double(const Scene &)> &factor_on_mesh);
 
+#ifdef USM_HAVE_FEM_MODAL
+/// fem::with_calibrated_modulus(s, target_hz), its outcome appended to `records`: `entry` with the
+/// mesh and the factor, target, achieved frequency, periodic-cell solves and wall time, or with
+/// the failure's reason (the exception is then rethrown).
+Scene recorded_calibration(const Scene &s, double target_hz, nlohmann::json entry, nlohmann::json &records);
+#endif
+
 /// A failure inside a row is that row's (shown as not computed with the reason), except memory
 /// and I/O, which end the run as everywhere else.
 bool ends_the_decomposition(const std::exception &e);

@@ -2,13 +2,8 @@
 // change at a time (radial_variation.hpp).
 #include <usm/compare/decomposition.hpp>
 #include <usm/compare/radial_variation.hpp>
-#include <usm/compare/error_estimates.hpp>
 #include "decomposition_rows.h"
 #include <usm/results.hpp>
-
-#ifdef USM_HAVE_FEM_MODAL
-#include <usm/fem/modal.hpp>
-#endif
 
 #include <fmt/format.h>
 
@@ -152,20 +147,9 @@ json run_radial_variation(const Scene &scene, const json &annular, const std::fu
   auto calibrated_factor = [&](Scene s, const double r) {
 #ifdef USM_HAVE_FEM_MODAL
     s.motor.stator.modulus_factor = 1.0;
-    const double target = annular.at("f_free_hz").get<double>();
-    fem::ModulusCalibration c{};
-    try
-    {
-      fem::with_calibrated_modulus(s, target, &c);
-    }
-    catch (const std::exception &e) // recorded, then the row's (or its member's) failure
-    {
-      calibrations.push_back({{"radius_m", r}, {"mesh", fem_mesh_name(s)}, {"failure", e.what()}});
-      throw;
-    }
-    calibrations.push_back({{"radius_m", r}, {"mesh", fem_mesh_name(s)}, {"modulus_factor", c.factor}, {"target_hz", c.target_hz},
-                            {"achieved_hz", c.achieved_hz}});
-    return c.factor;
+    // a failure: recorded, then the row's (or its member's)
+    return decomposition_rows::recorded_calibration(s, annular.at("f_free_hz").get<double>(), {{"radius_m", r}}, calibrations)
+      .motor.stator.modulus_factor;
 #else
     (void)r;
     return s.motor.stator.modulus_factor;

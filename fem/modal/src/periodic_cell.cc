@@ -390,9 +390,7 @@ ModeInfo PeriodicCell::classify_mode(const Vector<double> &phi, const unsigned i
   return info;
 }
 
-/// The operational pair: the two best-scoring converged modes; the symmetric one has its crest at
-/// x = 0. (Shift-invert may return pairs far from the target whose residual in the original
-/// problem is poor; they take no part.) Their M-orthogonality is reported.
+/// Whether the solve found an operational pair: two converged modes of bending score above 0.25.
 bool PeriodicCell::has_operational_pair(const PeriodicCellResult &result) const
 {
   unsigned int bending = 0;
@@ -401,6 +399,9 @@ bool PeriodicCell::has_operational_pair(const PeriodicCellResult &result) const
   return bending >= 2;
 }
 
+/// The operational pair: the two best-scoring converged modes; the symmetric one has its crest at
+/// x = 0. (Shift-invert may return pairs far from the target whose residual in the original
+/// problem is poor; they take no part.) Their M-orthogonality is reported.
 void PeriodicCell::choose_operational_pair(PeriodicCellResult &result) const
 {
   std::vector<unsigned int> order;
