@@ -109,6 +109,92 @@ void attach_error_estimates(json &model_summary, const json &estimates)
   }
 }
 
+namespace
+{
+#ifdef USM_HAVE_FEM_PLANAR
+/// One mesh's planar solves, as the scene's run computed them (runs.cpp), for the studies the
+/// scene's summary holds.
+struct PlanarSolves
+{
+  fem::NormalContactResult normal, reference;
+  fem::SpeedForceResult    speed, decoupled;
+  fem::JumpFrequencyResult jumps;
+};
+
+struct PlanarStudies
+{
+  bool   normal = false, reference = false, speed = false, decoupled = false, up_jump = false, down_jump = false;
+  double decoupled_time = 0, jump_time = 0;
+
+  PlanarSolves solve(const Scene &s, const fem::SolveOptions &quiet)
+  {
+    PlanarSolves r;
+    if (normal)
+      r.normal = fem::normal_contact_study(s, quiet);
+    if (reference)
+      r.reference = fem::reference_state_study(s, quiet);
+    if (speed)
+      r.speed = fem::speed_force_study(s, quiet, 2, 1.0);
+    if (decoupled)
+    {
+      // the paper's decoupling as runs.cpp computes it: F_T not fed back to the stator (on the
+      // fine member about as costly as the coupled curve: 26 solves, 86 s at p2 128 x 32)
+      const auto t1              = Clock::now();
+      Scene      d               = s;
+      d.fem->tangential_coupling = false;
+      r.decoupled                = fem::speed_force_study(d, quiet, 2, 1.0);
+      decoupled_time += seconds_since(t1);
+    }
+    if (up_jump || down_jump)
+    {
+      const auto t1 = Clock::now();
+      r.jumps       = fem::jump_frequencies_study(s, up_jump, down_jump, quiet);
+      jump_time += seconds_since(t1);
+    }
+    return r;
+  }
+
+  /// the estimated planar values of `r` ("<section>/<key>"), NaN where a solve did not converge
+  std::map<std::string, double> values(const PlanarSolves &r) const
+  {
+    std::map<std::string, double> v;
+    if (normal)
+    {
+      const auto &n  = r.normal;
+      const bool  ok = n.converged;
+      v["normal_contact/c_m"]                = ok ? n.c_m : NAN;
+      v["normal_contact/b_m"]                = ok ? n.b_m : NAN;
+      v["normal_contact/alpha"]              = ok ? n.alpha : NAN;
+      v["normal_contact/moment_amplitude_n"] = ok ? n.moment_amplitude_n : NAN;
+      v["normal_contact/stator_peak_m"]      = ok ? n.stator_peak_m : NAN;
+    }
+    if (reference)
+    {
+      v["reference_state/c_star_m"]        = r.reference.converged ? r.reference.c_m : NAN;
+      v["reference_state/w_s_at_c_star_m"] = r.reference.converged ? r.reference.w_s_at_c_m : NAN;
+    }
+    if (speed)
+    {
+      const auto &d  = r.speed;
+      const bool  ok = d.converged;
+      v["speed_force/stall_force_n"]                 = ok ? d.stall_force_n : NAN;
+      v["speed_force/no_load_speed_m_s"]             = ok && d.drives_at_stall ? d.no_load_speed_m_s : NAN;
+      v["speed_force/stator_surface_speed_peak_m_s"] = ok ? d.points.front().tangential.stator_surface_speed_peak_m_s : NAN;
+    }
+    if (decoupled)
+      v["speed_force/decoupled/no_load_speed_m_s"] =
+        r.decoupled.converged && r.decoupled.drives_at_stall ? r.decoupled.no_load_speed_m_s : NAN;
+    // NaN where the sweep met no turning point (its jump is then not defined)
+    if (up_jump)
+      v["resonance/sweep_up_jump_hz"] = r.jumps.converged ? r.jumps.sweep_up_jump_hz : NAN;
+    if (down_jump)
+      v["resonance/sweep_down_jump_hz"] = r.jumps.converged ? r.jumps.sweep_down_jump_hz : NAN;
+    return v;
+  }
+};
+#endif
+} // namespace
+
 json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &progress
 #ifdef USM_HAVE_FEM_PLANAR
                          ,
@@ -123,9 +209,6 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   // values per quantity, coarsest first: the mesh coarsened by 2, the scene's own (its values
   // from `fem`), the mesh refined by 2
   std::map<std::string, std::vector<double>> family;
-  std::string                                meshes;
-  auto add = [&](const std::string &key, double v) { family[key].push_back(v); };
-  auto take_scene_value = [&](const std::string &key) { add(key, value_at(fem, "/" + key)); };
   const bool normal = fem.contains("normal_contact"), speed = fem.contains("speed_force"),
              reference = fem.contains("reference_state"), modal = fem.contains("modal");
   // the paper's decoupled no-load speed, where the scene's run computed it (runs.cpp)
@@ -136,23 +219,78 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   const double scene_up_jump = value_at(fem, "/resonance/sweep_up_jump_hz"),
                scene_down_jump = value_at(fem, "/resonance/sweep_down_jump_hz");
   const bool   up_jump = std::isfinite(scene_up_jump), down_jump = std::isfinite(scene_down_jump);
+  // the scene's own planar values, the middle members
+  std::map<std::string, double> scene_values;
+  for (const char *k : {"normal_contact/c_m", "normal_contact/b_m", "normal_contact/alpha", "normal_contact/moment_amplitude_n",
+                        "normal_contact/stator_peak_m"})
+    if (normal)
+      scene_values[k] = value_at(fem, std::string("/") + k);
+  for (const char *k : {"speed_force/stall_force_n", "speed_force/no_load_speed_m_s", "speed_force/stator_surface_speed_peak_m_s"})
+    if (speed)
+      scene_values[k] = value_at(fem, std::string("/") + k);
+  if (decoupled)
+    scene_values["speed_force/decoupled/no_load_speed_m_s"] = value_at(fem, "/speed_force/decoupled/no_load_speed_m_s");
+  for (const char *k : {"reference_state/c_star_m", "reference_state/w_s_at_c_star_m"})
+    if (reference)
+      scene_values[k] = value_at(fem, std::string("/") + k);
+  if (up_jump)
+    scene_values["resonance/sweep_up_jump_hz"] = scene_up_jump;
+  if (down_jump)
+    scene_values["resonance/sweep_down_jump_hz"] = scene_down_jump;
+
   std::vector<std::string> names;
-  std::array<Scene, 2>     member{{coarsened_fem_mesh(scene, 1), refined_fem_mesh(scene, 1)}};
-  json                     member_factors = json::array();
+  // `member`: the planar solves' meshes; `modal_member`: the periodic cell's (the same meshes,
+  // each with its own calibrated factor where the scene calibrates)
+  std::array<Scene, 2> member{{coarsened_fem_mesh(scene, 1), refined_fem_mesh(scene, 1)}};
+  std::array<Scene, 2> modal_member = member;
+  for (const auto &s : member)
+    names.push_back(fem_mesh_name(s));
+  const std::string meshes = fmt::format("{}, {} (reported), {}", names[0], fem_mesh_name(scene), names[1]);
+  const unsigned int degree = scene.fem->degree;
+  // models.fem.modulus_calibration = free_frequency: the FE model is "the strip whose free k-mode
+  // lies on the beam's free frequency" on every mesh, so its error has two parts: the strip's at
+  // the scene's calibrated factor f (the members hold f) and the calibration's own mesh error e_f
+  // carried by the value's sensitivity, |dq/df| e_f (as the decomposition's calibrated rows,
+  // decomposition_rows.cpp). e_f is the bar of the factor calibrated on the three meshes, at the
+  // eigenvalue's formal order 2p; dq/df a one-sided difference, the scene's studies solved again
+  // at f (1 + 1e-4). Stop 29's members calibrated each on its own mesh and were estimated as one
+  // family: that mixes the calibration's order 4 with the strip's lower one, and gave the
+  // calibrated scene's sweep-up jump a bar of 25 Hz against an error of 1.26 Hz (256 x 64).
+  // The periodic cell's frequencies (modal/*) keep the members calibrated on their own meshes:
+  // there both parts have the order 2p, and f_free is the target on every mesh by construction.
+  const bool calibrated = scene.fem->modulus_calibration == "free_frequency";
+  json       calibration;
+  double     held_factor = NAN, factor_error = NAN;
 #ifdef USM_HAVE_FEM_MODAL
-  // models.fem.modulus_calibration = free_frequency: the FE model is the strip whose free k-mode
-  // lies on the beam's free frequency, so each member calibrates the factor on its own mesh (as
-  // the scene's run did on the scene's: its values are the middle member); a factor held from the
-  // scene's mesh would leave the calibration's own mesh error out of the bar (calibrated scene:
-  // the 32 x 8 factor is 2.9e-4 below the 64 x 16 one, which moves the sweep-up jump by 20 Hz)
-  if (scene.fem->modulus_calibration == "free_frequency")
+  if (calibrated)
   {
+    if (progress)
+      progress("error estimate: the modulus factor calibrated on the coarse, the scene's and the fine mesh");
     const double target_hz = fem::beam_free_frequency_hz(scene); // the scene's (the beam's) factor
-    for (auto &s : member)
+    // as the scene's run calibrated it (harness.cpp): on the scene's mesh
+    held_factor = fem::with_calibrated_modulus(scene, target_hz).motor.stator.modulus_factor;
+    std::vector<double> factors{NAN, held_factor, NAN};
+    json                failures = json::array();
+    for (std::size_t m = 0; m < 2; ++m)
     {
-      s = fem::with_calibrated_modulus(s, target_hz);
-      member_factors.push_back(s.motor.stator.modulus_factor);
+      try
+      {
+        modal_member[m] = fem::with_calibrated_modulus(member[m], target_hz);
+        factors[2 * m]  = modal_member[m].motor.stator.modulus_factor;
+      }
+      catch (const std::exception &e)
+      {
+        failures.push_back(names[m] + ": " + e.what()); // no e_f: the planar bars are absent
+      }
+      member[m].motor.stator.modulus_factor = held_factor;
+      member[m].fem->modulus_calibration    = "none";
     }
+    const json e = estimate_json(factors, meshes, 1, fe_estimate_settings(FeQuantity::eigenvalue, degree));
+    factor_error = e["error_estimate"].is_number() ? e["error_estimate"].get<double>() : NAN;
+    calibration  = {{"held_modulus_factor", held_factor}, {"factor_estimate", e}, {"factor_step", 1e-4 * held_factor},
+                    {"sensitivity", json::object()}};
+    if (!failures.empty())
+      calibration["failure"] = failures;
   }
 #endif
 #ifdef USM_HAVE_FEM_PLANAR
@@ -161,134 +299,97 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   // reference report): the fine member's speed-force curve is three quarters of its work, and two
   // 128 x 32 solves beside each other slow each other 1.5-1.7 times (measured; shared memory
   // bandwidth is the likely cause, not isolated).
-  std::array<fem::NormalContactResult, 2> normal_result, reference_result;
-  std::array<fem::SpeedForceResult, 2>    speed_result, decoupled_result;
-  std::array<fem::JumpFrequencyResult, 2> jump_result;
-  double                                  decoupled_time = 0, jump_time = 0;
+  PlanarStudies studies;
+  studies.normal = normal, studies.reference = reference, studies.speed = speed, studies.decoupled = decoupled;
+  studies.up_jump = up_jump, studies.down_jump = down_jump;
+  std::array<PlanarSolves, 2> solved;
   if (progress)
-    progress(fmt::format("error estimate: FE on the mesh coarsened and refined by 2 in every direction ({}, {})", fem_mesh_name(member[0]),
-                         fem_mesh_name(member[1])));
+    progress(fmt::format("error estimate: FE on the mesh coarsened and refined by 2 in every direction ({}, {})", names[0], names[1]));
   fem::SolveOptions quiet = options;
   quiet.verbose           = false;
   quiet.vtu_file.clear();
   for (std::size_t m = 0; m < 2; ++m)
-  {
-    if (normal)
-      normal_result[m] = fem::normal_contact_study(member[m], quiet);
-    if (reference)
-      reference_result[m] = fem::reference_state_study(member[m], quiet);
-    if (speed)
-      speed_result[m] = fem::speed_force_study(member[m], quiet, 2, 1.0);
-    if (decoupled)
-    {
-      // the paper's decoupling as runs.cpp computes it: F_T not fed back to the stator (on the
-      // fine member about as costly as the coupled curve: 26 solves, 86 s at p2 128 x 32)
-      const auto t1              = Clock::now();
-      Scene      d               = member[m];
-      d.fem->tangential_coupling = false;
-      decoupled_result[m]        = fem::speed_force_study(d, quiet, 2, 1.0);
-      decoupled_time += seconds_since(t1);
-    }
-    if (up_jump || down_jump)
-    {
-      const auto t1  = Clock::now();
-      jump_result[m] = fem::jump_frequencies_study(member[m], up_jump, down_jump, quiet);
-      jump_time += seconds_since(t1);
-    }
-  }
-#endif
+    solved[m] = studies.solve(member[m], quiet);
   for (std::size_t m = 0; m < 2; ++m)
   {
-    const Scene &s = member[m];
-    names.push_back(fem_mesh_name(s));
-    // the scene's own values go between the coarse and the fine member
-    if (m > 0)
-    {
-      for (const char *k : {"normal_contact/c_m", "normal_contact/b_m", "normal_contact/alpha", "normal_contact/moment_amplitude_n",
-                            "normal_contact/stator_peak_m"})
-        if (normal)
-          take_scene_value(k);
-      for (const char *k : {"speed_force/stall_force_n", "speed_force/no_load_speed_m_s", "speed_force/stator_surface_speed_peak_m_s"})
-        if (speed)
-          take_scene_value(k);
-      if (decoupled)
-        take_scene_value("speed_force/decoupled/no_load_speed_m_s");
-      for (const char *k : {"reference_state/c_star_m", "reference_state/w_s_at_c_star_m"})
-        if (reference)
-          take_scene_value(k);
-      if (up_jump)
-        add("resonance/sweep_up_jump_hz", scene_up_jump);
-      if (down_jump)
-        add("resonance/sweep_down_jump_hz", scene_down_jump);
-      for (const char *k : {"modal/f_free_hz", "modal/f_full_contact_hz", "modal/f_full_contact_flexible_hz"})
-        if (modal)
-          take_scene_value(k);
-    }
-#ifdef USM_HAVE_FEM_PLANAR
-    if (normal)
-    {
-      const auto &r  = normal_result[m];
-      const bool  ok = r.converged;
-      add("normal_contact/c_m", ok ? r.c_m : NAN);
-      add("normal_contact/b_m", ok ? r.b_m : NAN);
-      add("normal_contact/alpha", ok ? r.alpha : NAN);
-      add("normal_contact/moment_amplitude_n", ok ? r.moment_amplitude_n : NAN);
-      add("normal_contact/stator_peak_m", ok ? r.stator_peak_m : NAN);
-    }
-    if (reference)
-    {
-      const auto &r = reference_result[m];
-      add("reference_state/c_star_m", r.converged ? r.c_m : NAN);
-      add("reference_state/w_s_at_c_star_m", r.converged ? r.w_s_at_c_m : NAN);
-    }
-    if (speed)
-    {
-      const auto &d  = speed_result[m];
-      const bool  ok = d.converged;
-      add("speed_force/stall_force_n", ok ? d.stall_force_n : NAN);
-      add("speed_force/no_load_speed_m_s", ok && d.drives_at_stall ? d.no_load_speed_m_s : NAN);
-      add("speed_force/stator_surface_speed_peak_m_s", ok ? d.points.front().tangential.stator_surface_speed_peak_m_s : NAN);
-    }
-    if (decoupled)
-    {
-      const auto &d = decoupled_result[m];
-      add("speed_force/decoupled/no_load_speed_m_s", d.converged && d.drives_at_stall ? d.no_load_speed_m_s : NAN);
-    }
-    // NaN where the member's sweep met no turning point (its jump is then not defined)
-    if (up_jump)
-      add("resonance/sweep_up_jump_hz", jump_result[m].converged ? jump_result[m].sweep_up_jump_hz : NAN);
-    if (down_jump)
-      add("resonance/sweep_down_jump_hz", jump_result[m].converged ? jump_result[m].sweep_down_jump_hz : NAN);
+    if (m > 0) // the scene's own values go between the coarse and the fine member
+      for (const auto &[k, v] : scene_values)
+        family[k].push_back(v);
+    for (const auto &[k, v] : studies.values(solved[m]))
+      family[k].push_back(v);
+  }
+#else
+  for (const auto &[k, v] : scene_values)
+    family[k] = {NAN, v, NAN};
 #endif
 #ifdef USM_HAVE_FEM_MODAL
-    if (modal)
+  if (modal)
+  {
+    using Partner = fem::PeriodicCellProblem::Partner;
+    for (std::size_t m = 0; m < 2; ++m)
     {
-      using Partner = fem::PeriodicCellProblem::Partner;
-      try
-      {
-        auto f = [&](const Partner partner) {
-          return fem::solve_periodic_cell(fem::periodic_cell_problem(s, partner)).frequency_symmetric_hz();
-        };
-        const double f_flexible = f(Partner::flexible);
-        add("modal/f_free_hz", f(Partner::none));
-        add("modal/f_full_contact_hz", s.motor.rotor.rigid ? f(Partner::rigid) : f_flexible);
-        add("modal/f_full_contact_flexible_hz", f_flexible);
-      }
-      catch (const std::exception &)
-      {
+      if (m > 0)
         for (const char *k : {"modal/f_free_hz", "modal/f_full_contact_hz", "modal/f_full_contact_flexible_hz"})
-          if (family[k].size() < (m > 0 ? 3u : 1u)) // this member not yet added
-            add(k, NAN);
-      }
+          family[k].push_back(value_at(fem, std::string("/") + k));
+      const Scene &s = modal_member[m];
+      double       f_free = NAN, f_full = NAN, f_flexible = NAN;
+      if (!calibrated || (std::isfinite(s.motor.stator.modulus_factor) && s.fem->modulus_calibration == "none"))
+        try
+        {
+          auto f = [&](const Partner partner) {
+            return fem::solve_periodic_cell(fem::periodic_cell_problem(s, partner)).frequency_symmetric_hz();
+          };
+          f_flexible = f(Partner::flexible);
+          f_free     = f(Partner::none);
+          f_full     = s.motor.rotor.rigid ? f(Partner::rigid) : f_flexible;
+        }
+        catch (const std::exception &)
+        {
+          f_free = f_full = f_flexible = NAN;
+        }
+      family["modal/f_free_hz"].push_back(f_free);
+      family["modal/f_full_contact_hz"].push_back(f_full);
+      family["modal/f_full_contact_flexible_hz"].push_back(f_flexible);
     }
-#endif
   }
-  meshes = fmt::format("{}, {} (reported), {}", names[0], fem_mesh_name(scene), names[1]);
+#endif
   // formal orders (fe_estimate_settings): 2 for the contact values, 2p for the frequencies
-  const unsigned int degree = scene.fem->degree;
   for (const auto &[key, values] : family)
     quantities[key] = estimate_json(values, meshes, 1,
                                     fe_estimate_settings(key.rfind("modal/", 0) == 0 ? FeQuantity::eigenvalue : FeQuantity::contact, degree));
+#ifdef USM_HAVE_FEM_PLANAR
+  if (calibrated && !scene_values.empty())
+  {
+    // the calibration's part: the scene's studies again at the moved factor, on the scene's mesh
+    double sensitivity_time = 0;
+    std::map<std::string, double> moved;
+    if (std::isfinite(factor_error))
+    {
+      if (progress)
+        progress(fmt::format("error estimate: the scene's FE studies again at the modulus factor moved by 1e-4 ({})",
+                             fem_mesh_name(scene)));
+      const auto t1                       = Clock::now();
+      Scene      s                        = scene;
+      s.motor.stator.modulus_factor       = held_factor * (1 + 1e-4);
+      s.fem->modulus_calibration          = "none";
+      moved                               = studies.values(studies.solve(s, quiet));
+      sensitivity_time                    = seconds_since(t1);
+    }
+    const double step = 1e-4 * held_factor;
+    for (const auto &[key, v] : scene_values)
+    {
+      json        &q    = quantities[key];
+      const double held = q["error_estimate"].is_number() ? q["error_estimate"].get<double>() : NAN;
+      const double dq   = moved.count(key) ? moved[key] - v : NAN;
+      const double part = std::abs(dq / step) * factor_error;
+      calibration["sensitivity"][key] = num(dq / step);
+      q["held_factor_error_estimate"] = num(held);
+      q["calibration_part"]           = num(part);
+      q["error_estimate"]             = num(held + part); // NaN (no bar) where either part is unknown
+    }
+    calibration["wall_time_s"] = sensitivity_time; // the moved factor's solves, part of wall_time_s
+  }
+#endif
 #ifdef USM_HAVE_FEM_MODAL
   if (modal)
   {
@@ -314,20 +415,28 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
   }
 #endif
   json out{{"quantities", quantities}, {"meshes", meshes}, {"wall_time_s", seconds_since(t0)}};
-  if (!member_factors.empty())
-    out["member_modulus_factors"] = member_factors; // the coarse and the fine member's calibrated factor
+  if (calibrated)
+  {
+    // the coarse and the fine mesh's own calibrated factors (the periodic cell's members)
+    out["member_modulus_factors"] = json::array({num(modal_member[0].motor.stator.modulus_factor),
+                                                 num(modal_member[1].motor.stator.modulus_factor)});
+    out["modulus_calibration_error"] = calibration;
+  }
 #ifdef USM_HAVE_FEM_PLANAR
   if (decoupled)
-    out["decoupled_wall_time_s"] = decoupled_time; // the members' decoupled curves, part of wall_time_s
+    out["decoupled_wall_time_s"] = studies.decoupled_time; // the decoupled curves, part of wall_time_s
   if (up_jump || down_jump)
   {
-    out["jump_frequencies_wall_time_s"] = jump_time; // the members' sweeps, part of wall_time_s
+    out["jump_frequencies_wall_time_s"] = studies.jump_time; // the sweeps, part of wall_time_s
     // why each member's sweep ended ("first turning point"; otherwise the member has no jump)
     json ends = json::array();
     for (std::size_t m = 0; m < 2; ++m)
+    {
+      const auto &j = solved[m].jumps;
       ends.push_back({{"mesh", names[m]},
-                      {"sweep_up_end", jump_result[m].converged ? jump_result[m].sweep_up_end : jump_result[m].failure},
-                      {"sweep_down_end", jump_result[m].converged ? jump_result[m].sweep_down_end : jump_result[m].failure}});
+                      {"sweep_up_end", j.converged ? j.sweep_up_end : j.failure},
+                      {"sweep_down_end", j.converged ? j.sweep_down_end : j.failure}});
+    }
     out["jump_sweep_ends"] = ends;
   }
 #endif

@@ -216,7 +216,9 @@ BOOST_AUTO_TEST_CASE(decoupled_no_load_speed_estimate_covers_the_error_against_a
 // refined by 2 in every direction), each member's sweep traced only to its first turning point, and
 // only where the scene's sweep has a jump. On the calibrated scene (modulus calibrated to the beam's
 // free frequency: the sweep up jumps at a fold near 42.5 kHz, the sweep down has no turning point)
-// the bar of a coarse mesh covers its error against a much finer one (a sweep the estimate did not use).
+// the members hold the factor calibrated on the scene's mesh, and the bar adds the calibration's
+// mesh error times the jump's sensitivity to the factor. The bar of a coarse mesh covers its error
+// against a much finer one calibrated on its own mesh (a sweep the estimate did not use).
 BOOST_AUTO_TEST_CASE(fem_jump_frequency_estimate_covers_the_error_against_a_much_finer_mesh)
 {
   std::ifstream in(std::string(USM_SCENE_DIR) + "/calibrated.json");
@@ -235,18 +237,21 @@ BOOST_AUTO_TEST_CASE(fem_jump_frequency_estimate_covers_the_error_against_a_much
   };
   // as the programs run it: the factor calibrated on the scene's own mesh
   auto calibrated = [](const usm::Scene &s) { return usm::fem::with_calibrated_modulus(s, usm::fem::beam_free_frequency_hz(s)); };
+  auto holding    = [](usm::Scene s, const double factor) {
+    s.motor.stator.modulus_factor    = factor;
+    s.fem->modulus_calibration       = "none";
+    return s;
+  };
   usm::fem::SolveOptions o;
   o.verbose = false;
-  // the scene n x n/4, its members n/2 x n/8 and 2n x n/2, the finer mesh 4n x n. Measured: 45880,
-  // 42823, 42514 Hz on 8 x 2, 16 x 4, 32 x 8 (factors 0.5629, 0.5818 and 0.5820 on 64 x 16), bar
-  // 4208 Hz against an error of 329 Hz: the 8 x 2 member is not yet asymptotic, the family reads
-  // "monotone_above_formal" and its bar is bounded by its range. A 32 x 8 scene would be the
-  // sharper check, but its 128 x 32 sweep costs minutes (the calibrated scene's own family,
-  // 32 x 8 ... 128 x 32, is in the README).
+  // the scene n x n/4, its members n/2 x n/8 and 2n x n/2, the finer mesh 4n x n. Stop 29
+  // (members calibrated on their own meshes, estimated as one family) measured 45880, 42823,
+  // 42514 Hz on 8 x 2, 16 x 4, 32 x 8, a bar of 4208 Hz against an error of 329 Hz.
   const int        n = 16;
-  const usm::Scene s = given(n);
+  const usm::Scene s = given(n), scene_run = calibrated(s);
+  const double     factor = scene_run.motor.stator.modulus_factor;
   // the scene's resonance as runs.cpp computes it (the four traces)
-  const auto rr = usm::fem::resonance_study(calibrated(s), o);
+  const auto rr = usm::fem::resonance_study(scene_run, o);
   BOOST_REQUIRE_MESSAGE(rr.converged, rr.failure);
   BOOST_REQUIRE(std::isfinite(rr.sweep_up_jump_hz)); // the check has teeth: there is a jump
   BOOST_TEST(std::isnan(rr.sweep_down_jump_hz));
@@ -256,23 +261,44 @@ BOOST_AUTO_TEST_CASE(fem_jump_frequency_estimate_covers_the_error_against_a_much
   BOOST_TEST(!est.contains("resonance/sweep_down_jump_hz")); // no jump in the scene: no member swept down
   BOOST_TEST_REQUIRE(est.contains("resonance/sweep_up_jump_hz"));
   const json &e = est["resonance/sweep_up_jump_hz"];
-  // each member calibrated on its own mesh; the coarse member is the whole resonance study's jump
-  // on that mesh (four traces, not the sweep alone)
-  const usm::Scene coarse_scene = calibrated(given(n / 2)), fine_scene = calibrated(given(4 * n));
+  // the factor's family: calibrated on the coarse, the scene's and the fine mesh
+  const usm::Scene fine_scene = calibrated(given(4 * n));
+  const double     f_coarse = calibrated(given(n / 2)).motor.stator.modulus_factor,
+               f_fine   = calibrated(given(2 * n)).motor.stator.modulus_factor;
   BOOST_TEST_REQUIRE(out["member_modulus_factors"].size() == 2u);
-  BOOST_TEST(out["member_modulus_factors"][0].get<double>() == coarse_scene.motor.stator.modulus_factor);
-  BOOST_TEST(out["member_modulus_factors"][1].get<double>() == calibrated(given(2 * n)).motor.stator.modulus_factor);
-  const auto coarse = usm::fem::resonance_study(coarse_scene, o);
+  BOOST_TEST(out["member_modulus_factors"][0].get<double>() == f_coarse);
+  BOOST_TEST(out["member_modulus_factors"][1].get<double>() == f_fine);
+  const json &cal = out["modulus_calibration_error"];
+  BOOST_TEST(cal["held_modulus_factor"].get<double>() == factor);
+  BOOST_TEST(cal["factor_estimate"]["values"] == json({f_coarse, factor, f_fine}));
+  // the members hold the scene's factor; the coarse member is the whole resonance study's jump
+  // on that mesh (four traces, not the sweep alone)
+  const auto coarse = usm::fem::resonance_study(holding(given(n / 2), factor), o);
   BOOST_REQUIRE(coarse.converged);
   BOOST_TEST(e["values"][0].get<double>() == coarse.sweep_up_jump_hz);
   BOOST_TEST(e["values"][1].get<double>() == rr.sweep_up_jump_hz);
+  // the sensitivity: the scene's sweep again at the factor moved by 1e-4
+  const double step  = cal["factor_step"].get<double>();
+  const auto   moved = usm::fem::jump_frequencies_study(holding(s, factor * (1 + 1e-4)), true, false, o);
+  BOOST_REQUIRE(moved.converged);
+  const double sensitivity = (moved.sweep_up_jump_hz - rr.sweep_up_jump_hz) / step;
+  BOOST_TEST(step == 1e-4 * factor);
+  BOOST_TEST(cal["sensitivity"]["resonance/sweep_up_jump_hz"].get<double>() == sensitivity);
+  const double e_f  = cal["factor_estimate"]["error_estimate"].get<double>();
+  const double part = std::abs(sensitivity) * e_f;
+  BOOST_TEST(e["calibration_part"].get<double>() == part);
+  BOOST_TEST(e["error_estimate"].get<double>() == e["held_factor_error_estimate"].get<double>() + part);
+  // the factor's own bar covers its error against the much finer mesh
+  BOOST_TEST(std::abs(factor - fine_scene.motor.stator.modulus_factor) <= e_f);
   const auto fine = usm::fem::jump_frequencies_study(fine_scene, true, false, o);
   BOOST_REQUIRE(fine.converged);
   const double bar = e["error_estimate"].get<double>(), truth = fine.sweep_up_jump_hz;
   BOOST_TEST_MESSAGE("FE sweep-up jump " << e["values"].dump() << " Hz (" << e["behaviour"] << ", order " << e["observed_order"]
-                                         << "), bar " << bar << " Hz; " << 4 * n << " x " << n << ": " << truth
-                                         << " Hz, difference " << std::abs(rr.sweep_up_jump_hz - truth) << " Hz; factors "
-                                         << out["member_modulus_factors"].dump() << ", " << fine_scene.motor.stator.modulus_factor
+                                         << "), held-factor bar " << e["held_factor_error_estimate"] << " Hz, calibration part "
+                                         << part << " Hz (dq/df " << sensitivity << " Hz, e_f " << e_f << "), bar " << bar << " Hz; "
+                                         << 4 * n << " x " << n << ": " << truth << " Hz, difference "
+                                         << std::abs(rr.sweep_up_jump_hz - truth) << " Hz; factors "
+                                         << cal["factor_estimate"]["values"].dump() << ", " << fine_scene.motor.stator.modulus_factor
                                          << " on the finer mesh; members' sweeps " << out["jump_frequencies_wall_time_s"] << " s");
   BOOST_TEST(std::isfinite(bar));
   BOOST_TEST(std::abs(rr.sweep_up_jump_hz - truth) <= bar);

@@ -44,8 +44,12 @@ nlohmann::json estimate_json(const std::vector<double> &values, const std::strin
 /// estimate_json}, wall_time_s}. `options`: the program's settings of the FE planar solves
 /// (communicator, solver settings; run quiet). The FE jump frequencies (resonance/sweep_*_jump_hz,
 /// where `fem` has one) from each member's sweep traced to its first turning point. `scene` is the
-/// scene as given: with models.fem.modulus_calibration = free_frequency each member calibrates the
-/// stator's modulus on its own mesh (member_modulus_factors in the result).
+/// scene as given: with models.fem.modulus_calibration = free_frequency the planar members hold the
+/// factor calibrated on the scene's mesh, and each planar bar adds the calibration's mesh error
+/// times the value's sensitivity to the factor (modulus_calibration_error in the result:
+/// the factor's family, the sensitivities; each quantity's held_factor_error_estimate and
+/// calibration_part); the periodic cell's frequencies come from members calibrated on their own
+/// meshes (member_modulus_factors).
 nlohmann::json fem_error_estimates(const Scene &scene, const nlohmann::json &fem, const ProgressFn &progress
 #ifdef USM_HAVE_FEM_PLANAR
                                    ,
