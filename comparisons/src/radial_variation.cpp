@@ -73,6 +73,9 @@ json planar_row(const Scene &s, const std::string &model, const double radius, c
          {"modulus_factor", s.motor.stator.modulus_factor}, {"wavelength_m", s.motor.wavelength_m}};
   if (row.contains("member_modulus_factors"))
     r["member_modulus_factors"] = row["member_modulus_factors"];
+  // the calibration's part of the bars: the factor's family and the sensitivities (planar units)
+  if (row.contains("calibration_error"))
+    r["calibration_error"] = row["calibration_error"];
   for (const std::string q : {"alpha", "b_m", "c_m"})
     r[q] = row.value(q, json()), r[q + "_error_estimate"] = row.value(q + "_error_estimate", json());
   const auto scaled = [&](const std::string &from, const std::string &to, const double factor) {

@@ -3,8 +3,10 @@
 // --probe V (m/s) and, with --no-load, the no-load speed (speed_force_study with 2 points up to the
 // no-load speed); with --jumps, the resonance's jump frequencies (jump_frequencies_study: the sweeps
 // to their first turning point); one JSON line on stdout with the values and the wall times. A
-// scene with models.fem.modulus_calibration = free_frequency is calibrated on its own mesh first.
-//   x_grading_probe SCENE [--probe V] [--no-load] [--jumps up|down|both] key=value...
+// scene with models.fem.modulus_calibration = free_frequency is calibrated on its own mesh first;
+// --calibrate-to HZ calibrates it on its own mesh to HZ instead (the radial variation's rows: the
+// annulus's free frequency, from the factor the overrides give).
+//   x_grading_probe SCENE [--probe V] [--no-load] [--jumps up|down|both] [--calibrate-to HZ] key=value...
 #include <usm/fem/jump_frequencies.hpp>
 #include <usm/fem/modal.hpp>
 #include <usm/fem/planar.hpp>
@@ -27,7 +29,7 @@ int main(int argc, char **argv)
   std::ifstream in(argv[1]);
   json          j;
   in >> j;
-  double probe   = NAN;
+  double probe   = NAN, calibrate_to_hz = NAN;
   bool   no_load = false, jumps = false, jump_up = false, jump_down = false;
   std::string samples_file; // --samples FILE: the operating point's F_N, F_T, u, v_rel, state per sample
   for (int a = 2; a < argc; ++a)
@@ -42,6 +44,8 @@ int main(int argc, char **argv)
       const std::string w = argv[++a];
       jump_up = w != "down", jump_down = w != "up", jumps = true;
     }
+    else if (s == "--calibrate-to")
+      calibrate_to_hz = std::stod(argv[++a]);
     else if (s == "--samples")
       samples_file = argv[++a];
     else
@@ -56,7 +60,8 @@ int main(int argc, char **argv)
   }
   j["models"].erase("reduced");
   const usm::Scene given = usm::parse_scene(j.dump(), argv[1]);
-  const usm::Scene scene = given.fem->modulus_calibration == "free_frequency"
+  const usm::Scene scene = std::isfinite(calibrate_to_hz) ? usm::fem::with_calibrated_modulus(given, calibrate_to_hz)
+                           : given.fem->modulus_calibration == "free_frequency"
                              ? usm::fem::with_calibrated_modulus(given, usm::fem::beam_free_frequency_hz(given))
                              : given;
   usm::fem::SolveOptions o;
@@ -104,6 +109,8 @@ int main(int argc, char **argv)
     t0            = Clock::now();
     const auto sf = usm::fem::speed_force_study(scene, o, 2, 1.0);
     out["t_no_load_s"] = since(t0);
+    if (sf.converged)
+      out["stall_force_n"] = sf.stall_force_n;
     if (sf.converged && sf.drives_at_stall)
       out["no_load_speed_m_s"] = sf.no_load_speed_m_s;
   }

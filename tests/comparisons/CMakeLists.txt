@@ -84,3 +84,7 @@ target_include_directories(test_comparison_table PRIVATE ${CMAKE_SOURCE_DIR}/com
 
 # assumption 7 measured (issue 14): the planar scene at a radius, audit items and report from rows
 usm_add_test(test_radial_variation SOURCES test_radial_variation.cpp LIBS usm_compare LABEL unit TIMEOUT 60)
+# its planar rows solved on a coarse mesh: the calibrated strip's bars (strip + calibration part)
+if(TARGET usm_fem_planar AND TARGET usm_fem_modal)
+  usm_add_test(test_radial_variation_rows SOURCES test_radial_variation_rows.cpp LIBS usm_compare LABEL fem TIMEOUT 600)
+endif()
