@@ -92,6 +92,12 @@ nlohmann::json run_fem(SceneRunState &st);
 /// model filled are dropped.
 nlohmann::json comparison_rows(const SceneRunState &st);
 
+// report.cpp
+/// The report's "Error bars" section of a scene's result: every family behind the bars (values,
+/// behaviour, observed order, estimate), how the FE jump members' sweeps ended, and for a
+/// calibrated scene the two parts of each planar bar.
+std::string error_bars_section(const nlohmann::json &scene_result);
+
 // plots.cpp
 /// The overlays of reduced and FE (normal force, resonance, speed-force) where both ran.
 void write_overlay_plots(const SceneRunState &st);

@@ -3,6 +3,7 @@
 #include <usm/compare/radial_variation.hpp>
 #include <usm/compare/report_dispersion.hpp>
 #include <usm/compare/harness.hpp>
+#include "harness_rooms.h"
 #include <usm/results.hpp>
 
 #include <fmt/format.h>
@@ -56,8 +57,10 @@ std::string with_error(const json &v, const json &e)
   return fmt::format("{:.{}e} ± {:.2g}", x, std::max(value_digits - 1, 0), err);
 }
 
+} // namespace
+
 /// The families behind the error bars: values, behaviour, observed order, estimate.
-std::string error_bars_section(const json &r)
+std::string rooms::error_bars_section(const json &r)
 {
   if (!r.contains("error_estimates"))
     return "";
@@ -104,8 +107,36 @@ std::string error_bars_section(const json &r)
                               std::string(k) == "sweep_up_end" ? "sweep up" : "sweep down", m.value(k, std::string()));
     md += "\nThe FE jump members' sweeps (each traced to its first turning point) ended: " + ends + ".\n";
   }
+  // a calibrated scene: the planar members held the scene's factor; each bar adds the calibration's part
+  if (r["error_estimates"].contains("fem") && r["error_estimates"]["fem"].contains("modulus_calibration_error"))
+  {
+    const json &fe = r["error_estimates"]["fem"];
+    const json &c  = fe["modulus_calibration_error"];
+    const json &fq = c["factor_estimate"];
+    std::string factors;
+    for (const auto &v : fq["values"])
+      factors += (factors.empty() ? "" : ", ") + cell(v, "{:.7f}");
+    md += fmt::format("\nThe stator's modulus is calibrated to the beam's free frequency. The planar members (values above) hold the "
+                      "factor calibrated on the scene's mesh, {}; the factor calibrated on the three meshes is {} (observed order {}, "
+                      "bar e_f = {} at the eigenvalue's formal order 2p). Each planar bar is the held-factor family's plus the "
+                      "calibration's mesh error carried by the value's sensitivity, |dq/df| e_f, with dq/df from the scene's studies "
+                      "solved again at the factor moved by {} ({} s). The periodic cell's frequencies come from members calibrated on "
+                      "their own meshes.{}\n\n| quantity | held-factor bar | dq/df | calibration part | bar |\n|---|---|---|---|---|\n",
+                      cell(c["held_modulus_factor"], "{:.7f}"), factors, cell(fq["observed_order"], "{:.2f}"),
+                      cell(fq["error_estimate"], "{:.2g}"), cell(c["factor_step"], "{:.2g}"), cell(c.value("wall_time_s", json()), "{:.0f}"),
+                      c.contains("failure") ? " Not available: " + c["failure"].dump() + "." : "");
+    for (const auto &[key, q] : fe["quantities"].items())
+      if (q.contains("calibration_part"))
+        md += fmt::format("| {} | {} | {} | {} | {} |\n", key, cell(q["held_factor_error_estimate"], "{:.2g}"),
+                          cell(c["sensitivity"].value(key, json()), "{:.3g}"), cell(q["calibration_part"], "{:.2g}"),
+                          cell(q["error_estimate"], "{:.2g}"));
+  }
   return md + "\n";
 }
+
+namespace
+{
+using rooms::error_bars_section;
 
 /// "—" in a table means "not computed": list every study section of every model that failed, with its reason.
 std::string not_computed(const json &r)

@@ -55,7 +55,15 @@ int main(int argc, char **argv)
       std::stringstream path(s.substr(0, eq));
       for (std::string k; std::getline(path, k, '.');)
         node = &(*node)[k];
-      *node = json::parse(s.substr(eq + 1));
+      try
+      {
+        *node = json::parse(s.substr(eq + 1));
+      }
+      catch (const json::parse_error &)
+      {
+        std::cerr << "x_grading_probe: override '" << s << "': the value is not JSON (a string needs its quotes)\n";
+        return 2;
+      }
     }
   }
   j["models"].erase("reduced");

@@ -84,3 +84,32 @@ BOOST_AUTO_TEST_CASE(a_turning_point_is_not_compared_with_a_branch_end_that_is_n
   BOOST_TEST(row(t, "sweep-down jump frequency")["verdict_fem_vs_reduced"].is_null());
   BOOST_TEST(row(t, "sweep-down jump frequency")["verdict_reduced_vs_paper"] == "agrees");
 }
+
+// The error-bar section of a calibrated scene says that the planar members held the scene's factor
+// and shows each planar bar's two parts (the held-factor family's and the calibration's).
+BOOST_AUTO_TEST_CASE(a_calibrated_scene_shows_both_parts_of_its_bars)
+{
+  const json q{{"values", {42493.24, 42494.71, 42494.76}}, {"family", "p2 32x8, p2 64x16 (reported), p2 128x32"},
+               {"reported_member", 1}, {"behaviour", "monotone_above_formal"}, {"observed_order", 4.8},
+               {"error_estimate", 3.53}, {"held_factor_error_estimate", 1.90}, {"calibration_part", 1.63}};
+  const json f{{"values", {47439.16, 47439.86, 47439.90}}, {"family", "p2 32x8, p2 64x16 (reported), p2 128x32"},
+               {"reported_member", 1}, {"behaviour", "monotone"}, {"observed_order", 4.0}, {"error_estimate", 0.057}};
+  const json cal{{"held_modulus_factor", 0.5819651},
+                 {"factor_estimate", {{"values", {0.5817968, 0.5819651, 0.5819754}}, {"observed_order", 4.03}, {"error_estimate", 1.37e-5}}},
+                 {"factor_step", 5.8e-5},
+                 {"sensitivity", {{"resonance/sweep_up_jump_hz", -118592.0}}},
+                 {"wall_time_s", 26.0}};
+  json r{{"error_estimates",
+          {{"fem", {{"quantities", {{"resonance/sweep_up_jump_hz", q}, {"modal/f_full_contact_hz", f}}}, {"modulus_calibration_error", cal}}}}}};
+  const std::string md = usm::compare::rooms::error_bars_section(r);
+  BOOST_TEST_MESSAGE(md);
+  BOOST_TEST(md.find("hold the factor calibrated on the scene's mesh, 0.5819651") != std::string::npos);
+  BOOST_TEST(md.find("0.5817968, 0.5819651, 0.5819754") != std::string::npos);
+  BOOST_TEST(md.find("| resonance/sweep_up_jump_hz | 1.9 | -1.19e+05 | 1.6 | 3.5 |") != std::string::npos);
+  // a frequency of the periodic cell has no calibration part: no row in the parts' table
+  BOOST_TEST(md.find("\n| modal/f_full_contact_hz | ") == std::string::npos);
+  BOOST_TEST(md.find("Not available") == std::string::npos);
+  // no calibration: no such paragraph
+  r["error_estimates"]["fem"].erase("modulus_calibration_error");
+  BOOST_TEST(usm::compare::rooms::error_bars_section(r).find("held-factor") == std::string::npos);
+}
