@@ -25,6 +25,15 @@ std::string cell(const json &v, const char *format = "{:.4g}")
   return fmt::format(fmt::runtime(format), v.get<double>());
 }
 
+/// the numbers of a family, "a, b, c"
+std::string joined(const json &values, const char *format)
+{
+  std::string out;
+  for (const auto &v : values)
+    out += (out.empty() ? "" : ", ") + cell(v, format);
+  return out;
+}
+
 std::string pct(const json &v)
 {
   if (!v.is_number())
@@ -84,9 +93,7 @@ std::string rooms::error_bars_section(const json &r)
       continue;
     for (const auto &[key, q] : e["quantities"].items())
     {
-      std::string values;
-      for (const auto &v : q["values"])
-        values += (values.empty() ? "" : ", ") + cell(v, "{:.7g}");
+      const std::string values = joined(q["values"], "{:.7g}");
       const json  &x = q["values"][q["reported_member"].get<std::size_t>()];
       const double rel_err = q["error_estimate"].is_number() && x.is_number() && x.get<double>() != 0
                                ? q["error_estimate"].get<double>() / std::abs(x.get<double>())
@@ -113,9 +120,7 @@ std::string rooms::error_bars_section(const json &r)
     const json &fe = r["error_estimates"]["fem"];
     const json &c  = fe["modulus_calibration_error"];
     const json &fq = c["factor_estimate"];
-    std::string factors;
-    for (const auto &v : fq["values"])
-      factors += (factors.empty() ? "" : ", ") + cell(v, "{:.7f}");
+    const std::string factors = joined(fq["values"], "{:.7f}");
     md += fmt::format("\nThe stator's modulus is calibrated to the beam's free frequency. The planar members (values above) hold the "
                       "factor calibrated on the scene's mesh, {}; the factor calibrated on the three meshes is {} (observed order {}, "
                       "bar e_f = {} at the eigenvalue's formal order 2p). Each planar bar is the held-factor family's plus the "
@@ -205,9 +210,7 @@ std::string one_change_table(const json &oc, const std::array<std::pair<const ch
     for (const auto &[side, label] : sides)
     {
       const json &e = q[side];
-      std::string values;
-      for (const auto &v : e["values"])
-        values += (values.empty() ? "" : ", ") + cell(v, "{:.7g}");
+      const std::string values = joined(e["values"], "{:.7g}");
       md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", k, label, values, e.value("behaviour", std::string("—")),
                         cell(e.value("observed_order", json(nullptr)), "{:.2f}"),
                         cell(e.value("relative_error_estimate", json(nullptr)), "{:.1e}"));
@@ -273,9 +276,7 @@ std::string order_cause_markdown(const json &oc)
   if (oc["quantities"].contains("entry_normal_force_n_m"))
   {
     const json &e = oc["quantities"]["entry_normal_force_n_m"][with_dz];
-    std::string values;
-    for (const auto &v : e["values"])
-      values += (values.empty() ? "" : ", ") + cell(v, "{:.5g}");
+    const std::string values = joined(e["values"], "{:.5g}");
     md += fmt::format(" The entry's jump of F_N, d_z dc/dt at x = c, is {} N/m on the three meshes ({}, observed order {}). "
                       "Why the jump has no mesh limit is not isolated by these rows: a likely mechanism is that under a "
                       "step of the surface load the 2D stator's surface slope, which sets d_z dc/dt, is singular at the "
