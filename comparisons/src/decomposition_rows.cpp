@@ -282,14 +282,9 @@ void add_calibration_error(json &row, json &estimates, const DecompositionStep &
   {
     if (!row[q].is_number())
       continue;
-    const double held = estimates[q]["error_estimate"].is_number() ? estimates[q]["error_estimate"].get<double>() : NAN;
-    const double dq   = moved.value(q, json()).is_number() ? moved[q].get<double>() - row[q].get<double>() : NAN;
-    const double part = std::abs(dq / step) * e_f;
-    calibration["sensitivity"][q]            = num(dq / step);
-    estimates[q]["held_factor_error_estimate"] = num(held);
-    estimates[q]["calibration_part"]         = num(part);
-    estimates[q]["error_estimate"]           = num(held + part);
-    row[q + "_error_estimate"]               = estimates[q]["error_estimate"];
+    const double at_moved = moved.value(q, json()).is_number() ? moved[q].get<double>() : NAN;
+    calibration["sensitivity"][q] = num(add_calibration_part(estimates[q], row[q].get<double>(), at_moved, step, e_f));
+    row[q + "_error_estimate"]    = estimates[q]["error_estimate"];
   }
   row["member_modulus_factors"] = e["values"];
   row["calibration_error"]      = calibration;

@@ -96,6 +96,17 @@ json estimate_json(const std::vector<double> &values, const std::string &family,
               {"error_estimate", num(reported < e.error.size() ? e.error[reported] : NAN)}};
 }
 
+double add_calibration_part(json &estimate, const double value, const double moved_value, const double step, const double factor_error)
+{
+  const double held        = estimate["error_estimate"].is_number() ? estimate["error_estimate"].get<double>() : NAN;
+  const double sensitivity = (moved_value - value) / step;
+  const double part        = std::abs(sensitivity) * factor_error;
+  estimate["held_factor_error_estimate"] = num(held);
+  estimate["calibration_part"]           = num(part);
+  estimate["error_estimate"]             = num(held + part); // NaN (no bar) where either part is unknown
+  return sensitivity;
+}
+
 void attach_error_estimates(json &model_summary, const json &estimates)
 {
   if (!estimates.contains("quantities"))
@@ -267,8 +278,11 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
     if (progress)
       progress("error estimate: the modulus factor calibrated on the coarse, the scene's and the fine mesh");
     const double target_hz = fem::beam_free_frequency_hz(scene); // the scene's (the beam's) factor
-    // as the scene's run calibrated it (harness.cpp): on the scene's mesh
-    held_factor = fem::with_calibrated_modulus(scene, target_hz).motor.stator.modulus_factor;
+    // the factor the scene's values were solved with (harness.cpp records it); calibrated here on
+    // the scene's mesh, as the harness does, where the summary does not hold it
+    const json::json_pointer recorded("/modulus_calibration/calibrated_modulus_factor");
+    held_factor = fem.contains(recorded) ? fem[recorded].get<double>()
+                                         : fem::with_calibrated_modulus(scene, target_hz).motor.stator.modulus_factor;
     std::vector<double> factors{NAN, held_factor, NAN};
     json                failures = json::array();
     for (std::size_t m = 0; m < 2; ++m)
@@ -375,18 +389,9 @@ json fem_error_estimates(const Scene &scene, const json &fem, const ProgressFn &
       moved                               = studies.values(studies.solve(s, quiet));
       sensitivity_time                    = seconds_since(t1);
     }
-    const double step = 1e-4 * held_factor;
     for (const auto &[key, v] : scene_values)
-    {
-      json        &q    = quantities[key];
-      const double held = q["error_estimate"].is_number() ? q["error_estimate"].get<double>() : NAN;
-      const double dq   = moved.count(key) ? moved[key] - v : NAN;
-      const double part = std::abs(dq / step) * factor_error;
-      calibration["sensitivity"][key] = num(dq / step);
-      q["held_factor_error_estimate"] = num(held);
-      q["calibration_part"]           = num(part);
-      q["error_estimate"]             = num(held + part); // NaN (no bar) where either part is unknown
-    }
+      calibration["sensitivity"][key] =
+        num(add_calibration_part(quantities[key], v, moved.count(key) ? moved[key] : NAN, 1e-4 * held_factor, factor_error));
     calibration["wall_time_s"] = sensitivity_time; // the moved factor's solves, part of wall_time_s
   }
 #endif

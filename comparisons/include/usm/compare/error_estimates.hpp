@@ -38,6 +38,13 @@ std::string fem_mesh_name(const Scene &s);
 nlohmann::json estimate_json(const std::vector<double> &values, const std::string &family, std::size_t reported,
                              const ConvergenceEstimateSettings &settings = {});
 
+/// A calibrated FE value's bar: the family's at the held factor (`estimate`'s error_estimate) plus
+/// the calibration's own mesh error `factor_error` carried by the value's sensitivity to the
+/// factor, |dq/df| factor_error, with dq/df = (moved_value - value) / step. Writes
+/// held_factor_error_estimate, calibration_part and the sum as error_estimate into `estimate`
+/// (null where either part is unknown) and returns dq/df (NaN where unknown).
+double add_calibration_part(nlohmann::json &estimate, double value, double moved_value, double step, double factor_error);
+
 /// FE: `fem` is the harness's FE summary of the scene (models.fem); its values are the middle
 /// members (the paper's decoupled no-load speed, speed_force/decoupled, too, where `fem` holds
 /// it: each member computes its own decoupled curve). Returns {quantities: {"<section>/<key>":
