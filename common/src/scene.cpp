@@ -99,6 +99,9 @@ StudySettings read_studies(Reader &r)
   if (s.decomposition)
     s.decomposition_error_bars = r.choice(st + "decomposition.error_bars", {"coarsened", "bracketing", "none"}, "coarsened");
   s.annular          = r.section(st + "annular");
+  if (r.section(st + "slenderness"))
+    s.slenderness = StudySettings::Slenderness{r.numbers(st + "slenderness.factors", 1e-3, 1e3, {1.0, 0.5, 0.25}),
+                                               r.boolean(st + "slenderness.error_bars", true), s.resonance};
   if (r.section(st + "fem_convergence"))
     s.fem_convergence = StudySettings::FemConvergence{
       r.integer(st + "fem_convergence.coarsest_cells_per_wavelength", 4, 1 << 12, 16),
@@ -340,6 +343,7 @@ std::vector<std::string> StudySettings::names() const
   if (decomposition) n.push_back("decomposition");
   if (fem_convergence) n.push_back("fem_convergence");
   if (annular) n.push_back("annular");
+  if (slenderness) n.push_back("slenderness");
   return n;
 }
 
@@ -427,6 +431,7 @@ void restrict_to_study(Scene &scene, const std::string &study)
   if (study == "decomposition") only.decomposition = true;
   if (study == "annular") only.annular = true;
   if (study == "fem_convergence") only.fem_convergence = s.fem_convergence;
+  if (study == "slenderness") only.slenderness = s.slenderness;
   scene.studies = only;
 }
 } // namespace usm

@@ -1,4 +1,4 @@
-add_library(usm_compare STATIC harness.cpp runs.cpp comparison_table.cpp plots.cpp audit.cpp convergence_and_cost.cpp stability.cpp report.cpp report_dispersion.cpp error_estimates.cpp fem_convergence.cpp decomposition.cpp decomposition_rows.cpp decomposition_report.cpp radial_variation.cpp)
+add_library(usm_compare STATIC harness.cpp runs.cpp comparison_table.cpp plots.cpp audit.cpp convergence_and_cost.cpp stability.cpp report.cpp report_dispersion.cpp error_estimates.cpp fem_convergence.cpp decomposition.cpp decomposition_rows.cpp decomposition_report.cpp radial_variation.cpp slenderness.cpp)
 target_include_directories(usm_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)
 target_link_libraries(usm_compare PUBLIC usm_reduced usm_common)
 target_compile_options(usm_compare PRIVATE ${USM_WARNINGS})

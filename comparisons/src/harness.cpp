@@ -10,6 +10,7 @@
 #include <usm/results.hpp>
 
 #include <usm/compare/radial_variation.hpp>
+#include <usm/compare/slenderness.hpp>
 #ifdef USM_HAVE_FEM_ANNULAR
 #include <usm/fem/annular.hpp>
 #endif
@@ -183,6 +184,14 @@ json run_scene(rooms::SceneRunState &st)
     d.erase("rows");
     out["decomposition_study"] = d;
   }
+  if (st.scene.studies.slenderness) // the slender limit at a fixed beam (slenderness.cpp)
+    out["slenderness"] = run_slenderness(st.scene, *st.scene.studies.slenderness,
+                                         [&st](const std::string &m) { st.say(m); }
+#ifdef USM_HAVE_FEM_PLANAR
+                                         ,
+                                         st.fem_options()
+#endif
+    );
   if (st.scene.studies.assumption_audit)
     out["assumption_audit"] = rooms::audit(st);
   if (st.scene.studies.fem_convergence)

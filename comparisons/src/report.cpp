@@ -1,6 +1,7 @@
 // The validation report: Markdown beside the PNGs, with the exact inputs of every run.
 #include <usm/compare/decomposition.hpp>
 #include <usm/compare/radial_variation.hpp>
+#include <usm/compare/slenderness.hpp>
 #include <usm/compare/report_dispersion.hpp>
 #include <usm/compare/harness.hpp>
 #include "harness_rooms.h"
@@ -504,6 +505,8 @@ std::string scene_section(const json &r, const std::string &top)
   }
   if (r.contains("radial_variation"))
     md += "#" + radial_variation_markdown(r["radial_variation"]);
+  if (r.contains("slenderness"))
+    md += "#" + slenderness_markdown(r["slenderness"]);
   md += convergence_markdown(r, top, name);
   md += stability_markdown(r);
   md += "### Inputs of this run\n\n```json\n" + r["inputs"].dump(2) + "\n```\n\n";

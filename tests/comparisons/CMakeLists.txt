@@ -88,3 +88,9 @@ usm_add_test(test_radial_variation SOURCES test_radial_variation.cpp LIBS usm_co
 if(TARGET usm_fem_planar AND TARGET usm_fem_modal)
   usm_add_test(test_radial_variation_rows SOURCES test_radial_variation_rows.cpp LIBS usm_compare LABEL fem TIMEOUT 600)
 endif()
+
+# the slender limit at a fixed beam (issue 11 §2): the scaled scene holds the beam, the reduced rows
+# stay, the FE rows are the FE model's own solves and meet the reduced ones as s^2, bars hold
+if(TARGET usm_fem_planar AND TARGET usm_fem_modal)
+  usm_add_test(test_slenderness SOURCES test_slenderness.cpp LIBS usm_compare LABEL fem TIMEOUT 600)
+endif()

@@ -214,6 +214,17 @@ struct StudySettings
     double graded_contact_half_cell_fraction = 0.75;
   };
 
+  /// Harness only: the slender limit at a fixed beam (comparisons/slenderness.hpp): the stator
+  /// height x s, modulus / s^3, density / s for every factor s, FE against reduced.
+  struct Slenderness
+  {
+    std::vector<double> factors{1.0, 0.5, 0.25};
+    bool                error_bars = true; ///< false: rows without bars (the tests' cheap form)
+    /// the scene's studies.resonance where it has one: the rows' sweep-up jump (kept here so that
+    /// `--study slenderness` alone still computes it)
+    std::optional<Resonance> resonance;
+  };
+
   bool                              normal_contact = false;
   bool                              reference_state = false;
   bool                              coupling = false;
@@ -235,6 +246,7 @@ struct StudySettings
   std::string                       decomposition_error_bars = "coarsened";
   bool                              annular = false;          ///< usm-fem: annular contact model (issue 14)
   std::optional<FemConvergence>     fem_convergence;          ///< harness
+  std::optional<Slenderness>        slenderness;              ///< harness
   /// harness: every compared value with its discretisation-error estimate (FE: the scene's mesh
   /// and two coarsenings by 2 in every direction; reduced: N, 2N, 4N harmonics)
   bool                              error_estimates = false;
