@@ -10,6 +10,7 @@
 #include <usm/fem/jump_frequencies.hpp>
 #include <usm/fem/modal.hpp>
 #include <usm/fem/planar.hpp>
+#include <usm/exit_status.hpp>
 #include <usm/scene.hpp>
 
 #include <nlohmann/json.hpp>
@@ -23,34 +24,66 @@
 int main(int argc, char **argv)
 {
   usm::fem::ParallelEnvironment env(argc, argv);
+  // the exit-code contract (contracts.md): bad input 1 (naming the key and the file), a solve that
+  // does not converge 2, anything else 3; never an uncaught exception
+  return usm::run_guarded("x_grading_probe", [&]() -> int {
+  if (argc < 2)
+    throw usm::InputError("usage: x_grading_probe SCENE [--probe V] [--no-load] [--jumps up|down|both] [--calibrate-to HZ] key=value...");
   using nlohmann::json;
   using Clock = std::chrono::steady_clock;
   auto since  = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   std::ifstream in(argv[1]);
-  json          j;
-  in >> j;
+  if (!in)
+    throw usm::InputError(std::string(argv[1]) + ": cannot read the scene");
+  json j;
+  try
+  {
+    in >> j;
+  }
+  catch (const json::parse_error &e)
+  {
+    throw usm::InputError(std::string(argv[1]) + ": not JSON: " + e.what());
+  }
   double probe   = NAN, calibrate_to_hz = NAN;
   bool   no_load = false, jumps = false, jump_up = false, jump_down = false;
   std::string samples_file; // --samples FILE: the operating point's F_N, F_T, u, v_rel, state per sample
+  auto next = [&](int &a) -> std::string {
+    if (a + 1 >= argc)
+      throw usm::InputError(std::string(argv[a]) + ": a value must follow");
+    return argv[++a];
+  };
+  auto number = [&](int &a) {
+    const std::string opt = argv[a], v = next(a);
+    try
+    {
+      return std::stod(v);
+    }
+    catch (const std::exception &)
+    {
+      throw usm::InputError(opt + " " + v + ": not a number");
+    }
+  };
   for (int a = 2; a < argc; ++a)
   {
     const std::string s = argv[a];
     if (s == "--probe")
-      probe = std::stod(argv[++a]);
+      probe = number(a);
     else if (s == "--no-load")
       no_load = true;
     else if (s == "--jumps") // up, down or both
     {
-      const std::string w = argv[++a];
+      const std::string w = next(a);
       jump_up = w != "down", jump_down = w != "up", jumps = true;
     }
     else if (s == "--calibrate-to")
-      calibrate_to_hz = std::stod(argv[++a]);
+      calibrate_to_hz = number(a);
     else if (s == "--samples")
-      samples_file = argv[++a];
+      samples_file = next(a);
     else
     {
       const auto eq = s.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw usm::InputError("'" + s + "': neither an option nor an override key=value");
       json      *node = &j;
       std::stringstream path(s.substr(0, eq));
       for (std::string k; std::getline(path, k, '.');)
@@ -61,8 +94,7 @@ int main(int argc, char **argv)
       }
       catch (const json::parse_error &)
       {
-        std::cerr << "x_grading_probe: override '" << s << "': the value is not JSON (a string needs its quotes)\n";
-        return 2;
+        throw usm::InputError("override '" + s + "': the value is not JSON (a string needs its quotes)");
       }
     }
   }
@@ -134,4 +166,5 @@ int main(int argc, char **argv)
   }
   std::cout << out.dump() << std::endl;
   return 0;
+  });
 }

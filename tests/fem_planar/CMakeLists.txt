@@ -9,6 +9,8 @@ foreach(stage bodies normal_contact stick_slip stick_transition power_balance co
   usm_add_test(test_planar_${stage} SOURCES ${sources} LIBS usm_fem_planar usm_reduced usm_common LABEL fem TIMEOUT 300)
 endforeach()
 target_include_directories(test_planar_bodies PRIVATE ${CMAKE_SOURCE_DIR}/fem/planar/src)
+# find_turning_points (fem/planar/src/planar_model.h) on traces made up here
+target_include_directories(test_planar_continuation PRIVATE ${CMAKE_SOURCE_DIR}/fem/planar/src)
 # the one FE driver (fem/planar/src/study_runs.cpp) and the defects of the two it replaced
 usm_add_test(test_fe_studies SOURCES test_fe_studies.cpp LIBS usm_fem_planar usm_common LABEL fem TIMEOUT 300)
 # The Newton Jacobian with stick/slip and F_T fed back (issue 11, "Speed"): the test includes the

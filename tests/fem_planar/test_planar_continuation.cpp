@@ -4,6 +4,8 @@
 #include "planar_fixtures.hpp"
 #include <usm/fem/jump_frequencies.hpp>
 
+#include "turning_points.h"
+
 using namespace planar_test;
 
 // Speed-force curve by continuation in v_r: stall at mu F_axial, F_motor decreasing in |v_r|,
@@ -102,4 +104,35 @@ BOOST_AUTO_TEST_CASE(resonance_folds_are_level_set_extrema)
   BOOST_TEST(up_only.sweep_up_jump_hz == rr.sweep_up_jump_hz);
   BOOST_TEST(std::isnan(up_only.sweep_down_jump_hz));
   BOOST_TEST(up_only.sweep_down_end.empty());
+}
+
+// In full contact (alpha = 1) the problem at fixed M^ is linear and f has no turning point. On a
+// stator 8 times thinner with E x 512 and rho x 8 (the calibrated scene's beam held,
+// docs/jump_cause.md §3) the sweep up from 38 kHz starts in full contact, where the continuation's
+// f jitters by about 2 Hz between steps; the first such reversal was once taken as the sweep's
+// jump (38079 Hz on 64 x 16, 8 steps). Traces made up here: a reversal at alpha = 1 is no fold, the
+// same reversal in partial contact is one, and the sweep's jump is the first fold in partial contact.
+BOOST_AUTO_TEST_CASE(no_turning_point_is_taken_in_full_contact)
+{
+  auto sweep = [](const double alpha_at_jitter) {
+    usm::fem::ResonanceResult r;
+    r.traces.resize(4);
+    // f, first-harmonic amplitude, alpha, peak: full contact with a 2 Hz reversal, then the fold
+    using P = std::array<double, 4>;
+    r.traces[2].points = {P{{38000.0, 1.1080e-7, 1.0, 1.09e-7}},           P{{38077.0, 1.1153e-7, 1.0, 1.10e-7}},
+                          P{{38079.5, 1.1156e-7, alpha_at_jitter, 1.10e-7}}, P{{38077.4, 1.1154e-7, 1.0, 1.10e-7}},
+                          P{{40000.0, 1.30e-7, 0.90, 1.30e-7}},              P{{42400.0, 4.0e-7, 0.50, 4.0e-7}},
+                          P{{42490.0, 4.6e-7, 0.45, 4.6e-7}},                P{{42450.0, 5.2e-7, 0.43, 5.2e-7}}};
+    usm::fem::planar::find_turning_points(r);
+    return r;
+  };
+  const auto full = sweep(1.0);
+  BOOST_TEST_MESSAGE("in full contact: jump " << full.sweep_up_jump_hz << " Hz, " << full.folds.size() << " fold(s)");
+  BOOST_TEST(full.folds.size() == 1u);
+  BOOST_TEST(full.sweep_up_jump_hz > 42489.0);
+  BOOST_TEST(full.sweep_up_jump_hz < 42600.0);
+  // the same reversal in partial contact is a fold, and the sweep's first one
+  const auto partial = sweep(0.999);
+  BOOST_TEST(partial.folds.size() == 2u); // the maximum at 38079.5 and the real one (the minimum at 38077.4 is in full contact)
+  BOOST_TEST(partial.sweep_up_jump_hz < 38100.0);
 }

@@ -1,6 +1,7 @@
 // Resonance (fem/planar): pseudo-arclength continuation of the normal contact problem in the
 // excitation frequency at fixed M^ through the turning points; the resonance curve and its folds.
 #include "planar_model.h"
+#include "turning_points.h"
 #include <usm/fem/independent_solves.hpp>
 #include <usm/fem/jump_frequencies.hpp>
 
@@ -16,6 +17,14 @@ namespace usm::fem
 {
 namespace planar
 {
+/// A branch point in full contact (alpha = 1): there the problem at fixed M^ is linear (F_N = k_z g
+/// + d_z v_d g' on the whole wavelength), so f has no turning point; a reversal of f there is the
+/// continuation's noise (seen on a strip stiffened 512 times, docs/jump_cause.md §3), not a fold.
+namespace
+{
+bool in_full_contact(const std::array<double, 4> &point) { return point[2] >= 1.0 - 1e-12; }
+} // namespace
+
 double PlanarModel::ArclengthNorm::dot(const Vector<double> &a, const double af, const Vector<double> &b,
                                        const double bf) const
 {
@@ -182,7 +191,7 @@ void PlanarModel::trace_frequency(const int direction, const StatorHarmonic &sca
     {
       const std::size_t n = points.size();
       const double      a = points[n - 2][0] - points[n - 3][0], b = points[n - 1][0] - points[n - 2][0];
-      if (a * b < 0 && a * direction > 0)
+      if (a * b < 0 && a * direction > 0 && !in_full_contact(points[n - 2]))
       {
         end = "first turning point";
         break;
@@ -205,7 +214,7 @@ void find_turning_points(ResonanceResult &out)
     for (std::size_t i = 1; i + 1 < P.size(); ++i)
     {
       const double a = P[i][0] - P[i - 1][0], b = P[i + 1][0] - P[i][0];
-      if (a * b >= 0)
+      if (a * b >= 0 || in_full_contact(P[i]))
         continue;
       auto dist = [&](std::size_t u, std::size_t v) {
         return std::hypot((P[v][0] - P[u][0]) / P[i][0], (P[v][1] - P[u][1]) / P[i][1]);
