@@ -593,12 +593,13 @@ BOOST_AUTO_TEST_CASE(modulus_calibration_reproduces_the_target_free_frequency)
 
   // The comparison scene that asks for it: the reference motor with a short list of studies (the
   // resonance study puts the calibrated FE trace into the paper's window, 38-52 kHz; the error
-  // estimates give its like-for-like jump a bar).
+  // estimates give its like-for-like jump a bar; the slender limit at a fixed beam finds the
+  // cause of the FE-reduced differences there).
   const usm::Scene shipped = usm::load_scene(std::string(USM_SCENE_DIR) + "/calibrated.json");
   BOOST_TEST(shipped.fem->modulus_calibration == "free_frequency");
   BOOST_TEST(shipped.motor.stator.modulus_factor == s.modulus_factor);
   BOOST_TEST(shipped.studies.names() ==
-               std::vector<std::string>({"normal_contact", "reference_state", "speed_force", "resonance", "modal", "error_estimates"}),
+               std::vector<std::string>({"normal_contact", "reference_state", "speed_force", "resonance", "modal", "error_estimates", "slenderness"}),
              boost::test_tools::per_element());
 
   // The scene's own mesh (the modal study's); a calibration takes ~5 cell solves.
