@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <new>
 
@@ -102,6 +103,32 @@ Values fem_values(const Scene &s, const fem::SolveOptions &o)
 }
 #endif
 
+/// A failure that ends the whole run (memory, I/O) rather than one row or one bar.
+bool ends_the_run(const std::exception &e)
+{
+  return dynamic_cast<const std::bad_alloc *>(&e) || dynamic_cast<const IOError *>(&e);
+}
+
+/// A member of a bar's family: its values, or NaN for each (so that the bars are absent, never
+/// made up) with the reason appended to `failures`.
+Values member_or_nan(const std::function<Values()> &solve, json &failures)
+{
+  try
+  {
+    return solve();
+  }
+  catch (const std::exception &e)
+  {
+    if (ends_the_run(e))
+      throw;
+    failures.push_back(e.what());
+    Values v;
+    for (const auto &q : quantities())
+      v[q] = NAN;
+    return v;
+  }
+}
+
 json values_json(const Values &v)
 {
   json j = json::object();
@@ -125,7 +152,11 @@ json reduced_row(const Scene &s, const bool error_bars)
   r["harmonics"] = n;
   if (!error_bars)
     return r;
-  std::vector<Values> members{reduced_values(s, 2 * n), reduced_values(s, 4 * n)};
+  json                failures = json::array();
+  std::vector<Values> members{member_or_nan([&] { return reduced_values(s, 2 * n); }, failures),
+                              member_or_nan([&] { return reduced_values(s, 4 * n); }, failures)};
+  if (!failures.empty())
+    r["error_bar_failures"] = failures;
   json est = json::object();
   for (const auto &q : quantities())
   {
@@ -167,20 +198,37 @@ json fem_row(const Scene &given, const bool error_bars, const fem::SolveOptions 
     return r;
   // the row's mesh coarsened by 4 and 2 in every direction at the held factor (the decomposition's
   // "coarsened" family: the bar of the finest member, Roache's GCI)
+  // A member that cannot be solved (a mesh that cannot be coarsened, a sweep that does not
+  // converge) leaves the row's values and takes away the bars it would give.
   std::vector<Values> members;
   std::vector<double> factors;
+  std::vector<std::string> names;
+  json failures = json::array();
   for (const int level : {2, 1})
   {
-    const Scene c = coarsened_fem_mesh(s, level);
-    members.push_back(fem_values(c, o));
+    members.push_back(member_or_nan([&] { return fem_values(coarsened_fem_mesh(s, level), o); }, failures));
+    try
+    {
+      names.push_back(fem_mesh_name(coarsened_fem_mesh(s, level)));
+    }
+    catch (const SceneError &)
+    {
+      names.push_back(fmt::format("{} coarsened by {}", fem_mesh_name(s), 1 << level));
+    }
 #ifdef USM_HAVE_FEM_MODAL
     if (calibrated)
-      factors.push_back(fem::with_calibrated_modulus(coarsened_fem_mesh(given, level), fem::beam_free_frequency_hz(given))
-                          .motor.stator.modulus_factor);
+    {
+      const Values f = member_or_nan(
+        [&] {
+          return Values{{"factor", fem::with_calibrated_modulus(coarsened_fem_mesh(given, level), fem::beam_free_frequency_hz(given))
+                                     .motor.stator.modulus_factor}};
+        },
+        failures);
+      factors.push_back(f.count("factor") ? f.at("factor") : NAN);
+    }
 #endif
   }
-  const std::string family = fmt::format("{}, {}, {} (held factor)", fem_mesh_name(coarsened_fem_mesh(s, 2)),
-                                         fem_mesh_name(coarsened_fem_mesh(s, 1)), fem_mesh_name(s));
+  const std::string family = fmt::format("{}, {}, {} (held factor)", names[0], names[1], fem_mesh_name(s));
   json est = json::object();
   for (const auto &q : quantities())
     est[q] = estimate_json({members[0].at(q), members[1].at(q), v.at(q)}, family, 2);
@@ -193,12 +241,14 @@ json fem_row(const Scene &given, const bool error_bars, const fem::SolveOptions 
     const double step = 1e-4 * s.motor.stator.modulus_factor;
     Scene        moved = s;
     moved.motor.stator.modulus_factor += step;
-    const Values m = fem_values(moved, o);
+    const Values m = member_or_nan([&] { return fem_values(moved, o); }, failures);
     json calibration{{"factor_estimate", e}, {"factor_step", step}, {"sensitivity", json::object()}};
     for (const auto &q : quantities())
       calibration["sensitivity"][q] = num(add_calibration_part(est[q], v.at(q), m.at(q), step, e_f));
     r["calibration_error"] = calibration;
   }
+  if (!failures.empty())
+    r["error_bar_failures"] = failures;
   attach(r, est);
   return r;
 }
@@ -262,7 +312,7 @@ json run_slenderness(const Scene &scene, const StudySettings::Slenderness &setti
     }
     catch (const std::exception &e)
     {
-      if (dynamic_cast<const std::bad_alloc *>(&e) || dynamic_cast<const IOError *>(&e))
+      if (ends_the_run(e))
         throw;
       row["converged"] = false;
       row["failure"]   = e.what();

@@ -187,6 +187,33 @@ BOOST_AUTO_TEST_CASE(a_row_bar_covers_its_error_against_a_finer_mesh)
   BOOST_TEST(row["delta"]["alpha"]["error_estimate"].get<double>() == sum, boost::test_tools::tolerance(1e-12));
 }
 
+BOOST_AUTO_TEST_CASE(a_member_that_cannot_be_solved_leaves_the_row_and_takes_its_bars)
+{
+  // 24 x 6 cells: coarsened by 2 it is 12 x 3, by 4 it would need 1.5 stator cells (coarsened_fem_mesh
+  // refuses). The row keeps its values, the FE bars are absent (never made up) and say why.
+  json j = coarse_scene_json();
+  j["models"]["fem"]["cells_per_wavelength"]           = 24;
+  j["models"]["fem"]["resonance_cells_per_wavelength"] = 24;
+  j["models"]["fem"]["stator_cells_through_height"]    = 6;
+  j["studies"]["slenderness"] = {{"factors", {0.5}}, {"error_bars", true}};
+  const usm::Scene scene = parse(j);
+  const json sl = usm::compare::run_slenderness(scene, *scene.studies.slenderness, [](const std::string &) {});
+  const json &row = sl["rows"][0];
+  BOOST_REQUIRE_MESSAGE(row["converged"].get<bool>(), row.dump());
+  const json &fe = row["fem"];
+  BOOST_TEST(fe["alpha"].is_number());
+  BOOST_TEST(fe["alpha_error_estimate"].is_null());
+  BOOST_TEST(row["delta"]["alpha"]["value"].is_number());
+  BOOST_TEST(row["delta"]["alpha"]["error_estimate"].is_null());
+  BOOST_TEST(row["delta"]["alpha"]["resolved"].is_null());
+  BOOST_REQUIRE(fe.contains("error_bar_failures"));
+  BOOST_TEST(fe["error_bar_failures"].dump().find("divisible") != std::string::npos, fe["error_bar_failures"].dump());
+  // the reduced side is unaffected
+  BOOST_TEST(row["reduced"]["alpha_error_estimate"].is_number());
+  const std::string md = usm::compare::slenderness_markdown(sl);
+  BOOST_TEST(md.find("| 0.5 | 3.27 | α |") != std::string::npos);
+}
+
 BOOST_AUTO_TEST_CASE(the_report_reads_an_order_only_from_resolved_differences)
 {
   auto row = [](double s, double d_alpha, double d_c, bool c_resolved) {

@@ -34,7 +34,9 @@ Scene slender_scene(const Scene &scene, double s);
 /// calibrated on their own mesh where models.fem.modulus_calibration = free_frequency; their
 /// bars from the mesh coarsened by 4 and 2 at the held factor plus the calibration's mesh error
 /// carried by the value's sensitivity to the factor (add_calibration_part); reduced bars from N,
-/// 2N, 4N; settings.error_bars false: no bars (the tests' cheap form).
+/// 2N, 4N; settings.error_bars false: no bars (the tests' cheap form). A member of a bar's family
+/// that cannot be solved leaves the row's values and its bars null, the reasons in the model's
+/// error_bar_failures; a row whose own solve fails is "converged": false with its failure.
 nlohmann::json run_slenderness(const Scene &scene, const StudySettings::Slenderness &settings,
                                const std::function<void(const std::string &)> &progress
 #ifdef USM_HAVE_FEM_PLANAR
