@@ -23,6 +23,13 @@ namespace planar
 namespace
 {
 bool in_full_contact(const std::array<double, 4> &point) { return point[2] >= 1.0 - 1e-12; }
+
+/// f reverses at `mid` between its neighbours along a trace, outside full contact: a turning
+/// point (the one rule of trace_frequency's first-fold end and of find_turning_points)
+bool turns_at(const std::array<double, 4> &before, const std::array<double, 4> &mid, const std::array<double, 4> &after)
+{
+  return (mid[0] - before[0]) * (after[0] - mid[0]) < 0 && !in_full_contact(mid);
+}
 } // namespace
 
 double PlanarModel::ArclengthNorm::dot(const Vector<double> &a, const double af, const Vector<double> &b,
@@ -185,13 +192,12 @@ void PlanarModel::trace_frequency(const int direction, const StatorHarmonic &sca
       end = "peak deflection diverges while the first harmonic does not (a higher harmonic at resonance; undamped stator)";
       break;
     }
-    // the first turning point: f moved in `direction` and now reverses (the test find_turning_points
-    // applies to the last three points)
+    // the first turning point: f moved in `direction` and now reverses (find_turning_points' rule,
+    // applied to the last three points)
     if (stop_at_first_fold && points.size() >= 3)
     {
       const std::size_t n = points.size();
-      const double      a = points[n - 2][0] - points[n - 3][0], b = points[n - 1][0] - points[n - 2][0];
-      if (a * b < 0 && a * direction > 0 && !in_full_contact(points[n - 2]))
+      if (turns_at(points[n - 3], points[n - 2], points[n - 1]) && (points[n - 2][0] - points[n - 3][0]) * direction > 0)
       {
         end = "first turning point";
         break;
@@ -213,9 +219,9 @@ void find_turning_points(ResonanceResult &out)
       continue;
     for (std::size_t i = 1; i + 1 < P.size(); ++i)
     {
-      const double a = P[i][0] - P[i - 1][0], b = P[i + 1][0] - P[i][0];
-      if (a * b >= 0 || in_full_contact(P[i]))
+      if (!turns_at(P[i - 1], P[i], P[i + 1]))
         continue;
+      const double a = P[i][0] - P[i - 1][0];
       auto dist = [&](std::size_t u, std::size_t v) {
         return std::hypot((P[v][0] - P[u][0]) / P[i][0], (P[v][1] - P[u][1]) / P[i][1]);
       };
