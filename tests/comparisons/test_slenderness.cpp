@@ -46,6 +46,14 @@ json coarse_scene_json()
 usm::Scene parse(const json &j) { return usm::parse_scene(j.dump(), "slenderness-test-scene.json"); }
 
 const std::vector<std::string> quantities{"alpha", "b_m", "c_m", "moment_amplitude_n"};
+
+/// The study on the scene `j` with studies.slenderness = {factors, error_bars}, quiet.
+json run_study(json j, const std::vector<double> &factors, const bool error_bars)
+{
+  j["studies"]["slenderness"] = {{"factors", factors}, {"error_bars", error_bars}};
+  const usm::Scene scene      = parse(j);
+  return usm::compare::run_slenderness(scene, *scene.studies.slenderness, [](const std::string &) {});
+}
 } // namespace
 
 BOOST_AUTO_TEST_CASE(the_slender_scene_holds_the_beam_and_thins_the_strip)
@@ -83,10 +91,8 @@ BOOST_AUTO_TEST_CASE(the_slender_scene_holds_the_beam_and_thins_the_strip)
 
 BOOST_AUTO_TEST_CASE(reduced_rows_stay_and_fe_rows_meet_them_as_s_squared)
 {
-  json j = coarse_scene_json();
-  j["studies"]["slenderness"] = {{"factors", {1, 0.5, 0.25}}, {"error_bars", false}};
-  const usm::Scene scene = parse(j);
-  const json sl = usm::compare::run_slenderness(scene, *scene.studies.slenderness, [](const std::string &) {});
+  const usm::Scene scene = parse(coarse_scene_json());
+  const json       sl    = run_study(coarse_scene_json(), {1, 0.5, 0.25}, false);
   BOOST_REQUIRE_EQUAL(sl["rows"].size(), 3u);
   for (const auto &row : sl["rows"])
     BOOST_REQUIRE_MESSAGE(row["converged"].get<bool>(), row.dump());
@@ -152,10 +158,7 @@ BOOST_AUTO_TEST_CASE(a_row_bar_covers_its_error_against_a_finer_mesh)
 {
   // one row at s = 1/2 on 32 x 8 with its bars (members 8 x 2, 16 x 4 at the held factor plus the
   // calibration's part); the error against the row solved on 64 x 16 (calibrated there) lies inside
-  json j = coarse_scene_json();
-  j["studies"]["slenderness"] = {{"factors", {0.5}}, {"error_bars", true}};
-  const usm::Scene scene = parse(j);
-  const json sl = usm::compare::run_slenderness(scene, *scene.studies.slenderness, [](const std::string &) {});
+  const json  sl  = run_study(coarse_scene_json(), {0.5}, true);
   const json &row = sl["rows"][0];
   BOOST_REQUIRE_MESSAGE(row["converged"].get<bool>(), row.dump());
   const json &fe = row["fem"];
@@ -195,9 +198,7 @@ BOOST_AUTO_TEST_CASE(a_member_that_cannot_be_solved_leaves_the_row_and_takes_its
   j["models"]["fem"]["cells_per_wavelength"]           = 24;
   j["models"]["fem"]["resonance_cells_per_wavelength"] = 24;
   j["models"]["fem"]["stator_cells_through_height"]    = 6;
-  j["studies"]["slenderness"] = {{"factors", {0.5}}, {"error_bars", true}};
-  const usm::Scene scene = parse(j);
-  const json sl = usm::compare::run_slenderness(scene, *scene.studies.slenderness, [](const std::string &) {});
+  const json  sl  = run_study(j, {0.5}, true);
   const json &row = sl["rows"][0];
   BOOST_REQUIRE_MESSAGE(row["converged"].get<bool>(), row.dump());
   const json &fe = row["fem"];
