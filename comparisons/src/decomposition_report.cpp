@@ -47,7 +47,7 @@ json assumption_1_parts(const json &rows)
     {
       const double x = (*b).value(q, json()).is_number() ? (*b)[q].get<double>() : NAN;
       const double y = (*a).value(q, json()).is_number() ? (*a)[q].get<double>() : NAN;
-      item[key]      = num(std::isfinite(x) && std::isfinite(y) && y != 0 ? (x - y) / std::abs(y) : NAN);
+      item[key]      = num(support::relative_change(x, y));
       // a computed change the two rows' bars do not resolve (the row's own flag, decomposition.cpp)
       const json r = resolved.value(q, json()), d = delta.value(q, json());
       if (r.is_boolean() && !r.get<bool>() && d.is_number() && d.get<double>() != 0)

@@ -350,8 +350,7 @@ void add_row_deltas(json &row, const json &previous, const std::vector<std::stri
       continue;
     const double x = a.get<double>(), y = b.get<double>();
     d[q]  = x - y;
-    // (x - y) / y: for a negative no-load speed, + means faster (the magnitude grows)
-    dr[q] = num(y != 0 ? (x - y) / y : NAN);
+    dr[q] = num(support::relative_change(x, y)); // for a negative no-load speed, + is faster
     const json &ea = row.value(q + "_error_estimate", json()), &eb = previous.value(q + "_error_estimate", json());
     if (ea.is_number() && eb.is_number())
     {

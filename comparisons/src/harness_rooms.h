@@ -27,8 +27,8 @@ namespace usm::compare::rooms
 /// missing from a section that is there throws, naming it)
 inline double get(const nlohmann::json &j, const std::string &pointer) { return support::study_number(j, pointer); }
 
-/// (a - b) / |b|; NaN where either is not finite or b is 0.
-inline double rel(double a, double b) { return (std::isfinite(a) && std::isfinite(b) && b != 0) ? (a - b) / std::abs(b) : NAN; }
+/// The relative change of a against b, support::relative_change: (a - b) / b.
+inline double rel(double a, double b) { return support::relative_change(a, b); }
 
 /// The scene with one change.
 Scene with(const Scene &base, const std::function<void(Scene &)> &change);

@@ -20,6 +20,15 @@ inline double seconds_since(Clock::time_point t0) { return std::chrono::duration
 /// A number for summary.json: NaN and infinities become null.
 inline nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+/// The suite's one relative change of x against y: (x - y) / y = x / y - 1 (NaN where either is
+/// not finite or y is 0). Every table of the report uses it (summary rows, audit, decomposition,
+/// radial variation), so one sign reads the same everywhere: for two values of one sign, + means
+/// the magnitude grows (a negative no-load speed: + is faster).
+inline double relative_change(double x, double y)
+{
+  return std::isfinite(x) && std::isfinite(y) && y != 0 ? (x - y) / y : NAN;
+}
+
 /// The number at a JSON pointer of a summary that must hold it: null (a value not computed) reads
 /// as NaN; a missing entry or one that is not a number throws, naming the pointer, so that a
 /// mistyped key is an error, never a silent NaN.

@@ -189,7 +189,8 @@ std::string audit_markdown(const json &r)
   if (r.contains("assumption_audit"))
   {
     md += "### Assumption audit (formulation §7)\n\nEffect of each assumption, as the relative change of the quantity when the "
-          "assumption is lifted (or, for 1, the FE value against the reduced one).\n\n"
+          "assumption is lifted (or, for 1, the FE value against the reduced one): (x − y)/y, the convention of every table "
+          "in this report (for the negative no-load speed, + is faster).\n\n"
           "| assumption | how tested | contact length | resonance frequency | stall force | no-load speed | note |\n"
           "|---|---|---|---|---|---|---|\n";
     for (const auto &a : r["assumption_audit"]["items"])
@@ -452,7 +453,9 @@ std::string summary_table(const json &r)
         "speed carries the bar of its own mesh family (a decoupled curve per member); the FE jump frequencies carry "
         "the bar of the mesh family (the resonance's mesh coarsened and refined by 2 in every direction), each "
         "member's sweep traced to its first turning point, where the scene's sweep has one. A FE turning point "
-        "is not compared with a reduced branch end that is none (\"not comparable\").\n\n"
+        "is not compared with a reduced branch end that is none (\"not comparable\"). \"reduced vs paper\" and \"FE vs "
+        "reduced\" are relative changes (x − y)/y, the convention of every table in this report: for the negative "
+        "no-load speed, − is slower.\n\n"
         "| quantity | unit | paper | reduced | FE | reduced vs paper | FE vs reduced | verdict | note |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto &row : r["comparison"])

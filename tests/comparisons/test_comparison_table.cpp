@@ -113,3 +113,21 @@ BOOST_AUTO_TEST_CASE(a_calibrated_scene_shows_both_parts_of_its_bars)
   r["error_estimates"]["fem"].erase("modulus_calibration_error");
   BOOST_TEST(usm::compare::rooms::error_bars_section(r).find("held-factor") == std::string::npos);
 }
+
+BOOST_AUTO_TEST_CASE(relative_changes_keep_the_sign_of_the_decomposition_for_negative_speeds)
+{
+  // The summary rows and the decomposition use one relative change, (x - y) / y: a reduced no-load
+  // speed of -0.405 m/s against the paper's -0.47 m/s is 13.8 % slower and reads -13.8 % (the
+  // table once read +13.8 % there, with (x - y)/|y|, while the decomposition's + meant faster).
+  const json reduced{{"speed_force", {{"converged", true}, {"no_load_speed_m_s", -0.405}, {"stall_force_n", 90.0}}}};
+  const json fem{{"speed_force",
+                  {{"converged", true}, {"no_load_speed_m_s", -0.6075}, {"stall_force_n", 90.0},
+                   {"stator_surface_speed_peak_m_s", 0.82}, {"beam_surface_speed_peak_m_s", 0.41},
+                   {"decoupled", {{"no_load_speed_m_s", -0.59}}}}}};
+  const json t = rows(reduced, fem);
+  const json &r = row(t, "no-load speed (operating point)");
+  BOOST_TEST(r["reduced_vs_paper"].get<double>() == (-0.405 + 0.47) / -0.47, boost::test_tools::tolerance(1e-14));
+  BOOST_TEST(r["reduced_vs_paper"].get<double>() < 0);
+  BOOST_TEST(r["fem_vs_reduced"].get<double>() == 0.5, boost::test_tools::tolerance(1e-12)); // 50 % faster
+  BOOST_TEST(r["fem_vs_reduced"].get<double>() == usm::compare::support::relative_change(-0.6075, -0.405));
+}

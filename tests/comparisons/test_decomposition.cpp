@@ -451,10 +451,15 @@ BOOST_AUTO_TEST_CASE(first_and_last_rows_are_the_plain_runs)
     {
       const json &a = rows[pairs[i].first], &b = rows[pairs[i].second];
       BOOST_TEST(parts[i]["contact_length"].get<double>() ==
-                 (b["alpha"].get<double>() - a["alpha"].get<double>()) / std::abs(a["alpha"].get<double>()));
+                 (b["alpha"].get<double>() - a["alpha"].get<double>()) / a["alpha"].get<double>());
       BOOST_TEST(parts[i]["no_load_speed"].get<double>() ==
                  (b["no_load_speed_m_s"].get<double>() - a["no_load_speed_m_s"].get<double>()) /
-                   std::abs(a["no_load_speed_m_s"].get<double>()));
+                   a["no_load_speed_m_s"].get<double>());
+      // one convention: the audit's part is the decomposition table's own Δ of the later row, sign
+      // included (the no-load speed is negative; the audit once used (x - y)/|y| there)
+      BOOST_TEST(a["no_load_speed_m_s"].get<double>() < 0);
+      BOOST_TEST(parts[i]["no_load_speed"].get<double>() == b["delta_relative"]["no_load_speed_m_s"].get<double>());
+      BOOST_TEST(parts[i]["contact_length"].get<double>() == b["delta_relative"]["alpha"].get<double>());
     }
     BOOST_TEST(parts[0]["assumption"].get<std::string>().rfind("1a. ", 0) == 0u);
     BOOST_TEST(parts[2]["test"] == "decomposition row 3 against row 2");
