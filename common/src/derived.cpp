@@ -1,6 +1,8 @@
 #include <usm/derived.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace usm
 {
@@ -84,5 +86,32 @@ double winkler_half_angle(const double kappa)
     (std::sin(t) - t * std::cos(t) < kappa ? lo : hi) = t;
   }
   return 0.5 * (lo + hi);
+}
+double cowper_shear_coefficient(const double nu) { return 10 * (1 + nu) / (12 + 11 * nu); }
+
+double flexural_branch_omega2(const BeamSection &s, const double q, const BeamTheory theory)
+{
+  if (!(s.youngs_modulus_pa > 0 && s.shear_modulus_pa > 0 && s.shear_coefficient > 0 && s.density_kg_m3 > 0 && s.width_m > 0 &&
+        s.height_m > 0 && s.foundation_n_m2 >= 0))
+    throw std::invalid_argument("flexural branch: E, G, kappa, rho, b, h > 0 and k_s >= 0");
+  const double A = s.width_m * s.height_m, I = s.width_m * std::pow(s.height_m, 3) / 12;
+  const double EI = s.youngs_modulus_pa * I, rhoA = s.density_kg_m3 * A, rhoI = s.density_kg_m3 * I;
+  const double K = s.shear_coefficient * s.shear_modulus_pa * A, q2 = q * q, ks = s.foundation_n_m2;
+  switch (theory)
+  {
+    case BeamTheory::bernoulli_euler:
+      return (EI * q2 * q2 + ks) / rhoA;
+    case BeamTheory::rotary_inertia: // kappa G -> infinity: (E I q^4 + k_s) / (rho A + rho I q^2)
+      return (EI * q2 * q2 + ks) / (rhoA + rhoI * q2);
+    case BeamTheory::shear: // rho I -> 0: the bending stiffness in series with the shear stiffness
+      return (ks + EI * q2 * q2 * K / (EI * q2 + K)) / rhoA;
+    case BeamTheory::timoshenko:
+    {
+      // a X^2 - b X + c = 0 in X = omega^2; the lower root without cancellation
+      const double a = rhoA * rhoI, b = rhoA * (EI * q2 + K) + rhoI * (K * q2 + ks), c = K * EI * q2 * q2 + ks * (EI * q2 + K);
+      return 2 * c / (b + std::sqrt(std::max(b * b - 4 * a * c, 0.0)));
+    }
+  }
+  throw std::invalid_argument("flexural branch: unknown beam theory");
 }
 } // namespace usm

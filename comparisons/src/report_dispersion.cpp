@@ -38,6 +38,48 @@ std::string flag(const json &h)
     return beam ? "**beam**" : "**strip**";
   return h.value("flagged", false) ? "**yes**" : "";
 }
+/// Beam theories against the strip: which thickness effect carries the Bernoulli-Euler branch to
+/// the strip's (empty where the summary predates strip_material_beams).
+std::string thickness_effects_markdown(const json &d)
+{
+  const json harmonics = d.value("harmonics", json::array());
+  if (harmonics.empty() || !harmonics[0].contains("strip_material_beams"))
+    return "";
+  const json  p = d.value("parameters", json::object());
+  std::string md = fmt::format(
+    "\n\nWhich thickness effect separates the beam's branch from the strip's: the flexural branch at n k of a beam of the "
+    "strip's own material and section (modulus factor {}, plane {}; plane strain bends with E / (1 - nu^2)), one effect "
+    "at a time: Bernoulli-Euler (the reduced model's kind of beam), rotary inertia alone, shear alone (Cowper's kappa = "
+    "{}), both (Timoshenko); each with f_beam / f_strip - 1. The strip's branch is the one nearest n Omega above: the "
+    "comparison holds where that is its flexural (A0) branch.\n\n"
+    "| n | n k h_s | strip branch [kHz] | Bernoulli-Euler [kHz] | rotary inertia | shear | Timoshenko |\n|---|---|---|---|---|---|---|\n",
+    number(p.value("strip_modulus_factor", json()), "{:.4g}"), p.value("plane_condition", std::string("?")),
+    number(p.value("shear_coefficient", json()), "{:.4f}"));
+  auto cell = [](const json &b, const std::string &t) {
+    return fmt::format("{} ({})", kilohertz(b.value(t + "_hz", json())), percent(b.value(t + "_vs_strip", json())));
+  };
+  for (const json &h : harmonics)
+  {
+    const json b = h.value("strip_material_beams", json::object());
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", number(h.value("n", json()), "{:.0f}"),
+                      number(h.value("wavenumber_times_height", json()), "{:.2f}"), kilohertz(h.value("strip_branch_hz", json())),
+                      cell(b, "bernoulli_euler"), cell(b, "rotary_inertia"), cell(b, "shear"), cell(b, "timoshenko"));
+  }
+  // the computed reading at n = 1: the share of the Bernoulli-Euler gap that each effect closes alone
+  const json   b1  = harmonics[0].value("strip_material_beams", json::object());
+  const auto   gap = [&](const std::string &t) {
+    const json v = b1.value(t + "_vs_strip", json());
+    return v.is_number() ? std::abs(v.get<double>()) : NAN;
+  };
+  const double be = gap("bernoulli_euler"), ri = gap("rotary_inertia"), sh = gap("shear"), ti = gap("timoshenko");
+  if (std::isfinite(be) && std::isfinite(ri) && std::isfinite(sh) && std::isfinite(ti) && be > 0)
+    md += fmt::format(
+      "\nAt n = 1 the Bernoulli-Euler beam lies {} from the strip's branch; rotary inertia alone closes {:.0f} % of that "
+      "gap, shear alone {:.0f} %, both {:.0f} % (the Timoshenko beam {} from it).",
+      percent(b1.value("bernoulli_euler_vs_strip", json())), 100 * (1 - ri / be), 100 * (1 - sh / be), 100 * (1 - ti / be),
+      percent(b1.value("timoshenko_vs_strip", json())));
+  return md;
+}
 } // namespace
 
 std::string dispersion_markdown(const json &modal)
@@ -96,6 +138,7 @@ std::string dispersion_markdown(const json &modal)
       std::abs(limit) <= d.value("flag_distance", 0.0) ? " (within the flag distance: the high harmonics are flagged by it)" : "",
       number(w.value("moving_load_compliance_factor", json()), "{:.2f}"));
   }
+  md += thickness_effects_markdown(d);
   if (d.contains("harmonics_requested") && d["harmonics_requested"].is_number() &&
       d["harmonics_requested"].get<std::size_t>() > d.value("harmonics", json::array()).size())
     md += fmt::format(" Computed up to n = {} of the N = {} harmonics.", d["harmonics"].size(),

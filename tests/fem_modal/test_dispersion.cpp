@@ -317,6 +317,38 @@ BOOST_AUTO_TEST_CASE(high_harmonics_approach_the_rayleigh_limit)
   BOOST_TEST(j["surface_waves"]["rayleigh_limit_distance"].get<double>() == d.rayleigh_limit_distance);
 }
 
+// The beams of the strip's own material (strip_material_beam_hz): Bernoulli-Euler is the reduced
+// model's beam where the strip has the beam's modulus factor (the reference scene: both 0.3, plane
+// stress), and the Timoshenko beam follows the FE strip's branch, which the Bernoulli-Euler beam
+// misses by 39 % at n = 1 (k h_s = 1.76); shear carries most of that. In plane strain the beam
+// bends with E / (1 - nu^2).
+BOOST_AUTO_TEST_CASE(a_timoshenko_beam_of_the_strips_material_follows_the_strip)
+{
+  const DispersionDiagnostics d = dispersion_diagnostics(scene_with(), 3);
+  BOOST_TEST(d.settings.strip_modulus_factor == d.beam_modulus_factor);
+  for (const DispersionHarmonic &h : d.harmonics)
+  {
+    const auto  &b  = h.strip_material_beam_hz;
+    auto         vs = [&](const std::size_t t) { return b[t] / h.strip_branch_hz - 1; };
+    BOOST_TEST(b[0] == h.beam_branch_hz, boost::test_tools::tolerance(1e-12));
+    BOOST_TEST(std::abs(vs(3)) < 0.015, "n = " << h.n << ": Timoshenko " << vs(3));
+    BOOST_TEST(std::abs(vs(2)) < std::abs(vs(1))); // shear alone nearer than rotary inertia alone
+    BOOST_TEST(b[3] < std::min(b[1], b[2]));
+    BOOST_TEST(h.wavenumber_times_height == h.n * 2 * M_PI / scene_with().motor.wavelength_m * scene_with().motor.stator.height_m,
+               boost::test_tools::tolerance(1e-14));
+  }
+  BOOST_TEST(d.harmonics[0].strip_material_beam_hz[0] / d.harmonics[0].strip_branch_hz - 1 > 0.35);
+  BOOST_TEST(d.shear_coefficient == 10 * 1.34 / (12 + 11 * 0.34), boost::test_tools::tolerance(1e-14));
+  const nlohmann::json j = dispersion_json(d);
+  BOOST_TEST(j["harmonics"][0]["strip_material_beams"]["timoshenko_vs_strip"].get<double>() ==
+             d.harmonics[0].strip_material_beam_hz[3] / d.harmonics[0].strip_branch_hz - 1);
+  // plane strain: the strip and its beams both stiffen by 1 / (1 - nu^2) in bending
+  const DispersionDiagnostics e = dispersion_diagnostics(scene_with({{"models.fem.plane_condition", "strain"}}), 1);
+  BOOST_TEST(e.harmonics[0].strip_material_beam_hz[0] / d.harmonics[0].strip_material_beam_hz[0] ==
+               std::sqrt(1 / (1 - 0.34 * 0.34)), boost::test_tools::tolerance(1e-4)); // k_s: 4e-5
+  BOOST_TEST(std::abs(e.harmonics[0].strip_material_beam_hz[3] / e.harmonics[0].strip_branch_hz - 1) < 0.015);
+}
+
 BOOST_AUTO_TEST_CASE(markdown_table_has_a_row_per_harmonic)
 {
   const DispersionDiagnostics d = dispersion_diagnostics(scene_with(), 3);
@@ -335,6 +367,9 @@ BOOST_AUTO_TEST_CASE(markdown_table_has_a_row_per_harmonic)
   BOOST_TEST(md.find("Computed up to n = 3 of the N = 16 harmonics.") != std::string::npos);
   BOOST_TEST(md.find(fmt::format("the strip's shear and Rayleigh speeds are {:.1f} and {:.1f} m/s", d.strip_waves.shear_m_s,
                                  d.strip_waves.rayleigh_m_s)) != std::string::npos);
+  BOOST_TEST(md.find("| n | n k h_s | strip branch [kHz] | Bernoulli-Euler [kHz] | rotary inertia | shear | Timoshenko |") !=
+             std::string::npos);
+  BOOST_TEST(md.find("At n = 1 the Bernoulli-Euler beam lies ") != std::string::npos);
   BOOST_TEST(usm::compare::dispersion_markdown(nlohmann::json{{"f_free_hz", 1.0}}).empty());
   const std::string failed = usm::compare::dispersion_markdown({{"converged", false}, {"error", "SLEPc gave up"}});
   BOOST_TEST(failed.find("not computed (—): SLEPc gave up") != std::string::npos);

@@ -54,6 +54,39 @@ struct LameConstants
 };
 LameConstants lame_constants(double youngs_modulus, double poisson_ratio, bool plane_stress);
 
+/// A beam's flexural wave at wave number q on a Winkler foundation, one thickness effect at a time.
+/// The reduced model's stator is the Bernoulli-Euler beam (eq. 24); a thick strip (the FE stator, k
+/// h_s = 1.76 at the reference wave number) also has rotary inertia and shear. omega^2 of the lower
+/// branch of the Timoshenko equations
+///   (kappa G A q^2 + k_s - rho A omega^2) (E I q^2 + kappa G A - rho I omega^2) = (kappa G A q)^2
+/// and of its limits: kappa G -> infinity (rotary inertia alone, Rayleigh's beam), rho I -> 0 (shear
+/// alone), both (Bernoulli-Euler: omega^2 rho A = E I q^4 + k_s).
+enum class BeamTheory
+{
+  bernoulli_euler,
+  rotary_inertia,
+  shear,
+  timoshenko
+};
+
+/// A rectangular section b h of one material on a foundation k_s [N/m^2] (per unit length of the beam).
+struct BeamSection
+{
+  double youngs_modulus_pa; ///< the bending modulus (a strip in plane strain: E / (1 - nu^2))
+  double shear_modulus_pa;
+  double shear_coefficient; ///< kappa, e.g. cowper_shear_coefficient
+  double density_kg_m3;
+  double width_m, height_m;
+  double foundation_n_m2;
+};
+
+/// omega^2 [1/s^2] of the flexural branch at wave number q [1/m] (the lower root for Timoshenko).
+/// Throws std::invalid_argument for a non-positive modulus, density or dimension.
+double flexural_branch_omega2(const BeamSection &section, double q, BeamTheory theory);
+
+/// Cowper's shear coefficient of a rectangular section, 10 (1 + nu) / (12 + 11 nu).
+double cowper_shear_coefficient(double poisson_ratio);
+
 /// The Winkler limit of the contact zone, the start of both models' contact solves: a sinusoid
 /// A cos(kx) pressed by the preload p on a point layer k_z against a rigid rotor touches over
 /// |kx| < theta with sin(theta) - theta cos(theta) = kappa = p lambda k / (2 k_z A). Returns theta

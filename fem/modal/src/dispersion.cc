@@ -169,12 +169,19 @@ DispersionDiagnostics dispersion_diagnostics(const usm::Scene &scene, const unsi
   d.beam_modulus_factor = scene.motor.stator.modulus_factor;
   d.plane_stress        = periodic_cell_problem(scene, PeriodicCellProblem::Partner::none).plane_stress;
   d.excitation = scene.operating_point.excitation == Excitation::square_wave ? "square_wave" : "first_harmonic";
+  usm::BeamSection strip_beam{};
   {
     const PeriodicCellProblem strip = dispersion_cell_problem(scene, 1, d.settings); // the strip's material
     d.wave_speed_m_s                = scene.motor.wavelength_m * scene.operating_point.frequency_hz;
     d.strip_waves                   = elastic_wave_speeds(strip.stator, strip.plane_stress);
     d.rayleigh_limit_distance       = d.wave_speed_m_s / d.strip_waves.rayleigh_m_s - 1;
     d.moving_load_compliance_factor = moving_load_compliance_factor(strip.stator, strip.plane_stress, d.wave_speed_m_s);
+    // a beam of the strip's material and section, for strip_material_beam_hz
+    const BodyMaterial &m = strip.stator;
+    d.shear_coefficient   = usm::cowper_shear_coefficient(m.poisson_ratio);
+    strip_beam = usm::BeamSection{strip.plane_stress ? m.youngs_modulus_pa : m.youngs_modulus_pa / (1 - m.poisson_ratio * m.poisson_ratio),
+                                  m.youngs_modulus_pa / (2 * (1 + m.poisson_ratio)), d.shear_coefficient, m.density_kg_m3,
+                                  m.width_m, strip.stator_height_m, strip.stator_foundation_n_m2};
   }
 
   const Derived der   = derive(scene); // the reduced model's beam: scene modulus factor
@@ -185,6 +192,7 @@ DispersionDiagnostics dispersion_diagnostics(const usm::Scene &scene, const unsi
     const double kn = n * der.k, omega_n = n * Omega;
     h.n                 = n;
     h.wavenumber_1_m    = kn;
+    h.wavenumber_times_height = kn * scene.motor.stator.height_m;
     h.frequency_hz      = n * scene.operating_point.frequency_hz;
     h.excitation_weight = excitation_weight(scene.operating_point.excitation, n);
 
@@ -210,6 +218,10 @@ DispersionDiagnostics dispersion_diagnostics(const usm::Scene &scene, const unsi
     h.strip_cells_z                     = p.stator_cells;
     h.strip_dofs                        = branch.cell.n_dofs;
 
+    for (const usm::BeamTheory t : {usm::BeamTheory::bernoulli_euler, usm::BeamTheory::rotary_inertia, usm::BeamTheory::shear,
+                                    usm::BeamTheory::timoshenko})
+      h.strip_material_beam_hz[static_cast<std::size_t>(t)] = std::sqrt(usm::flexural_branch_omega2(strip_beam, kn, t)) / (2 * M_PI);
+
     h.beam_flagged  = std::abs(h.beam_distance) <= d.settings.flag_distance;
     h.strip_flagged = std::abs(h.strip_distance) <= d.settings.flag_distance;
     h.flagged       = h.beam_flagged || h.strip_flagged;
@@ -221,6 +233,23 @@ DispersionDiagnostics dispersion_diagnostics(const usm::Scene &scene, const unsi
   return d;
 }
 
+namespace
+{
+/// A harmonic's strip_material_beam_hz, each with its relative distance from the strip's branch.
+nlohmann::json beams(const DispersionHarmonic &h)
+{
+  nlohmann::json j = nlohmann::json::object();
+  const char *names[] = {"bernoulli_euler", "rotary_inertia", "shear", "timoshenko"};
+  for (std::size_t t = 0; t < 4; ++t)
+  {
+    const double f = h.strip_material_beam_hz[t], r = f / h.strip_branch_hz - 1;
+    j[std::string(names[t]) + "_hz"]       = std::isfinite(f) ? nlohmann::json(f) : nlohmann::json(nullptr);
+    j[std::string(names[t]) + "_vs_strip"] = std::isfinite(r) ? nlohmann::json(r) : nlohmann::json(nullptr);
+  }
+  return j;
+}
+} // namespace
+
 nlohmann::json dispersion_json(const DispersionDiagnostics &d)
 {
   using nlohmann::json;
@@ -228,6 +257,7 @@ nlohmann::json dispersion_json(const DispersionDiagnostics &d)
   for (const DispersionHarmonic &h : d.harmonics)
     harmonics.push_back({{"n", h.n},
                          {"wavenumber_1_m", h.wavenumber_1_m},
+                         {"wavenumber_times_height", h.wavenumber_times_height},
                          {"frequency_hz", h.frequency_hz},
                          {"excitation_weight", h.excitation_weight},
                          {"beam_branch_hz", h.beam_branch_hz},
@@ -242,6 +272,7 @@ nlohmann::json dispersion_json(const DispersionDiagnostics &d)
                          {"strip_receptance_asymmetry", h.strip_receptance_asymmetry},
                          {"strip_cells", {h.strip_cells_x, h.strip_cells_z}},
                          {"strip_dofs", h.strip_dofs},
+                         {"strip_material_beams", beams(h)},
                          {"beam_flagged", h.beam_flagged},
                          {"strip_flagged", h.strip_flagged},
                          {"flagged", h.flagged}});
@@ -264,7 +295,12 @@ nlohmann::json dispersion_json(const DispersionDiagnostics &d)
             {"cells_per_wavelength", s.cells_per_wavelength},
             {"cells_through_height", "round(h_s n cells_per_wavelength / lambda), at least " +
                                        std::to_string(s.min_cells_through_height) + ", uniform"},
-            {"branch_share", s.branch_share}}},
+            {"branch_share", s.branch_share},
+            {"strip_material_beams",
+             "the flexural branch at n k of a beam of the strip's material and section (plane strain: E / (1 - nu^2)), "
+             "one thickness effect at a time: Bernoulli-Euler, rotary inertia alone, shear alone, both (Timoshenko); "
+             "<theory>_vs_strip = f_beam / f_strip - 1"},
+            {"shear_coefficient", d.shear_coefficient}}},
           {"surface_waves",
            {{"wave_speed_m_s", d.wave_speed_m_s},
             {"strip_p_wave_speed_m_s", d.strip_waves.p_m_s},

@@ -292,6 +292,18 @@ void PeriodicCell::assemble_system()
   mass_matrix.compress(VectorOperation::add);
 }
 
+/// The contact's share of k_z over the zone, as a foundation of the whole wavelength (0 for a free
+/// stator): <cos^2 kx> over |x| < alpha lambda / 2, relative to the whole wavelength.
+double PeriodicCell::contact_foundation_n_m2() const
+{
+  if (p.partner == PeriodicCellProblem::Partner::none)
+    return 0;
+  const double k_z = p.layer_model == PeriodicCellProblem::LayerModel::foundation
+                       ? p.layer_normal_stiffness_n_m2
+                       : p.layer.width_m * p.layer.youngs_modulus_pa / p.layer_height_m;
+  return k_z * (p.alpha + std::sin(2 * M_PI * p.alpha) / (2 * M_PI));
+}
+
 /// The Bernoulli-Euler beam's omega^2 at k on its foundation (and the contact's share of k_z over
 /// the zone): the eigen-solver's default shift.
 double PeriodicCell::beam_estimate_omega2() const
@@ -299,16 +311,7 @@ double PeriodicCell::beam_estimate_omega2() const
   const BodyMaterial &s = p.stator;
   const double A = s.width_m * p.stator_height_m;
   const double EI = s.youngs_modulus_pa * s.width_m * std::pow(p.stator_height_m, 3) / 12;
-  double k_contact = 0;
-  if (p.partner != PeriodicCellProblem::Partner::none)
-  {
-    const double k_z = p.layer_model == PeriodicCellProblem::LayerModel::foundation
-                         ? p.layer_normal_stiffness_n_m2
-                         : p.layer.width_m * p.layer.youngs_modulus_pa / p.layer_height_m;
-    // <cos^2 kx> over |x| < alpha lambda / 2, relative to the whole wavelength
-    k_contact = k_z * (p.alpha + std::sin(2 * M_PI * p.alpha) / (2 * M_PI));
-  }
-  return (EI * std::pow(k, 4) + p.stator_foundation_n_m2 + k_contact) / (s.density_kg_m3 * A);
+  return (EI * std::pow(k, 4) + p.stator_foundation_n_m2 + contact_foundation_n_m2()) / (s.density_kg_m3 * A);
 }
 
 /// The Timoshenko beam's lower omega^2 at k (shear with Cowper's coefficient and rotary inertia),
@@ -319,13 +322,10 @@ double PeriodicCell::beam_estimate_omega2() const
 double PeriodicCell::timoshenko_estimate_omega2() const
 {
   const BodyMaterial &s = p.stator;
-  const double h = p.stator_height_m, nu = s.poisson_ratio, E = s.youngs_modulus_pa, rho = s.density_kg_m3;
-  const double A = s.width_m * h, I = s.width_m * std::pow(h, 3) / 12;
-  const double kappa_G = 10 * (1 + nu) / (12 + 11 * nu) * E / (2 * (1 + nu));
-  // (rho^2 I / kG) w^4 - (rho A + rho I k^2 + E I rho k^2 / kG) w^2 + (EI k^4 + k_s + k_contact) = 0
-  const double a = rho * rho * I / kappa_G, b = rho * A + rho * I * k * k + E * I * rho * k * k / kappa_G,
-               c = beam_estimate_omega2() * rho * A;
-  return 2 * c / (b + std::sqrt(std::max(b * b - 4 * a * c, 0.0))); // the lower root, without cancellation
+  const usm::BeamSection section{s.youngs_modulus_pa, s.youngs_modulus_pa / (2 * (1 + s.poisson_ratio)),
+                                 usm::cowper_shear_coefficient(s.poisson_ratio), s.density_kg_m3, s.width_m, p.stator_height_m,
+                                 p.stator_foundation_n_m2 + contact_foundation_n_m2()};
+  return usm::flexural_branch_omega2(section, k, usm::BeamTheory::timoshenko);
 }
 
 /// Eigenpair m (phi with its constraints distributed) classified: first-harmonic content of u_z in

@@ -71,6 +71,7 @@ private:
   PeriodicCellResult solve();
   double   beam_estimate_omega2() const;
   double   timoshenko_estimate_omega2() const;
+  double   contact_foundation_n_m2() const;
   void     solve_eigenpairs_and_classify(PeriodicCellResult &result);
   bool     has_operational_pair(const PeriodicCellResult &result) const;
   ModeInfo classify_mode(const Vector<double> &phi, unsigned int m, FEValues<2> &fe_values) const;

@@ -267,6 +267,7 @@ struct DispersionHarmonic
 {
   unsigned int n;
   double wavenumber_1_m;    ///< n k
+  double wavenumber_times_height; ///< n k h_s (thin beam: << 1)
   double frequency_hz;      ///< n f
   double excitation_weight; ///< |Fourier coefficient| of the moment's shape: 4/(n pi) for odd n (square wave), 1 at n = 1 (first harmonic), else 0
   double beam_branch_hz;    ///< omega_b(n k): omega_b^2 rho A = f E I (n k)^4 + k_s
@@ -283,6 +284,12 @@ struct DispersionHarmonic
   double strip_receptance_asymmetry; ///< |C_sin / C_cos - 1| at n Omega (0: a travelling response)
   unsigned int strip_cells_x, strip_cells_z, strip_dofs;
   bool beam_flagged, strip_flagged, flagged;
+  /// The flexural branch at n k of a beam of the strip's own material and section (plane strain: the
+  /// bending modulus E / (1 - nu^2)), one thickness effect at a time, in usm::BeamTheory's order:
+  /// Bernoulli-Euler, rotary inertia alone, shear alone, both (Timoshenko, Cowper's kappa). Which
+  /// effect carries the beam's branch to the strip's (strip_branch_hz: meaningful where that is the
+  /// strip's flexural branch, the A0 wave).
+  std::array<double, 4> strip_material_beam_hz;
 };
 
 /// Plane elastic waves of a body: P (plane stress: the plate's sqrt(E / (rho (1 - nu^2))); plane
@@ -316,6 +323,7 @@ struct DispersionDiagnostics
   ElasticWaveSpeeds strip_waves;
   double            rayleigh_limit_distance       = 0;
   double            moving_load_compliance_factor = 0; ///< D(v_w) of the strip's half-plane
+  double            shear_coefficient = 0; ///< kappa of strip_material_beam_hz (Cowper's, the strip's nu)
   double wall_time_s = 0;
 };
 
