@@ -46,6 +46,24 @@ json effect(const AuditContext &a, const std::string &name, const std::string &h
           {"note", note}};
 }
 
+} // namespace
+
+std::string thickness_effects_note(const json &fem_summary)
+{
+  const std::string beams = "/modal/dispersion/harmonics/0/strip_material_beams/";
+  const double      be = support::optional_number(fem_summary, beams + "bernoulli_euler_vs_strip"),
+               ri = support::optional_number(fem_summary, beams + "rotary_inertia_vs_strip"),
+               sh = support::optional_number(fem_summary, beams + "shear_vs_strip"),
+               ti = support::optional_number(fem_summary, beams + "timoshenko_vs_strip");
+  if (!(std::isfinite(be) && std::isfinite(ri) && std::isfinite(sh) && std::isfinite(ti)))
+    return "";
+  return fmt::format("; frequency, one thickness effect at a time (beams of the strip's material at k): Bernoulli-Euler {:+.1f} %, "
+                     "rotary inertia alone {:+.1f} %, shear alone {:+.1f} %, Timoshenko {:+.1f} % from the strip's branch",
+                     100 * be, 100 * ri, 100 * sh, 100 * ti);
+}
+
+namespace
+{
 /// 1. Bernoulli-Euler beams, with the parts 1a-1c the decomposition's rows split it into.
 json audit_item_beams(const AuditContext &a)
 {
@@ -53,6 +71,7 @@ json audit_item_beams(const AuditContext &a)
   ReducedPoint         v;
   v.alpha    = get(a.f, "/normal_contact/alpha");
   json items = json::array();
+  const std::string frequency_cause = thickness_effects_note(a.f);
   items.push_back(effect(
     a, "1. Bernoulli-Euler stator and rotor (k h_s = " + fmt::format("{:.2f}", derive(st.scene).k * st.scene.motor.stator.height_m) + ")",
     "FE 2D stator (same layer model) vs reduced beam; FE periodic-cell frequency vs beam", v,
@@ -62,8 +81,9 @@ json audit_item_beams(const AuditContext &a)
            ? "confounded: this difference contains the dispersion mismatch of the modulus factor and the "
              "excitation's harmonics besides the kinematics; the causal decomposition (studies.decomposition) "
              "separates them"
-           : "confounded: split into 1a-1c below from the decomposition's rows")
-      : "FE normal contact not run"));
+           : "confounded: split into 1a-1c below from the decomposition's rows") +
+          frequency_cause
+      : "FE normal contact not run" + frequency_cause));
   for (const auto &part : assumption_1_parts(st.decomposition_rows))
     items.push_back(part);
   return items;

@@ -131,3 +131,17 @@ BOOST_AUTO_TEST_CASE(relative_changes_keep_the_sign_of_the_decomposition_for_neg
   BOOST_TEST(r["fem_vs_reduced"].get<double>() == 0.5, boost::test_tools::tolerance(1e-12)); // 50 % faster
   BOOST_TEST(r["fem_vs_reduced"].get<double>() == usm::compare::support::relative_change(-0.6075, -0.405));
 }
+
+BOOST_AUTO_TEST_CASE(the_audit_names_the_thickness_effects_of_the_frequency)
+{
+  // assumption 1's note reads the dispersion diagnostics' beams of the strip's material at n = 1
+  json fem{{"modal", {{"dispersion", {{"harmonics", json::array()}}}}}};
+  BOOST_TEST(usm::compare::rooms::thickness_effects_note(fem).empty());
+  fem["modal"]["dispersion"]["harmonics"].push_back(
+    {{"n", 1},
+     {"strip_material_beams",
+      {{"bernoulli_euler_vs_strip", 0.3922}, {"rotary_inertia_vs_strip", 0.2418}, {"shear_vs_strip", 0.0354}, {"timoshenko_vs_strip", -0.0053}}}});
+  BOOST_TEST(usm::compare::rooms::thickness_effects_note(fem) ==
+             "; frequency, one thickness effect at a time (beams of the strip's material at k): Bernoulli-Euler +39.2 %, "
+             "rotary inertia alone +24.2 %, shear alone +3.5 %, Timoshenko -0.5 % from the strip's branch");
+}
