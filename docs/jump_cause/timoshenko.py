@@ -5,7 +5,9 @@ An experiment, not part of the suite: it needs usm-reduced built from main with
 timoshenko_experiment.patch applied (git apply docs/jump_cause/timoshenko_experiment.patch), which
 reads USM_BEAM_THEORY = rotary_inertia | shear | timoshenko and then replaces the stator beam's
 harmonic stiffness by that theory's and scales the moment load by K / D (normal contact at a fixed
-frequency only). For each slenderness s (height x s, modulus / s^3, density / s; the beam's rho A and
+frequency only), and USM_SURFACE_OFFSET = poisson, which puts the contact at the top of a
+plane-stress strip that thins under bending (w_top = w + nu (h^2/8) w'', first order in (k h)^2).
+For each slenderness s (height x s, modulus / s^3, density / s; the beam's rho A and
 E I held) and Poisson ratio, the theory's modulus factor is calibrated so that its free frequency at
 k equals the Bernoulli-Euler beam's (as the FE strip is calibrated), then the calibrated scene's
 normal contact is solved. One JSON line per run on stdout.
@@ -57,7 +59,10 @@ def main():
     st = scene["motor"]["stator"]
     for nu in (st["poisson_ratio"], 0.0):
         for s in factors:
-            for theory in ("bernoulli_euler", "rotary_inertia", "shear", "timoshenko"):
+            cases = [(t, "none") for t in ("bernoulli_euler", "rotary_inertia", "shear", "timoshenko")]
+            if nu != 0:  # the Poisson offset vanishes with nu
+                cases += [("bernoulli_euler", "poisson"), ("timoshenko", "poisson")]
+            for theory, offset in cases:
                 f = st["modulus_factor"] if theory == "bernoulli_euler" else calibrated_factor(scene, s, theory, nu)
                 sets = [f"motor.stator.height_m={st['height_m'] * s!r}",
                         f"motor.stator.youngs_modulus_pa={st['youngs_modulus_pa'] / s**3!r}",
@@ -67,13 +72,16 @@ def main():
                 env.pop("USM_BEAM_THEORY", None)
                 if theory != "bernoulli_euler":
                     env["USM_BEAM_THEORY"] = theory
+                env.pop("USM_SURFACE_OFFSET", None)
+                if offset != "none":
+                    env["USM_SURFACE_OFFSET"] = offset
                 with tempfile.TemporaryDirectory() as out:
                     cmd = [os.path.join(bin_dir, "usm-reduced"), scene_file, "--study", "normal_contact", "--quiet", "--out", out]
                     for x in sets:
                         cmd += ["--set", x]
                     rc = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
                     n = json.load(open(os.path.join(out, "summary.json")))["normal_contact"] if rc == 0 else {}
-                row = {"s": s, "nu": nu, "theory": theory, "modulus_factor": f, "exit": rc,
+                row = {"s": s, "nu": nu, "theory": theory, "surface_offset": offset, "modulus_factor": f, "exit": rc,
                        "free_frequency_hz": math.sqrt(omega2(scene, s, f, theory, nu)) / (2 * math.pi)}
                 row.update({q: n.get(q) for q in ("alpha", "b_m", "c_m", "moment_amplitude_n")})
                 print(json.dumps(row), flush=True)
