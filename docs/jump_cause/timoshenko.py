@@ -4,13 +4,13 @@
 An experiment, not part of the suite: it needs usm-reduced built from main with
 timoshenko_experiment.patch applied (git apply docs/jump_cause/timoshenko_experiment.patch), which
 reads USM_BEAM_THEORY = rotary_inertia | shear | timoshenko and then replaces the stator beam's
-harmonic stiffness by that theory's and scales the moment load by K / D (normal contact at a fixed
-frequency only), and USM_SURFACE_OFFSET = poisson, which puts the contact at the top of a
+harmonic stiffness by that theory's and scales the moment load by K / D at each frequency (normal
+contact and the resonance's continuation; not the tangential problem), and USM_SURFACE_OFFSET = poisson, which puts the contact at the top of a
 plane-stress strip that thins under bending (w_top = w + nu (h^2/8) w'', first order in (k h)^2).
 For each slenderness s (height x s, modulus / s^3, density / s; the beam's rho A and
 E I held) and Poisson ratio, the theory's modulus factor is calibrated so that its free frequency at
 k equals the Bernoulli-Euler beam's (as the FE strip is calibrated), then the calibrated scene's
-normal contact is solved. One JSON line per run on stdout.
+normal contact and resonance (its sweep-up jump) are solved. One JSON line per run on stdout.
 
   timoshenko.py PATCHED_BUILD_BIN SCENE [s ...]
 """
@@ -75,15 +75,19 @@ def main():
                 env.pop("USM_SURFACE_OFFSET", None)
                 if offset != "none":
                     env["USM_SURFACE_OFFSET"] = offset
-                with tempfile.TemporaryDirectory() as out:
-                    cmd = [os.path.join(bin_dir, "usm-reduced"), scene_file, "--study", "normal_contact", "--quiet", "--out", out]
-                    for x in sets:
-                        cmd += ["--set", x]
-                    rc = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
-                    n = json.load(open(os.path.join(out, "summary.json")))["normal_contact"] if rc == 0 else {}
-                row = {"s": s, "nu": nu, "theory": theory, "surface_offset": offset, "modulus_factor": f, "exit": rc,
+                results, rcs = {}, []
+                for study in ("normal_contact", "resonance"):
+                    with tempfile.TemporaryDirectory() as out:
+                        cmd = [os.path.join(bin_dir, "usm-reduced"), scene_file, "--study", study, "--quiet", "--out", out]
+                        for x in sets:
+                            cmd += ["--set", x]
+                        rc = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
+                        rcs.append(rc)
+                        results[study] = json.load(open(os.path.join(out, "summary.json"))).get(study, {}) if rc == 0 else {}
+                row = {"s": s, "nu": nu, "theory": theory, "surface_offset": offset, "modulus_factor": f, "exit": rcs,
                        "free_frequency_hz": math.sqrt(omega2(scene, s, f, theory, nu)) / (2 * math.pi)}
-                row.update({q: n.get(q) for q in ("alpha", "b_m", "c_m", "moment_amplitude_n")})
+                row.update({q: results["normal_contact"].get(q) for q in ("alpha", "b_m", "c_m", "moment_amplitude_n")})
+                row.update({q: results["resonance"].get(q) for q in ("sweep_up_jump_hz", "sweep_up_end")})
                 print(json.dumps(row), flush=True)
 
 
