@@ -48,18 +48,30 @@ json effect(const AuditContext &a, const std::string &name, const std::string &h
 
 } // namespace
 
-std::string thickness_effects_note(const json &fem_summary)
+std::string thickness_effects_note(const json &fem_summary, const Scene &scene)
 {
+  // the contact surface: the FE top's first harmonic against the prescribed mid-plane one, beside
+  // the first-order Poisson thinning 1 - nu (k h_s)^2 / 8 of a bent plane-stress strip
+  const double top = support::optional_number(fem_summary, "/normal_contact/stator_top_amplitude_m"),
+               mid = support::optional_number(fem_summary, "/normal_contact/stator_amplitude_m");
+  const double kh = 2 * M_PI / scene.motor.wavelength_m * scene.motor.stator.height_m;
+  const std::string surface =
+    std::isfinite(top) && std::isfinite(mid) && mid > 0
+      ? fmt::format("; contact surface: the FE stator top's first harmonic is {:.5f} of the mid-plane's (the beam: 1; "
+                    "first-order Poisson thinning 1 - nu (k h_s)^2/8 = {:.5f})",
+                    top / mid, 1 - scene.motor.stator.poisson_ratio * kh * kh / 8)
+      : std::string();
   const std::string beams = "/modal/dispersion/harmonics/0/strip_material_beams/";
   const double      be = support::optional_number(fem_summary, beams + "bernoulli_euler_vs_strip"),
                ri = support::optional_number(fem_summary, beams + "rotary_inertia_vs_strip"),
                sh = support::optional_number(fem_summary, beams + "shear_vs_strip"),
                ti = support::optional_number(fem_summary, beams + "timoshenko_vs_strip");
   if (!(std::isfinite(be) && std::isfinite(ri) && std::isfinite(sh) && std::isfinite(ti)))
-    return "";
+    return surface;
   return fmt::format("; frequency, one thickness effect at a time (beams of the strip's material at k): Bernoulli-Euler {:+.1f} %, "
                      "rotary inertia alone {:+.1f} %, shear alone {:+.1f} %, Timoshenko {:+.1f} % from the strip's branch",
-                     100 * be, 100 * ri, 100 * sh, 100 * ti);
+                     100 * be, 100 * ri, 100 * sh, 100 * ti) +
+         surface;
 }
 
 namespace
@@ -71,7 +83,7 @@ json audit_item_beams(const AuditContext &a)
   ReducedPoint         v;
   v.alpha    = get(a.f, "/normal_contact/alpha");
   json items = json::array();
-  const std::string frequency_cause = thickness_effects_note(a.f);
+  const std::string frequency_cause = thickness_effects_note(a.f, st.scene);
   items.push_back(effect(
     a, "1. Bernoulli-Euler stator and rotor (k h_s = " + fmt::format("{:.2f}", derive(st.scene).k * st.scene.motor.stator.height_m) + ")",
     "FE 2D stator (same layer model) vs reduced beam; FE periodic-cell frequency vs beam", v,

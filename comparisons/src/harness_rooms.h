@@ -105,10 +105,11 @@ void write_overlay_plots(const SceneRunState &st);
 // audit.cpp
 /// The assumption audit (formulation §7): base point and one or more items per assumption.
 nlohmann::json audit(const SceneRunState &st);
-/// Assumption 1's note on the frequency: the dispersion diagnostics' beams of the strip's material
-/// at n = 1 against the strip's branch, one thickness effect at a time ("" where the FE summary has
-/// none).
-std::string thickness_effects_note(const nlohmann::json &fem_summary);
+/// Assumption 1's note on the thickness: the dispersion diagnostics' beams of the strip's material
+/// at n = 1 against the strip's branch, one thickness effect at a time, and the FE stator top's
+/// first harmonic against the mid-plane's beside the first-order Poisson thinning (each "" where
+/// the FE summary has none).
+std::string thickness_effects_note(const nlohmann::json &fem_summary, const Scene &scene);
 
 // convergence_and_cost.cpp
 nlohmann::json convergence_and_cost(const SceneRunState &st);

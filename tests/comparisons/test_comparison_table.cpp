@@ -135,13 +135,21 @@ BOOST_AUTO_TEST_CASE(relative_changes_keep_the_sign_of_the_decomposition_for_neg
 BOOST_AUTO_TEST_CASE(the_audit_names_the_thickness_effects_of_the_frequency)
 {
   // assumption 1's note reads the dispersion diagnostics' beams of the strip's material at n = 1
+  const usm::Scene scene = usm::load_scene(std::string(USM_SCENE_DIR) + "/reference.json");
   json fem{{"modal", {{"dispersion", {{"harmonics", json::array()}}}}}};
-  BOOST_TEST(usm::compare::rooms::thickness_effects_note(fem).empty());
+  BOOST_TEST(usm::compare::rooms::thickness_effects_note(fem, scene).empty());
   fem["modal"]["dispersion"]["harmonics"].push_back(
     {{"n", 1},
      {"strip_material_beams",
       {{"bernoulli_euler_vs_strip", 0.3922}, {"rotary_inertia_vs_strip", 0.2418}, {"shear_vs_strip", 0.0354}, {"timoshenko_vs_strip", -0.0053}}}});
-  BOOST_TEST(usm::compare::rooms::thickness_effects_note(fem) ==
-             "; frequency, one thickness effect at a time (beams of the strip's material at k): Bernoulli-Euler +39.2 %, "
-             "rotary inertia alone +24.2 %, shear alone +3.5 %, Timoshenko -0.5 % from the strip's branch");
+  const std::string frequency = "; frequency, one thickness effect at a time (beams of the strip's material at k): "
+                                "Bernoulli-Euler +39.2 %, rotary inertia alone +24.2 %, shear alone +3.5 %, Timoshenko "
+                                "-0.5 % from the strip's branch";
+  BOOST_TEST(usm::compare::rooms::thickness_effects_note(fem, scene) == frequency);
+  // and the contact surface: the FE top's first harmonic over the mid-plane's beside the first-order
+  // Poisson thinning of the reference stator (nu 0.34, k h_s = 1.756: 1 - 0.34 * 1.756^2 / 8 = 0.86894)
+  fem["normal_contact"] = {{"stator_top_amplitude_m", 1.85751e-6}, {"stator_amplitude_m", 2e-6}};
+  BOOST_TEST(usm::compare::rooms::thickness_effects_note(fem, scene) ==
+             frequency + "; contact surface: the FE stator top's first harmonic is 0.92876 of the mid-plane's (the beam: 1; "
+                         "first-order Poisson thinning 1 - nu (k h_s)^2/8 = 0.86894)");
 }

@@ -296,3 +296,37 @@ BOOST_AUTO_TEST_CASE(layer_inertia_refused_above_shear_wave_speed)
   BOOST_TEST(with.rotor_mean_m != without.rotor_mean_m);
   BOOST_TEST(std::abs(with.alpha - without.alpha) < 0.05 * without.alpha);
 }
+
+// The contact surface of a bent plane-stress strip: Poisson's effect thins it where it is stretched,
+// so the stator top's first harmonic is 1 - nu (k h_s)^2 / 8 of the prescribed mid-plane one to
+// first order (docs/jump_cause.md §2d), with an error of order (k h_s)^4, and the top follows the
+// mid-plane without nu. Slender strips of the reference scene at a fixed beam (height x s, modulus
+// / s^3, density / s), p2 64 x 16.
+BOOST_AUTO_TEST_CASE(the_stator_top_thins_by_poisson_under_bending)
+{
+  for (const double nu : {0.34, 0.0})
+  {
+    std::vector<double> errors;
+    for (const double s : {0.25, 0.125})
+    {
+      json j = reference_json();
+      j["motor"]["stator"]["height_m"]            = 0.00654 * s;
+      j["motor"]["stator"]["youngs_modulus_pa"]   = 1.1e11 / (s * s * s);
+      j["motor"]["stator"]["density_kg_m3"]       = 8800 / s;
+      j["motor"]["stator"]["poisson_ratio"]       = nu;
+      j["models"]["fem"]["stator_cells_through_height"] = 16;
+      const usm::Scene sc = scene_from(j);
+      const auto       r  = usm::fem::solve_normal_contact(sc, quiet());
+      BOOST_REQUIRE(r.converged);
+      const double kh = 2 * M_PI / sc.motor.wavelength_m * sc.motor.stator.height_m;
+      const double first_order = 1 - nu * kh * kh / 8, ratio = r.stator_top_amplitude_m / r.stator_amplitude_m;
+      errors.push_back(std::abs(ratio - first_order));
+      BOOST_TEST_MESSAGE("nu " << nu << ", s " << s << ": top / mid " << ratio << ", first order " << first_order);
+      BOOST_TEST(errors.back() < 0.05 * std::pow(kh, 4));
+      if (nu > 0)
+        BOOST_TEST(1 - ratio > 0.8 * nu * kh * kh / 8); // the offset itself, not only a bound
+    }
+    if (nu > 0)
+      BOOST_TEST(errors[0] / errors[1] > 8); // (k h)^4: 16 per halving of h
+  }
+}

@@ -71,7 +71,7 @@ void PlanarModel::postprocess_contact(const double mean)
   const double L = scene.motor.wavelength_m;
   std::vector<ContactZone> segs;
   std::vector<double>      end_force; // per segment: F_N at x_end from the cell inside it (the entry's jump, eq. 41)
-  double total = 0, force_integral = 0, p_normal = 0, p_damp = 0, p_relax = 0;
+  double total = 0, force_integral = 0, p_normal = 0, p_damp = 0, p_relax = 0, top_c1 = 0, top_d1 = 0;
   for (std::size_t p = 0; p < contact_pairs.size(); ++p)
   {
     const PairState ps = pair_state(p);
@@ -113,6 +113,14 @@ void PlanarModel::postprocess_contact(const double mean)
         }
       }
     }
+    { // first harmonic of the stator top's u_z (the lower trace of the contact pairs)
+      const QGauss<1> aq(std::max(8, 2 * degree + 4));
+      for (unsigned int q = 0; q < aq.size(); ++q)
+      {
+        const double t = aq.point(q)[0], x = x0 + t * dx, w = aq.weight(q) * dx * 2.0 / L;
+        top_c1 += poly(cs, t) * std::cos(d.k * x) * w, top_d1 += poly(cs, t) * std::sin(d.k * x) * w;
+      }
+    }
     for (int k = 0; k <= 8; ++k)
     {
       const double t = k / 8.0;
@@ -130,6 +138,7 @@ void PlanarModel::postprocess_contact(const double mean)
   }
   result.zones = segs;
   result.alpha = total / L;
+  result.stator_top_amplitude_m = std::hypot(top_c1, top_d1);
   if (!segs.empty())
   {
     const auto it = std::max_element(segs.begin(), segs.end(), [](auto &a, auto &b) {

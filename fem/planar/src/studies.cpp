@@ -133,6 +133,7 @@ nlohmann::json normal_contact_json(const Scene &scene, const NormalContactResult
   nc["rotor_amplitude_m"]  = r.rotor_amplitude_m;
   nc["power_balance"]      = power_balance_json(r.power);
   nc["stator_peak_m"]      = r.stator_peak_m;
+  nc["stator_top_amplitude_m"] = r.stator_top_amplitude_m; // the top's first harmonic (Poisson thinning)
   nc["entry_normal_force_n_m"] = r.entry_normal_force_n_m; // the damped layer's jump of F_N at x~ = c~ (eq. 41)
   nc["stator_A1_m"]        = r.stator_A1_m;
   nc["stator_B1_m"]        = r.stator_B1_m;

@@ -79,6 +79,10 @@ struct NormalContactResult
   double stator_amplitude_m = 0;         ///< |first harmonic| of the mid-plane u_z (formulation §2)
   double stator_A1_m = 0, stator_B1_m = 0; ///< cos / sin coefficients of that harmonic
   double stator_peak_m = 0;              ///< max |u_z - mean| on the mid-plane
+  /// |first harmonic| of the stator top's u_z, where the layer meets it. A bent plane-stress strip
+  /// thins by Poisson's effect: to first order in (k h_s)^2 the top's harmonic is 1 - nu (k h_s)^2 / 8
+  /// of the mid-plane's (the beam has no such offset; docs/jump_cause.md §2d)
+  double stator_top_amplitude_m = 0;
   /// F_N where the layer enters the main zone (x~ = c~) [N/m]: the damped point layer's jump to
   /// d_z dc/dt (eq. 41); zero with an undamped layer
   double entry_normal_force_n_m = 0;
