@@ -50,8 +50,8 @@ std::string thickness_effects_markdown(const json &d)
     "\n\nWhich thickness effect separates the beam's branch from the strip's: the flexural branch at n k of a beam of the "
     "strip's own material and section (modulus factor {}, plane {}; plane strain bends with E / (1 - nu^2)), one effect "
     "at a time: Bernoulli-Euler (the reduced model's kind of beam), rotary inertia alone, shear alone (Cowper's kappa = "
-    "{}), both (Timoshenko); each with f_beam / f_strip - 1. The strip's branch is the one nearest n Omega above: the "
-    "comparison holds where that is its flexural (A0) branch.\n\n"
+    "{}), both (Timoshenko); each with f_beam / f_strip - 1. The strip's branch is the dispersion table's (the one nearest n Omega): "
+    "the comparison holds where that is its flexural (A0) branch.\n\n"
     "| n | n k h_s | strip branch [kHz] | Bernoulli-Euler [kHz] | rotary inertia | shear | Timoshenko |\n|---|---|---|---|---|---|---|\n",
     number(p.value("strip_modulus_factor", json()), "{:.4g}"), p.value("plane_condition", std::string("?")),
     number(p.value("shear_coefficient", json()), "{:.4f}"));
