@@ -165,7 +165,7 @@ private:
       }
       catch (const std::exception &e)
       {
-        if (ends_the_decomposition(e))
+        if (support::ends_the_harness_run(e))
           throw;
         calibration_failure = std::string("modulus calibration: ") + e.what();
         s.motor.stator.modulus_factor = NAN;

@@ -42,11 +42,6 @@ json blank_row()
   return r;
 }
 
-bool ends_the_decomposition(const std::exception &e)
-{
-  return dynamic_cast<const std::bad_alloc *>(&e) || dynamic_cast<const IOError *>(&e);
-}
-
 RowFamily row_family(const DecompositionStep &st, const std::string &kind)
 {
   RowFamily f;
@@ -131,7 +126,7 @@ void calibrate_row_family(DecompositionStep &step, const std::string &kind, cons
       }
       catch (const std::exception &e)
       {
-        if (ends_the_decomposition(e))
+        if (support::ends_the_harness_run(e))
           throw;
         factor = NAN;
       }
@@ -159,7 +154,7 @@ json timed_row(json r, Body &&body)
   }
   catch (const std::exception &e)
   {
-    if (ends_the_decomposition(e))
+    if (support::ends_the_harness_run(e))
       throw;
     r["failure"] = part + ": " + e.what();
   }

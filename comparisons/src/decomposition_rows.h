@@ -48,7 +48,7 @@ RowFamily row_family(const DecompositionStep &step, const std::string &kind);
 /// Fills step.family_modulus_factors for a calibrated FE row (step.calibrated_modulus, a finite
 /// factor, `kind` not none): `factor_on_mesh` of every member of row_family(step, kind) but the
 /// row's own, which keeps its factor. A calibration that throws gives NaN for that member, unless
-/// ends_the_decomposition says the run ends. Called before the rows are solved (the calibrations
+/// support::ends_the_harness_run says the run ends. Called before the rows are solved (the calibrations
 /// are SLEPc solves, not to be run from the rows' threads).
 void calibrate_row_family(DecompositionStep &step, const std::string &kind, const std::function<double(const Scene &)> &factor_on_mesh);
 
@@ -58,8 +58,4 @@ void calibrate_row_family(DecompositionStep &step, const std::string &kind, cons
 /// the failure's reason (the exception is then rethrown).
 Scene recorded_calibration(const Scene &s, double target_hz, nlohmann::json entry, nlohmann::json &records);
 #endif
-
-/// A failure inside a row is that row's (shown as not computed with the reason), except memory
-/// and I/O, which end the run as everywhere else.
-bool ends_the_decomposition(const std::exception &e);
 } // namespace usm::compare::decomposition_rows

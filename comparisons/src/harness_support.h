@@ -4,10 +4,13 @@
 // an error naming it).
 #pragma once
 
+#include <usm/exit_status.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +30,15 @@ inline nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v
 inline double relative_change(double x, double y)
 {
   return std::isfinite(x) && std::isfinite(y) && y != 0 ? (x - y) / y : NAN;
+}
+
+/// A failure inside one row, bar or member of a harness study is that part's (its values null, the
+/// reason kept), except memory and I/O, which end the run. Narrower than usm::ends_the_run: a scene
+/// a member cannot be built from (SceneError, e.g. a mesh that cannot be coarsened) is the member's
+/// failure.
+inline bool ends_the_harness_run(const std::exception &e)
+{
+  return dynamic_cast<const std::bad_alloc *>(&e) || dynamic_cast<const IOError *>(&e);
 }
 
 /// The number at a JSON pointer of a summary that must hold it: null (a value not computed) reads

@@ -103,12 +103,6 @@ Values fem_values(const Scene &s, const fem::SolveOptions &o)
 }
 #endif
 
-/// A failure that ends the whole run (memory, I/O) rather than one row or one bar.
-bool ends_the_run(const std::exception &e)
-{
-  return dynamic_cast<const std::bad_alloc *>(&e) || dynamic_cast<const IOError *>(&e);
-}
-
 /// A member of a bar's family: its values, or NaN for each (so that the bars are absent, never
 /// made up) with the reason appended to `failures`.
 Values member_or_nan(const std::function<Values()> &solve, json &failures)
@@ -119,7 +113,7 @@ Values member_or_nan(const std::function<Values()> &solve, json &failures)
   }
   catch (const std::exception &e)
   {
-    if (ends_the_run(e))
+    if (support::ends_the_harness_run(e))
       throw;
     failures.push_back(e.what());
     Values v;
@@ -312,7 +306,7 @@ json run_slenderness(const Scene &scene, const StudySettings::Slenderness &setti
     }
     catch (const std::exception &e)
     {
-      if (ends_the_run(e))
+      if (support::ends_the_harness_run(e))
         throw;
       row["converged"] = false;
       row["failure"]   = e.what();

@@ -75,7 +75,7 @@ if(TARGET usm_fem_planar AND TARGET usm_fem_modal)
 endif()
 
 # the harness's summary look-ups: a mistyped key throws naming it (issue 13)
-usm_add_test(test_harness_support SOURCES test_harness_support.cpp LIBS nlohmann_json::nlohmann_json LABEL unit TIMEOUT 60)
+usm_add_test(test_harness_support SOURCES test_harness_support.cpp LIBS usm_common nlohmann_json::nlohmann_json LABEL unit TIMEOUT 60)
 target_include_directories(test_harness_support PRIVATE ${CMAKE_SOURCE_DIR}/comparisons/src)
 
 # the summary table's verdicts: error bars, grading, turning point against branch end
