@@ -54,7 +54,7 @@ std::string thickness_effects_note(const json &fem_summary, const Scene &scene)
   // the first-order Poisson thinning 1 - nu (k h_s)^2 / 8 of a bent plane-stress strip
   const double top = support::optional_number(fem_summary, "/normal_contact/stator_top_amplitude_m"),
                mid = support::optional_number(fem_summary, "/normal_contact/stator_amplitude_m");
-  const double kh = 2 * M_PI / scene.motor.wavelength_m * scene.motor.stator.height_m;
+  const double kh = derive(scene).k * scene.motor.stator.height_m;
   const std::string surface =
     std::isfinite(top) && std::isfinite(mid) && mid > 0
       ? fmt::format("; contact surface: the FE stator top's first harmonic is {:.5f} of the mid-plane's (the beam: 1; "

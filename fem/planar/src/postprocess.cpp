@@ -9,6 +9,39 @@
 
 namespace usm::fem::planar
 {
+namespace
+{
+/// The first Fourier harmonic of a trace along the contact surface (cos and sin parts over the
+/// wavelength L, 2/L int w cos kx dx), summed cell by cell: Gauss quadrature of the trace's
+/// polynomial times cos/sin, exact to well below the traces' error for these orders.
+class FirstHarmonic
+{
+public:
+  FirstHarmonic(const double k, const double L, const int degree)
+    : k(k)
+    , L(L)
+    , quadrature(std::max(8, 2 * degree + 4))
+  {}
+
+  /// adds one cell [x0, x0 + dx] whose trace has the monomial coefficients c in t = (x - x0)/dx
+  void add_cell(const std::vector<double> &c, const double x0, const double dx)
+  {
+    for (unsigned int q = 0; q < quadrature.size(); ++q)
+    {
+      const double t = quadrature.point(q)[0], x = x0 + t * dx, w = quadrature.weight(q) * dx * 2.0 / L;
+      cos_part += poly(c, t) * std::cos(k * x) * w, sin_part += poly(c, t) * std::sin(k * x) * w;
+    }
+  }
+
+  double amplitude() const { return std::hypot(cos_part, sin_part); }
+
+private:
+  double          k, L;
+  const QGauss<1> quadrature;
+  double          cos_part = 0, sin_part = 0;
+};
+} // namespace
+
 void PlanarModel::postprocess(const StatorHarmonic &harmonic)
 {
   const double mean = postprocess_stator(harmonic);
@@ -48,20 +81,13 @@ double PlanarModel::postprocess_stator(const StatorHarmonic &harmonic)
   result.rotor_mean_m       = solution(i_wr) - mean;
   if (flexible())
   { // first harmonic of the rotor bottom's u_z (the upper trace of the contact pairs)
-    double C1 = 0, D1 = 0;
-    const QGauss<1> aq(std::max(8, 2 * degree + 4));
+    FirstHarmonic rotor(d.k, L, degree);
     for (std::size_t p = 0; p < contact_pairs.size(); ++p)
     {
-      const auto  &cell = rotor_bottom_cells[p];
-      const double x0 = cell->vertex(0)[0], dx = cell->vertex(1)[0] - x0;
-      const auto   cu = rotor_bottom_trace(p, 1);
-      for (unsigned int q = 0; q < aq.size(); ++q)
-      {
-        const double t = aq.point(q)[0], x = x0 + t * dx, w = aq.weight(q) * dx * 2.0 / L;
-        C1 += poly(cu, t) * std::cos(d.k * x) * w, D1 += poly(cu, t) * std::sin(d.k * x) * w;
-      }
+      const auto &cell = rotor_bottom_cells[p];
+      rotor.add_cell(rotor_bottom_trace(p, 1), cell->vertex(0)[0], cell->vertex(1)[0] - cell->vertex(0)[0]);
     }
-    result.rotor_amplitude_m = std::hypot(C1, D1);
+    result.rotor_amplitude_m = rotor.amplitude();
   }
   return mean;
 }
@@ -71,7 +97,8 @@ void PlanarModel::postprocess_contact(const double mean)
   const double L = scene.motor.wavelength_m;
   std::vector<ContactZone> segs;
   std::vector<double>      end_force; // per segment: F_N at x_end from the cell inside it (the entry's jump, eq. 41)
-  double total = 0, force_integral = 0, p_normal = 0, p_damp = 0, p_relax = 0, top_c1 = 0, top_d1 = 0;
+  double total = 0, force_integral = 0, p_normal = 0, p_damp = 0, p_relax = 0;
+  FirstHarmonic       stator_top(d.k, L, degree); // first harmonic of the stator top's u_z
   for (std::size_t p = 0; p < contact_pairs.size(); ++p)
   {
     const PairState ps = pair_state(p);
@@ -113,14 +140,7 @@ void PlanarModel::postprocess_contact(const double mean)
         }
       }
     }
-    { // first harmonic of the stator top's u_z (the lower trace of the contact pairs)
-      const QGauss<1> aq(std::max(8, 2 * degree + 4));
-      for (unsigned int q = 0; q < aq.size(); ++q)
-      {
-        const double t = aq.point(q)[0], x = x0 + t * dx, w = aq.weight(q) * dx * 2.0 / L;
-        top_c1 += poly(cs, t) * std::cos(d.k * x) * w, top_d1 += poly(cs, t) * std::sin(d.k * x) * w;
-      }
-    }
+    stator_top.add_cell(cs, x0, dx); // the lower trace of the contact pairs
     for (int k = 0; k <= 8; ++k)
     {
       const double t = k / 8.0;
@@ -138,7 +158,7 @@ void PlanarModel::postprocess_contact(const double mean)
   }
   result.zones = segs;
   result.alpha = total / L;
-  result.stator_top_amplitude_m = std::hypot(top_c1, top_d1);
+  result.stator_top_amplitude_m = stator_top.amplitude();
   if (!segs.empty())
   {
     const auto it = std::max_element(segs.begin(), segs.end(), [](auto &a, auto &b) {
