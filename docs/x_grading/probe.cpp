@@ -1,24 +1,27 @@
 // Measurement driver of docs/x_grading.md (not a test, not a product program): on a scene with
-// dotted overrides key=value (numbers), the FE normal contact, the stick/slip operating point at
+// dotted overrides key=value (those of usm-fem's --set), the FE normal contact, the stick/slip operating point at
 // --probe V (m/s) and, with --no-load, the no-load speed (speed_force_study with 2 points up to the
 // no-load speed); with --jumps, the resonance's jump frequencies (jump_frequencies_study: the sweeps
 // to their first turning point); one JSON line on stdout with the values and the wall times. A
 // scene with models.fem.modulus_calibration = free_frequency is calibrated on its own mesh first;
 // --calibrate-to HZ calibrates it on its own mesh to HZ instead (the radial variation's rows: the
 // annulus's free frequency, from the factor the overrides give).
-//   x_grading_probe SCENE [--probe V] [--no-load] [--jumps up|down|both] [--calibrate-to HZ] key=value...
+//   x_grading_probe SCENE [--probe V] [--no-load] [--jumps up|down|both] [--calibrate-to HZ] [--samples FILE]
+//                   [key=value...]   (overrides as usm-fem's --set: a bare word is a string)
 #include <usm/fem/jump_frequencies.hpp>
 #include <usm/fem/modal.hpp>
 #include <usm/fem/planar.hpp>
+#include <usm/cli.hpp>
 #include <usm/exit_status.hpp>
 #include <usm/scene.hpp>
+
+#include <CLI/CLI.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 
 int main(int argc, char **argv)
@@ -27,79 +30,43 @@ int main(int argc, char **argv)
   // the exit-code contract (contracts.md): bad input 1 (naming the key and the file), a solve that
   // does not converge 2, anything else 3; never an uncaught exception
   return usm::run_guarded("x_grading_probe", [&]() -> int {
-  if (argc < 2)
-    throw usm::InputError("usage: x_grading_probe SCENE [--probe V] [--no-load] [--jumps up|down|both] [--calibrate-to HZ] key=value...");
   using nlohmann::json;
   using Clock = std::chrono::steady_clock;
   auto since  = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
-  std::ifstream in(argv[1]);
-  if (!in)
-    throw usm::InputError(std::string(argv[1]) + ": cannot read the scene");
-  json j;
+  // the command line by CLI11, as the programs' (usm::parse_arguments: --help 0, errors 1)
+  CLI::App    app{"Measurement driver of docs/x_grading.md (FE normal contact, operating point, no-load speed, jumps)",
+               "x_grading_probe"};
+  std::string scene_file, samples_file, jump_sides;
+  std::vector<std::string> assignments;
+  double      probe = NAN, calibrate_to_hz = NAN;
+  bool        no_load = false;
+  app.add_option("scene", scene_file, "scene file (JSON)")->required()->check(CLI::ExistingFile);
+  app.add_option("overrides", assignments, "dotted scene keys KEY=VALUE, as usm-fem's --set");
+  app.add_option("--probe", probe, "the stick/slip operating point at this rotor speed v_r [m/s]");
+  app.add_flag("--no-load", no_load, "the no-load speed (speed_force_study with 2 points)");
+  app.add_option("--jumps", jump_sides, "the resonance's jump frequencies")->check(CLI::IsMember({"up", "down", "both"}));
+  app.add_option("--calibrate-to", calibrate_to_hz, "calibrate the stator modulus on this mesh to this free frequency [Hz]");
+  app.add_option("--samples", samples_file, "write the operating point's F_N, F_T, u, v_rel and state per sample (CSV)");
+  if (int exit_code = 0; !usm::parse_arguments(app, argc, argv, exit_code))
+    return exit_code;
+  const bool jumps = !jump_sides.empty(), jump_up = jumps && jump_sides != "down", jump_down = jumps && jump_sides != "up";
+  std::vector<usm::Override> overrides;
+  for (const auto &a : assignments)
+    overrides.push_back(usm::parse_override(a));
+  // the FE's settings only: the scene's reduced section is not read (its keys need not be valid here)
+  std::ifstream in(scene_file);
+  json          j;
   try
   {
     in >> j;
   }
   catch (const json::parse_error &e)
   {
-    throw usm::InputError(std::string(argv[1]) + ": not JSON: " + e.what());
+    throw usm::InputError(scene_file + ": not JSON: " + e.what());
   }
-  double probe   = NAN, calibrate_to_hz = NAN;
-  bool   no_load = false, jumps = false, jump_up = false, jump_down = false;
-  std::string samples_file; // --samples FILE: the operating point's F_N, F_T, u, v_rel, state per sample
-  auto next = [&](int &a) -> std::string {
-    if (a + 1 >= argc)
-      throw usm::InputError(std::string(argv[a]) + ": a value must follow");
-    return argv[++a];
-  };
-  auto number = [&](int &a) {
-    const std::string opt = argv[a], v = next(a);
-    try
-    {
-      return std::stod(v);
-    }
-    catch (const std::exception &)
-    {
-      throw usm::InputError(opt + " " + v + ": not a number");
-    }
-  };
-  for (int a = 2; a < argc; ++a)
-  {
-    const std::string s = argv[a];
-    if (s == "--probe")
-      probe = number(a);
-    else if (s == "--no-load")
-      no_load = true;
-    else if (s == "--jumps") // up, down or both
-    {
-      const std::string w = next(a);
-      jump_up = w != "down", jump_down = w != "up", jumps = true;
-    }
-    else if (s == "--calibrate-to")
-      calibrate_to_hz = number(a);
-    else if (s == "--samples")
-      samples_file = next(a);
-    else
-    {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw usm::InputError("'" + s + "': neither an option nor an override key=value");
-      json      *node = &j;
-      std::stringstream path(s.substr(0, eq));
-      for (std::string k; std::getline(path, k, '.');)
-        node = &(*node)[k];
-      try
-      {
-        *node = json::parse(s.substr(eq + 1));
-      }
-      catch (const json::parse_error &)
-      {
-        throw usm::InputError("override '" + s + "': the value is not JSON (a string needs its quotes)");
-      }
-    }
-  }
-  j["models"].erase("reduced");
-  const usm::Scene given = usm::parse_scene(j.dump(), argv[1]);
+  if (j.contains("models") && j["models"].is_object())
+    j["models"].erase("reduced");
+  const usm::Scene given = usm::parse_scene(j.dump(), scene_file, overrides);
   const usm::Scene scene = std::isfinite(calibrate_to_hz) ? usm::fem::with_calibrated_modulus(given, calibrate_to_hz)
                            : given.fem->modulus_calibration == "free_frequency"
                              ? usm::fem::with_calibrated_modulus(given, usm::fem::beam_free_frequency_hz(given))
