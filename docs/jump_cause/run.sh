@@ -18,9 +18,9 @@ r = s["resonance"]
 print(json.dumps({"case": sys.argv[2], "model": "reduced", "overrides": sys.argv[3:],
                   "sweep_up_jump_hz": r.get("sweep_up_jump_hz")}))
 PY
-fe=$(OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "$build/bin/x_grading_probe" "$scene" --jumps up "$@")
-python3 - "$case" "$fe" "$@" >> "$out" <<'PY'
+OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "$build/bin/x_grading_probe" "$scene" --jumps up "$@" > "$tmp/fe.json"
+python3 - "$case" "$tmp/fe.json" "$@" >> "$out" <<'PY'
 import json, sys
-d = json.loads(sys.argv[2]); d.update({"case": sys.argv[1], "model": "fem", "overrides": sys.argv[3:]})
+d = json.load(open(sys.argv[2])); d.update({"case": sys.argv[1], "model": "fem", "overrides": sys.argv[3:]})
 print(json.dumps(d))
 PY
