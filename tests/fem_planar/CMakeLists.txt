@@ -11,6 +11,8 @@ endforeach()
 target_include_directories(test_planar_bodies PRIVATE ${CMAKE_SOURCE_DIR}/fem/planar/src)
 # find_turning_points (fem/planar/src/planar_model.h) on traces made up here
 target_include_directories(test_planar_continuation PRIVATE ${CMAKE_SOURCE_DIR}/fem/planar/src)
+# the stiff strip's sweep is calibrated to the beam's free frequency (fem/modal)
+target_link_libraries(test_planar_continuation PRIVATE usm_fem_modal)
 # the one FE driver (fem/planar/src/study_runs.cpp) and the defects of the two it replaced
 usm_add_test(test_fe_studies SOURCES test_fe_studies.cpp LIBS usm_fem_planar usm_common LABEL fem TIMEOUT 300)
 # The Newton Jacobian with stick/slip and F_T fed back (issue 11, "Speed"): the test includes the

@@ -2,11 +2,17 @@
 // by pseudo-arclength continuation through the turning points.
 #define BOOST_TEST_MODULE fem_planar_continuation
 #include "planar_fixtures.hpp"
+#include "../support/parallel_fixture.hpp"
 #include <usm/fem/jump_frequencies.hpp>
+#include <usm/fem/modal.hpp>
 
 #include "turning_points.h"
 
 using namespace planar_test;
+
+// MPI, PETSc and SLEPc for the modulus calibration (fem/modal)
+using usm::test::ParallelFixture;
+BOOST_TEST_GLOBAL_FIXTURE(ParallelFixture);
 
 // Speed-force curve by continuation in v_r: stall at mu F_axial, F_motor decreasing in |v_r|,
 // and at the no-load speed int F_T = 0 with stick between slip zones of both signs.
@@ -135,4 +141,34 @@ BOOST_AUTO_TEST_CASE(no_turning_point_is_taken_in_full_contact)
   const auto partial = sweep(0.999);
   BOOST_TEST(partial.folds.size() == 2u); // the maximum at 38079.5 and the real one (the minimum at 38077.4 is in full contact)
   BOOST_TEST(partial.sweep_up_jump_hz < 38100.0);
+}
+
+// The calibrated scene's beam on a strip 8 times thinner (s = 1/8: E x 512, rho x 8, h / 8; E h^3
+// and rho h held) starts the sweep up in full contact, where the problem at fixed f is linear and f
+// rises along the branch. R's terms are large there against their change with f, so dR/df by
+// central differences needs a step far above their round-off: with h = 1e-6 f this sweep (16 x 8)
+// walked in f by hertz at R's round-off floor and ended after 175 steps without a turning point
+// (docs/jump_cause.md §3; 64 x 16: 190 steps). Independent check: the reduced beam's jump, which the
+// slender strip approaches as s^2 (s = 1/8: 4.4 Hz on this mesh, 1.4 Hz on 64 x 16).
+BOOST_AUTO_TEST_CASE(a_stiff_strip_sweeps_through_full_contact_to_its_jump)
+{
+  const std::vector<usm::Override> slender = {{"motor.stator.height_m", "0.0008175"},
+                                              {"motor.stator.youngs_modulus_pa", "56320000000000.0"},
+                                              {"motor.stator.density_kg_m3", "70400.0"},
+                                              {"models.fem.cells_per_wavelength", "16"},
+                                              {"models.fem.resonance_cells_per_wavelength", "16"},
+                                              {"models.fem.stator_cells_through_height", "8"}};
+  const usm::Scene given = usm::load_scene(std::string(USM_SCENE_DIR) + "/calibrated.json", slender);
+  const usm::Scene scene = usm::fem::with_calibrated_modulus(given, usm::fem::beam_free_frequency_hz(given));
+  const auto       fe    = usm::fem::jump_frequencies_study(scene, true, false, quiet());
+  BOOST_REQUIRE(fe.converged);
+  BOOST_TEST(fe.sweep_up_end == "first turning point");
+  const auto &q       = *given.studies.resonance;
+  const auto  reduced = usm::reduced::resonance_curve(given, given.reduced->harmonics, q.frequency_min_hz,
+                                                      q.frequency_max_hz, q.max_steps, q.step, false);
+  BOOST_REQUIRE(reduced.sweep_up_jump_hz.has_value());
+  BOOST_TEST_MESSAGE("s = 1/8, 16 x 8: FE jump " << fe.sweep_up_jump_hz << " Hz in " << fe.steps << " steps, reduced "
+                                                 << *reduced.sweep_up_jump_hz << " Hz");
+  BOOST_TEST(std::abs(fe.sweep_up_jump_hz - *reduced.sweep_up_jump_hz) < 10.0);
+  BOOST_TEST(fe.steps < 60); // 27; the noisy derivative's walk took 175 without reaching the fold
 }

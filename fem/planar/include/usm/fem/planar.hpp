@@ -158,7 +158,12 @@ struct SpeedForceSettings
 /// Pseudo-arclength continuation in the frequency (resonance.cpp).
 struct ResonanceSettings
 {
-  double derivative_step      = 1e-6;      ///< dR/df by central differences, h = this x f
+  /// dR/df by central differences, h = this x f. R is quadratic in f in full contact (the bulk's
+  /// convected inertia rho v_w^2, the dashpot's v_w) and smooth in partial contact, so central
+  /// differences lose nothing there and O(h^2) elsewhere; but the round-off of R's own terms over
+  /// 2h must stay far below h dR/df. With 1e-6 it did not on a strip stiffened 512 times (the
+  /// corrector walked in f by hertz at R's round-off floor, sweeps found no jump; docs/jump_cause.md §3).
+  double derivative_step      = 1e-4;
   double tolerance_floor      = 1e-9;      ///< corrector: relative residual below max(models.fem.tolerance, this)
   double arclength_tolerance  = 1e-10;     ///< and |arclength equation| below this
   int    corrector_iterations = 15;        ///< Keller's bordered corrector: at most this many iterations
