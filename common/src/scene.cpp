@@ -101,7 +101,9 @@ StudySettings read_studies(Reader &r)
   s.annular          = r.section(st + "annular");
   if (r.section(st + "slenderness"))
     s.slenderness = StudySettings::Slenderness{r.numbers(st + "slenderness.factors", 1e-3, 1e3, {1.0, 0.5, 0.25}),
-                                               r.boolean(st + "slenderness.error_bars", true), s.resonance};
+                                               r.boolean(st + "slenderness.error_bars", true),
+                                               r.choice(st + "slenderness.error_bar_family", {"coarsened", "bracketing"}, "coarsened"),
+                                               s.resonance};
   if (r.section(st + "fem_convergence"))
     s.fem_convergence = StudySettings::FemConvergence{
       r.integer(st + "fem_convergence.coarsest_cells_per_wavelength", 4, 1 << 12, 16),

@@ -180,7 +180,7 @@ Scene fem_scene_of(const Scene &s)
   return out;
 }
 
-json fem_row(const Scene &given, const bool error_bars, const fem::SolveOptions &o)
+json fem_row(const Scene &given, const bool error_bars, const std::string &family_kind, const fem::SolveOptions &o)
 {
   const Scene  s          = fem_scene_of(given);
   const bool   calibrated = given.fem->modulus_calibration == "free_frequency";
@@ -190,31 +190,38 @@ json fem_row(const Scene &given, const bool error_bars, const fem::SolveOptions 
   r["mesh"]               = fem_mesh_name(s);
   if (!error_bars)
     return r;
-  // the row's mesh coarsened by 4 and 2 in every direction at the held factor (the decomposition's
-  // "coarsened" family: the bar of the finest member, Roache's GCI)
+  // the row's other members at the held factor: its mesh coarsened by 4 and 2 in every direction
+  // (the decomposition's "coarsened" family: the bar of the finest member, Roache's GCI), or
+  // coarsened and refined by 2 ("bracketing": the row in the middle)
   // A member that cannot be solved (a mesh that cannot be coarsened, a sweep that does not
   // converge) leaves the row's values and takes away the bars it would give.
+  const bool  bracketing = family_kind == "bracketing";
+  const auto  member_mesh = [&](const Scene &x, const int m) {
+    return bracketing ? (m == 0 ? coarsened_fem_mesh(x, 1) : refined_fem_mesh(x, 1)) : coarsened_fem_mesh(x, m == 0 ? 2 : 1);
+  };
+  const std::size_t   reported = bracketing ? 1 : 2;
   std::vector<Values> members;
   std::vector<double> factors;
   std::vector<std::string> names;
   json failures = json::array();
-  for (const int level : {2, 1})
+  for (const int m : {0, 1})
   {
-    members.push_back(member_or_nan([&] { return fem_values(coarsened_fem_mesh(s, level), o); }, failures));
+    members.push_back(member_or_nan([&] { return fem_values(member_mesh(s, m), o); }, failures));
     try
     {
-      names.push_back(fem_mesh_name(coarsened_fem_mesh(s, level)));
+      names.push_back(fem_mesh_name(member_mesh(s, m)));
     }
     catch (const SceneError &)
     {
-      names.push_back(fmt::format("{} coarsened by {}", fem_mesh_name(s), 1 << level));
+      names.push_back(fmt::format("{} {} by {}", fem_mesh_name(s), bracketing && m == 1 ? "refined" : "coarsened",
+                                  bracketing ? 2 : (m == 0 ? 4 : 2)));
     }
 #ifdef USM_HAVE_FEM_MODAL
     if (calibrated)
     {
       const Values f = member_or_nan(
         [&] {
-          return Values{{"factor", fem::with_calibrated_modulus(coarsened_fem_mesh(given, level), fem::beam_free_frequency_hz(given))
+          return Values{{"factor", fem::with_calibrated_modulus(member_mesh(given, m), fem::beam_free_frequency_hz(given))
                                      .motor.stator.modulus_factor}};
         },
         failures);
@@ -222,15 +229,20 @@ json fem_row(const Scene &given, const bool error_bars, const fem::SolveOptions 
     }
 #endif
   }
-  const std::string family = fmt::format("{}, {}, {} (held factor)", names[0], names[1], fem_mesh_name(s));
+  // the family coarsest first, the row at `reported`
+  const auto in_order = [&](const double a, const double b, const double row) {
+    return bracketing ? std::vector<double>{a, row, b} : std::vector<double>{a, b, row};
+  };
+  const std::string family = bracketing ? fmt::format("{}, {} (the row), {} (held factor)", names[0], fem_mesh_name(s), names[1])
+                                        : fmt::format("{}, {}, {} (held factor)", names[0], names[1], fem_mesh_name(s));
   json est = json::object();
   for (const auto &q : quantities())
-    est[q] = estimate_json({members[0].at(q), members[1].at(q), v.at(q)}, family, 2);
+    est[q] = estimate_json(in_order(members[0].at(q), members[1].at(q), v.at(q)), family, reported);
   if (calibrated)
   {
     // the calibration's own mesh error carried by the sensitivity (add_calibration_part)
-    factors.push_back(s.motor.stator.modulus_factor);
-    const json   e   = estimate_json(factors, family, 2, fe_estimate_settings(FeQuantity::eigenvalue, s.fem->degree));
+    factors = in_order(factors.size() > 0 ? factors[0] : NAN, factors.size() > 1 ? factors[1] : NAN, s.motor.stator.modulus_factor);
+    const json   e   = estimate_json(factors, family, reported, fe_estimate_settings(FeQuantity::eigenvalue, s.fem->degree));
     const double e_f = e["error_estimate"].is_number() ? e["error_estimate"].get<double>() : NAN;
     const double step = 1e-4 * s.motor.stator.modulus_factor;
     Scene        moved = s;
@@ -276,6 +288,7 @@ json run_slenderness(const Scene &scene, const StudySettings::Slenderness &setti
   const bool  error_bars = settings.error_bars;
   json        out{{"factors", factors},
            {"held", "rho A, E I and the foundation of the scene's beam: h_s x s, E / s^3, rho / s"},
+           {"error_bar_family", settings.error_bar_family},
            {"rows", json::array()}};
 #ifndef USM_HAVE_FEM_PLANAR
   out["not_run"] = "usm-compare was built without fem/planar";
@@ -301,7 +314,7 @@ json run_slenderness(const Scene &scene, const StudySettings::Slenderness &setti
     try
     {
       row["reduced"] = reduced_row(sc, error_bars);
-      row["fem"]     = fem_row(sc, error_bars, o);
+      row["fem"]     = fem_row(sc, error_bars, settings.error_bar_family, o);
       row["converged"] = true;
     }
     catch (const std::exception &e)
@@ -381,7 +394,11 @@ std::string slenderness_markdown(const json &sl)
                    std::string(sl["rows"][0].contains("fem") && sl["rows"][0]["fem"].contains("calibration_error")
                                  ? ", the modulus calibrated on each row's own scene and mesh"
                                  : "") +
-                   "; bars: FE the mesh coarsened by 4 and 2 (and the calibration's part), reduced N, 2N, 4N. "
+                   "; bars: FE the mesh " +
+                   std::string(sl.value("error_bar_family", std::string("coarsened")) == "bracketing"
+                                 ? "coarsened and refined by 2 in every direction"
+                                 : "coarsened by 4 and 2") +
+                   " (and the calibration's part), reduced N, 2N, 4N. "
                    "Order: log(Δ_prev/Δ)/log(s_prev/s) against the row before.\n\n";
   md += "| s | h_s [mm] | quantity | FE | reduced | FE − reduced | order in s |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto &row : sl["rows"])

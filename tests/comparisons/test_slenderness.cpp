@@ -190,6 +190,49 @@ BOOST_AUTO_TEST_CASE(a_row_bar_covers_its_error_against_a_finer_mesh)
   BOOST_TEST(row["delta"]["alpha"]["error_estimate"].get<double>() == sum, boost::test_tools::tolerance(1e-12));
 }
 
+BOOST_AUTO_TEST_CASE(the_bracketing_family_puts_the_row_between_its_coarsened_and_refined_mesh)
+{
+  // studies.slenderness.error_bar_family = bracketing: one row at s = 1/2 on 32 x 8, its members
+  // 16 x 4 and 64 x 16 at the row's (held) factor, the row in the middle of its family
+  json j                      = coarse_scene_json();
+  j["studies"]["slenderness"] = {{"factors", {0.5}}, {"error_bars", true}, {"error_bar_family", "bracketing"}};
+  const usm::Scene scene      = parse(j);
+  BOOST_REQUIRE(scene.studies.slenderness->error_bar_family == "bracketing");
+  const json  sl  = usm::compare::run_slenderness(scene, *scene.studies.slenderness, [](const std::string &) {});
+  const json &row = sl["rows"][0];
+  BOOST_REQUIRE_MESSAGE(row["converged"].get<bool>(), row.dump());
+  const json &fe = row["fem"];
+  BOOST_REQUIRE(fe.contains("calibration_error"));
+  // the refined member solved here, independently of the study: the row's scene on 64 x 16 at the
+  // row's factor, not calibrated again
+  usm::Scene fine                        = usm::compare::slender_scene(scene, 0.5);
+  fine.fem->cells_per_wavelength          = 64;
+  fine.fem->stator_cells_through_height   = 16;
+  fine.fem->modulus_calibration           = "none";
+  fine.motor.stator.modulus_factor        = fe["modulus_factor"].get<double>();
+  usm::fem::SolveOptions o;
+  o.verbose = false;
+  const usm::fem::NormalContactResult n = usm::fem::normal_contact_study(fine, o);
+  BOOST_REQUIRE(n.converged);
+  const std::map<std::string, double> refined{{"alpha", n.alpha}, {"b_m", n.b_m}, {"c_m", n.c_m}, {"moment_amplitude_n", n.moment_amplitude_n}};
+  for (const auto &q : quantities)
+  {
+    const json &e = fe["error_estimates"][q];
+    BOOST_REQUIRE_EQUAL(e["values"].size(), 3u);
+    BOOST_TEST(e["values"][1].get<double>() == fe[q].get<double>(), q); // the row, reported
+    BOOST_TEST(e["values"][2].get<double>() == refined.at(q), boost::test_tools::tolerance(1e-9));
+    BOOST_TEST(e["family"].get<std::string>().find("(the row)") != std::string::npos, e["family"]);
+    BOOST_TEST(fe[q + "_error_estimate"].is_number(), q);
+  }
+  BOOST_TEST(sl["error_bar_family"] == "bracketing");
+  BOOST_TEST(usm::compare::slenderness_markdown(sl).find("coarsened and refined by 2") != std::string::npos);
+  // an unknown family is bad input naming the key
+  j["studies"]["slenderness"]["error_bar_family"] = "finest";
+  BOOST_CHECK_EXCEPTION(parse(j), usm::SceneError, [](const usm::SceneError &x) {
+    return std::string(x.what()).find("studies.slenderness.error_bar_family") != std::string::npos;
+  });
+}
+
 BOOST_AUTO_TEST_CASE(a_member_that_cannot_be_solved_leaves_the_row_and_takes_its_bars)
 {
   // 24 x 6 cells: coarsened by 2 it is 12 x 3, by 4 it would need 1.5 stator cells (coarsened_fem_mesh

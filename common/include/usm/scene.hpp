@@ -220,6 +220,9 @@ struct StudySettings
   {
     std::vector<double> factors{1.0, 0.5, 0.25};
     bool                error_bars = true; ///< false: rows without bars (the tests' cheap form)
+    /// the FE rows' mesh family: "coarsened" (the row's mesh coarsened by 4 and 2, the row the
+    /// finest) or "bracketing" (coarsened and refined by 2, the row in the middle)
+    std::string         error_bar_family = "coarsened";
     /// the scene's studies.resonance where it has one: the rows' sweep-up jump (kept here so that
     /// `--study slenderness` alone still computes it)
     std::optional<Resonance> resonance;

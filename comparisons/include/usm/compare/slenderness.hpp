@@ -32,7 +32,8 @@ Scene slender_scene(const Scene &scene, double s);
 /// in s against the row before}} for every factor of `settings` (studies.slenderness), in order,
 /// and wall_time_s. The jump only where settings.resonance is set (the scene's studies.resonance). FE rows on the scene's mesh,
 /// calibrated on their own mesh where models.fem.modulus_calibration = free_frequency; their
-/// bars from the mesh coarsened by 4 and 2 at the held factor plus the calibration's mesh error
+/// bars from the mesh coarsened by 4 and 2 (settings.error_bar_family "coarsened") or coarsened
+/// and refined by 2 ("bracketing") at the held factor plus the calibration's mesh error
 /// carried by the value's sensitivity to the factor (add_calibration_part); reduced bars from N,
 /// 2N, 4N; settings.error_bars false: no bars (the tests' cheap form). A member of a bar's family
 /// that cannot be solved leaves the row's values and its bars null, the reasons in the model's
